@@ -1,0 +1,1 @@
+"""reachgrasp.robots layer."""
