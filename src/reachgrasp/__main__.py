@@ -1,0 +1,7 @@
+"""``python -m reachgrasp`` entry point."""
+
+import sys
+
+from reachgrasp.cli import main
+
+sys.exit(main())
