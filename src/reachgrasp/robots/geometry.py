@@ -1,0 +1,299 @@
+"""Primitive collision shapes with batched signed distance (metres).
+
+A shape is posed by ``pose`` (4x4, the shape frame in its parent frame: a link frame for
+robot geometry, the robot base frame for fixtures and obstacles). Boxes are centred on their
+frame; cylinders and capsules are centred with their axis along the frame's z; ``length`` is
+the full length. Signed distance is negative inside.
+
+Shapes are also read from plain mappings (YAML/TOML), e.g.::
+
+    {type: box, size: [0.6, 1.2, 0.05], xyz: [0.8, 0, 0.7], rpy: [0, 0, 0]}
+    {type: cylinder, radius: 0.05, length: 0.3, xyz: [...]}
+    {type: mesh, path: obstacle.stl, scale: 1.0, xyz: [...]}
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from reachgrasp.errors import InputError, MeshError
+from reachgrasp.transforms import check_finite, invert, pose_from_xyz_rpy, pose_to_xyz_rpy
+
+__all__ = [
+    "Shape",
+    "Box",
+    "Sphere",
+    "Cylinder",
+    "Capsule",
+    "Mesh",
+    "shape_from_dict",
+    "shape_to_dict",
+    "load_shapes",
+]
+
+
+def _identity() -> np.ndarray:
+    return np.eye(4)
+
+
+@dataclass
+class Shape:
+    """Base class: a solid with a pose (4x4, metres) in its parent frame."""
+
+    pose: np.ndarray = field(default_factory=_identity)
+    name: str = ""
+
+    def _local(self, points: np.ndarray) -> np.ndarray:
+        pts = np.asarray(points, dtype=float)
+        Tinv = invert(self.pose)
+        return pts @ Tinv[:3, :3].T + Tinv[:3, 3]
+
+    def signed_distance(self, points: np.ndarray) -> np.ndarray:
+        """Signed distance (m) of ``points (..., 3)`` in the parent frame; negative inside."""
+        return self._local_sdf(self._local(points))
+
+    def _local_sdf(self, p: np.ndarray) -> np.ndarray:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def bounds(self) -> np.ndarray:
+        """Axis-aligned bounds ``[[xmin, ymin, zmin], [xmax, ymax, zmax]]`` in the parent frame."""
+        c = self._local_corners()
+        w = c @ self.pose[:3, :3].T + self.pose[:3, 3]
+        return np.stack([w.min(axis=0), w.max(axis=0)])
+
+    def _local_corners(self) -> np.ndarray:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def support_radius(self) -> float:
+        """Radius of a sphere about the shape origin that contains the shape (m)."""
+        return float(np.linalg.norm(self._local_corners(), axis=1).max())
+
+
+def _box_corners(h: np.ndarray) -> np.ndarray:
+    s = np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1) for k in (-1, 1)], dtype=float)
+    return s * h
+
+
+@dataclass
+class Box(Shape):
+    """Box of full edge lengths ``size`` (m), centred on its frame."""
+
+    size: np.ndarray = field(default_factory=lambda: np.ones(3))
+
+    def _local_sdf(self, p):
+        q = np.abs(p) - 0.5 * np.asarray(self.size, dtype=float)
+        outside = np.linalg.norm(np.maximum(q, 0.0), axis=-1)
+        inside = np.minimum(q.max(axis=-1), 0.0)
+        return outside + inside
+
+    def _local_corners(self):
+        return _box_corners(0.5 * np.asarray(self.size, dtype=float))
+
+
+@dataclass
+class Sphere(Shape):
+    """Sphere of ``radius`` (m) about its frame origin."""
+
+    radius: float = 0.1
+
+    def _local_sdf(self, p):
+        return np.linalg.norm(p, axis=-1) - self.radius
+
+    def _local_corners(self):
+        return _box_corners(np.full(3, self.radius))
+
+    def support_radius(self):
+        return float(self.radius)
+
+
+@dataclass
+class Cylinder(Shape):
+    """Cylinder of ``radius`` and full ``length`` (m), axis along local z, centred."""
+
+    radius: float = 0.1
+    length: float = 0.2
+
+    def _local_sdf(self, p):
+        d = np.stack([np.hypot(p[..., 0], p[..., 1]) - self.radius,
+                      np.abs(p[..., 2]) - 0.5 * self.length], axis=-1)
+        outside = np.linalg.norm(np.maximum(d, 0.0), axis=-1)
+        inside = np.minimum(d.max(axis=-1), 0.0)
+        return outside + inside
+
+    def _local_corners(self):
+        return _box_corners(np.array([self.radius, self.radius, 0.5 * self.length]))
+
+
+@dataclass
+class Capsule(Shape):
+    """Capsule: segment of full ``length`` along local z, swept by ``radius`` (m)."""
+
+    radius: float = 0.05
+    length: float = 0.2
+
+    def _local_sdf(self, p):
+        z = np.clip(p[..., 2], -0.5 * self.length, 0.5 * self.length)
+        d = p.copy()
+        d[..., 2] = p[..., 2] - z
+        return np.linalg.norm(d, axis=-1) - self.radius
+
+    def _local_corners(self):
+        return _box_corners(np.array([self.radius, self.radius, 0.5 * self.length + self.radius]))
+
+
+@dataclass
+class Mesh(Shape):
+    """Watertight triangle mesh (any format trimesh reads), scaled to metres.
+
+    Signed distance uses a precomputed grid (``resolution`` m) built on first use, trilinear
+    inside the grid, and falls back to the distance to the bounding box outside it.
+    """
+
+    path: str = ""
+    scale: float = 1.0
+    resolution: float = 0.01
+    _mesh: object = field(default=None, repr=False)
+    _grid: tuple | None = field(default=None, repr=False)
+
+    @classmethod
+    def from_trimesh(cls, mesh, pose=None, name="", resolution=0.01) -> Mesh:
+        m = cls(pose=_identity() if pose is None else np.asarray(pose, float), name=name,
+                resolution=resolution)
+        m._mesh = mesh
+        return m
+
+    @property
+    def mesh(self):
+        if self._mesh is None:
+            import trimesh
+
+            p = Path(self.path)
+            if not p.is_file():
+                raise MeshError(f"mesh file not found: {self.path}")
+            try:
+                mesh = trimesh.load(p, force="mesh")
+            except Exception as exc:  # trimesh raises many types
+                raise MeshError(f"cannot read mesh {self.path}: {exc}") from None
+            if not hasattr(mesh, "vertices") or len(mesh.vertices) == 0:
+                raise MeshError(f"mesh {self.path} has no geometry")
+            mesh.apply_scale(self.scale)
+            if not mesh.is_watertight:
+                mesh = mesh.convex_hull
+            self._mesh = mesh
+        return self._mesh
+
+    def _local_corners(self):
+        lo, hi = self.mesh.bounds
+        c, h = 0.5 * (lo + hi), 0.5 * (hi - lo)
+        return _box_corners(h) + c
+
+    def _build_grid(self):
+        import trimesh
+
+        mesh = self.mesh
+        lo, hi = mesh.bounds
+        pad = 3 * self.resolution
+        lo, hi = lo - pad, hi + pad
+        axes = [np.arange(lo[i], hi[i] + self.resolution, self.resolution) for i in range(3)]
+        pts = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+        # trimesh: positive inside; we store negative inside.
+        sd = -trimesh.proximity.signed_distance(mesh, pts)
+        self._grid = (lo, np.array([len(a) for a in axes]), sd.reshape([len(a) for a in axes]))
+
+    def _local_sdf(self, p):
+        if self._grid is None:
+            self._build_grid()
+        lo, n, sd = self._grid
+        f = (p - lo) / self.resolution
+        i0 = np.clip(np.floor(f).astype(int), 0, n - 2)
+        t = np.clip(f - i0, 0.0, 1.0)
+        out = np.zeros(p.shape[:-1])
+        for dx in (0, 1):
+            for dy in (0, 1):
+                for dz in (0, 1):
+                    w = ((t[..., 0] if dx else 1 - t[..., 0]) * (t[..., 1] if dy else 1 - t[..., 1])
+                         * (t[..., 2] if dz else 1 - t[..., 2]))
+                    out += w * sd[i0[..., 0] + dx, i0[..., 1] + dy, i0[..., 2] + dz]
+        # Outside the sampled grid: distance to the grid box plus the boundary value.
+        gmax = lo + (n - 1) * self.resolution
+        excess = np.linalg.norm(np.maximum(np.maximum(lo - p, p - gmax), 0.0), axis=-1)
+        return out + excess
+
+
+_TYPES = {"box": Box, "sphere": Sphere, "cylinder": Cylinder, "capsule": Capsule, "mesh": Mesh}
+
+
+def shape_from_dict(d: dict, base_dir: Path | None = None) -> Shape:
+    """Build a shape from a mapping (see module docstring); raises :class:`InputError`."""
+    if not isinstance(d, dict) or "type" not in d:
+        raise InputError(f"shape needs a 'type' ({', '.join(_TYPES)}): got {d!r}")
+    kind = str(d["type"]).lower()
+    if kind not in _TYPES:
+        raise InputError(f"unknown shape type '{kind}' (expected one of {', '.join(_TYPES)})")
+    name = str(d.get("name", ""))
+    xyz = check_finite(f"shape '{name or kind}' xyz", d.get("xyz", [0, 0, 0]))
+    rpy = check_finite(f"shape '{name or kind}' rpy", d.get("rpy", [0, 0, 0]))
+    if xyz.shape != (3,) or rpy.shape != (3,):
+        raise InputError(f"shape '{name or kind}': xyz and rpy need 3 numbers each")
+    pose = pose_from_xyz_rpy(xyz, rpy)
+
+    def positive(key):
+        if key not in d:
+            raise InputError(f"shape '{name or kind}' needs '{key}'")
+        v = check_finite(f"shape '{name or kind}' {key}", d[key])
+        if np.any(v <= 0):
+            raise InputError(f"shape '{name or kind}': {key} must be positive")
+        return v
+
+    if kind == "box":
+        size = positive("size")
+        if size.shape != (3,):
+            raise InputError(f"shape '{name or kind}': size needs 3 numbers")
+        return Box(pose=pose, name=name, size=size)
+    if kind == "sphere":
+        return Sphere(pose=pose, name=name, radius=float(positive("radius")))
+    if kind in ("cylinder", "capsule"):
+        return _TYPES[kind](pose=pose, name=name, radius=float(positive("radius")),
+                            length=float(positive("length")))
+    path = Path(str(d.get("path", "")))
+    if base_dir is not None and not path.is_absolute():
+        path = base_dir / path
+    return Mesh(pose=pose, name=name, path=str(path), scale=float(d.get("scale", 1.0)))
+
+
+def shape_to_dict(s: Shape) -> dict:
+    """Inverse of :func:`shape_from_dict` (plain floats, for JSON/YAML metadata)."""
+    xyzrpy = pose_to_xyz_rpy(s.pose)
+    d: dict = {"name": s.name, "xyz": xyzrpy[:3].tolist(), "rpy": xyzrpy[3:].tolist()}
+    if isinstance(s, Box):
+        d.update(type="box", size=np.asarray(s.size, float).tolist())
+    elif isinstance(s, Sphere):
+        d.update(type="sphere", radius=float(s.radius))
+    elif isinstance(s, Capsule):
+        d.update(type="capsule", radius=float(s.radius), length=float(s.length))
+    elif isinstance(s, Cylinder):
+        d.update(type="cylinder", radius=float(s.radius), length=float(s.length))
+    elif isinstance(s, Mesh):
+        d.update(type="mesh", path=s.path, scale=float(s.scale))
+    return d
+
+
+def load_shapes(path: str | Path) -> list[Shape]:
+    """Read a YAML file holding a list of shapes (or ``{obstacles: [...]}``)."""
+    import yaml
+
+    p = Path(path)
+    if not p.is_file():
+        raise InputError(f"obstacle file not found: {p}")
+    try:
+        data = yaml.safe_load(p.read_text())
+    except yaml.YAMLError as exc:
+        raise InputError(f"cannot parse {p}: {str(exc).splitlines()[0]}") from None
+    if isinstance(data, dict):
+        data = data.get("obstacles", data.get("shapes"))
+    if not isinstance(data, list):
+        raise InputError(f"{p}: expected a list of shapes or a mapping with 'obstacles'")
+    return [shape_from_dict(d, p.parent) for d in data]
