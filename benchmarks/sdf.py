@@ -1,0 +1,126 @@
+"""Benchmark: our exact EDT signed distance field vs scikit-fmm, side by side.
+
+Usage::
+
+    python benchmarks/sdf.py [--grids fetch-paper fetch-dense] [--repeats 3] [--map FILE.reach]
+                             [--fmm-repeats 1] [--ratio 1.0]
+
+For each grid a synthetic but realistic map is built (see :func:`synthetic_map`) unless
+``--map`` gives a stored reachability file. Reports median wall time, peak memory of the call
+(tracemalloc, numpy allocations), sign agreement with scikit-fmm and the largest |difference|
+(grid-cell units).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+import tracemalloc
+
+import numpy as np
+
+from reachgrasp.reachability.grid import GridSpec, preset
+from reachgrasp.reachability.sdf import compute_sdf
+
+
+def synthetic_map(spec: GridSpec, shoulder=(0.05, 0.0, 1.0)) -> np.ndarray:
+    """A reachable shell around a shoulder point whose outer radius depends on orientation.
+
+    A pose is reachable when its distance ``rho`` from the shoulder satisfies
+    ``0.3 < rho < 0.55 + 0.35 * (a . u) + 0.05 * cos(roll)``, with ``a`` the hand approach
+    (x) axis and ``u`` the unit vector from the shoulder to the position: reaching outward is
+    easy, reaching back towards the body is not.
+    """
+    ax = spec.axes()
+    X, Y, Z = np.meshgrid(*ax[:3], indexing="ij")
+    d = np.stack([X - shoulder[0], Y - shoulder[1], Z - shoulder[2]], axis=-1)
+    rho = np.linalg.norm(d, axis=-1)
+    u = d / np.maximum(rho, 1e-9)[..., None]
+    R, P, W = np.meshgrid(*ax[3:], indexing="ij")
+    a = np.stack([np.cos(P) * np.cos(W), np.cos(P) * np.sin(W), -np.sin(P)], axis=-1)
+    out = np.empty(spec.shape, dtype=bool)
+    roll_term = 0.05 * np.cos(R)
+    for i in range(spec.shape[0]):  # per x slice keeps memory small on dense grids
+        dot = np.einsum("yzk,rpwk->yzrpw", u[i], a)
+        r_out = 0.55 + 0.35 * dot + roll_term[None, None]
+        rr = rho[i][:, :, None, None, None]
+        out[i] = (rr > 0.3) & (rr < r_out)
+    return out
+
+
+def _measure(fn, repeats):
+    times, peak, result = [], 0, None
+    for _ in range(repeats):
+        tracemalloc.start()
+        t0 = time.perf_counter()
+        result = fn()
+        times.append(time.perf_counter() - t0)
+        peak = max(peak, tracemalloc.get_traced_memory()[1])
+        tracemalloc.stop()
+    return statistics.median(times), peak, result
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--grids", nargs="+", default=["fetch-paper", "fetch-dense"])
+    ap.add_argument("--map", default=None, help="a stored .reach file instead of synthetic maps")
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--fmm-repeats", type=int, default=1)
+    ap.add_argument("--ratio", type=float, default=1.0)
+    ap.add_argument("--no-fmm", action="store_true", help="skip scikit-fmm")
+    args = ap.parse_args(argv)
+
+    import numba
+
+    print(f"numba threads: {numba.get_num_threads()}")
+    cases = []
+    if args.map:
+        from reachgrasp.reachability.storage import load
+
+        m = load(args.map)
+        cases.append((args.map, m.spec, m.reachable))
+    else:
+        for g in args.grids:
+            spec = preset(g)
+            cases.append((g, spec, synthetic_map(spec)))
+    # warm up the numba kernels (compile / cache load) outside the timings
+    small = preset("test-coarse")
+    compute_sdf(synthetic_map(small), small, ratio=args.ratio)
+
+    rows = []
+    for name, spec, reach in cases:
+        print(f"{name}: shape {spec.shape}, {reach.size:,} cells, "
+              f"{int(reach.sum()):,} reachable", flush=True)
+        t_e, m_e, (s_e, _) = _measure(
+            lambda reach=reach, spec=spec: compute_sdf(reach, spec, ratio=args.ratio),
+            args.repeats)
+        print(f"  edt: {t_e:.3f} s, peak {m_e / 2**20:.0f} MiB", flush=True)
+        row = [name, reach.size, t_e, m_e]
+        if not args.no_fmm:
+            t_f, m_f, (s_f, _) = _measure(
+                lambda reach=reach, spec=spec: compute_sdf(reach, spec, ratio=args.ratio,
+                                                           method="fmm"),
+                args.fmm_repeats)
+            agree = float(np.mean(np.sign(s_e) == np.sign(s_f)))
+            diff = float(np.abs(s_e - s_f).max())
+            mean_diff = float(np.abs(s_e - s_f).mean())
+            print(f"  fmm: {t_f:.3f} s, peak {m_f / 2**20:.0f} MiB", flush=True)
+            row += [t_f, m_f, agree, diff, mean_diff]
+        rows.append(row)
+
+    print()
+    hdr = (f"{'grid':<16}{'cells':>12}{'edt s':>9}{'edt MiB':>9}"
+           + ("" if args.no_fmm else
+              f"{'fmm s':>9}{'fmm MiB':>9}{'speedup':>9}{'sign ok':>9}{'max|d|':>8}{'mean|d|':>8}"))
+    print(hdr)
+    for r in rows:
+        line = f"{r[0]:<16}{r[1]:>12,}{r[2]:>9.3f}{r[3] / 2**20:>9.0f}"
+        if not args.no_fmm:
+            line += (f"{r[4]:>9.2f}{r[5] / 2**20:>9.0f}{r[4] / r[2]:>8.1f}x"
+                     f"{r[6]:>9.5f}{r[7]:>8.3f}{r[8]:>8.3f}")
+        print(line)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,216 @@
+"""Signed distance field of a binary 6-D reachability map.
+
+Metric (the paper's Eq. 1). A pose difference ``(dxyz, drpy)`` has length::
+
+    d = sqrt( |dxyz / res_trans|^2 + (r * |drpy / res_rot|)^2 )
+
+so the result is in *translation-resolution units* ("grid cells": with the default
+``res_trans`` = the grid step, one translation step is 1.0, the reference's skfmm ``dx=1``
+convention) and ``r`` scales rotational distance: one rotation resolution step counts as ``r``
+translation steps (``r = 1``: one translation step is as far as one rotation step, exactly the
+reference's ``dx=1`` on all six axes). The printed Eq. 1 is ambiguous about whether ``r``
+multiplies the rotational term or its square; for the paper's chosen ``r = 1`` both agree.
+With ``res_trans=None`` / ``res_rot=None`` each axis uses its own grid step, so the per-axis
+cell spacing is ``(1, 1, 1, r, r, r)``; explicit resolutions give spacing
+``step / res_trans`` on x, y, z and ``r * step / res_rot`` on roll, pitch, yaw.
+Angle axes that span a full turn are periodic.
+
+Sign and boundary convention: positive at reachable cells, negative at unreachable ones. The
+boundary sits half a cell spacing from the boundary cells, as in scikit-fmm's zero level set
+of ``binary - 0.5``: a reachable cell gets ``D_out - h`` and an unreachable one
+``-(D_in - h)``, where ``D_out`` / ``D_in`` is the exact Euclidean distance (in the metric
+above) to the nearest unreachable / reachable cell centre and ``h = min(spacing) / 2``. Since
+every other-class cell is at least ``min(spacing)`` away, the sign always equals the map.
+
+Degenerate maps: an all-reachable map is ``+L`` everywhere and an all-unreachable one ``-L``,
+with ``L`` the grid diagonal in the same units (finite, never a crash).
+
+Methods: ``"edt"`` (default) is an exact separable Euclidean distance transform
+(Felzenszwalb-Huttenlocher lower envelope of parabolas per axis, periodic axes by tiling each
+line three times), numba-compiled and parallel over lines. ``"fmm"`` calls scikit-fmm
+(``skfmm.distance(binary - 0.5, dx=spacing, periodic=...)``), the reference's method.
+Both return float32.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numba
+import numpy as np
+from numba import njit, prange
+
+from reachgrasp.errors import InputError
+from reachgrasp.reachability.grid import GridSpec
+
+__all__ = ["compute_sdf", "axis_spacing", "METHODS"]
+
+METHODS = ("edt", "fmm")
+_INF = np.inf
+
+
+def axis_spacing(spec: GridSpec, ratio: float = 1.0, res_trans: float | None = None,
+                 res_rot: float | None = None) -> np.ndarray:
+    """Per-axis cell spacing in SDF units (see module docstring)."""
+    if not np.isfinite(ratio) or ratio <= 0:
+        raise InputError(f"metric ratio must be a positive number, got {ratio}")
+    for name, v in (("res_trans", res_trans), ("res_rot", res_rot)):
+        if v is not None and (not np.isfinite(v) or v <= 0):
+            raise InputError(f"{name} must be a positive number, got {v}")
+    st = spec.steps
+    sp = np.empty(6)
+    sp[:3] = 1.0 if res_trans is None else st[:3] / res_trans
+    sp[3:] = ratio * (1.0 if res_rot is None else st[3:] / res_rot)
+    return sp
+
+
+def _diagonal(shape, spacing, periodic) -> float:
+    ext = [(n / 2.0 if p else n - 1.0) * s for n, s, p in zip(shape, spacing, periodic,
+                                                               strict=True)]
+    return float(max(np.sqrt(np.sum(np.square(ext))), 1.0))
+
+
+@njit(cache=True, nogil=True)
+def _dt_line(f, n, w, periodic, out, pos, fv, z):
+    """1-D squared distance transform of ``f`` (n,) with spacing ``w`` into ``out``."""
+    m = 3 * n if periodic else n
+    off = n if periodic else 0
+    k = -1
+    for j in range(m):
+        fq = f[j % n]
+        if fq == _INF:
+            continue
+        s = (j - off) * w
+        x = -_INF
+        while k >= 0:
+            sv = pos[k]
+            x = ((fq + s * s) - (fv[k] + sv * sv)) / (2.0 * (s - sv))
+            if x <= z[k]:
+                k -= 1
+            else:
+                break
+        if k < 0:
+            k = 0
+            z[0] = -_INF
+        else:
+            k += 1
+            z[k] = x
+        pos[k] = s
+        fv[k] = fq
+    if k < 0:
+        for p in range(n):
+            out[p] = _INF
+        return
+    z[k + 1] = _INF
+    kk = 0
+    for p in range(n):
+        x = p * w
+        while z[kk + 1] < x:
+            kk += 1
+        d = x - pos[kk]
+        out[p] = d * d + fv[kk]
+
+
+@njit(cache=True, parallel=True)
+def _edt_pass(D, A, n, B, w, periodic, nchunks):
+    """One axis pass in place on the flat array ``D`` viewed as ``(A, n, B)``."""
+    L = A * B
+    per = (L + nchunks - 1) // nchunks
+    for c in prange(nchunks):
+        m = 3 * n if periodic else n
+        f = np.empty(n)
+        out = np.empty(n)
+        pos = np.empty(m + 1)
+        fv = np.empty(m + 1)
+        z = np.empty(m + 2)
+        lo = c * per
+        hi = min(L, lo + per)
+        for line in range(lo, hi):
+            a = line // B
+            b = line - a * B
+            base = a * n * B + b
+            for i in range(n):
+                f[i] = D[base + i * B]
+            _dt_line(f, n, w, periodic, out, pos, fv, z)
+            for i in range(n):
+                D[base + i * B] = out[i]
+
+
+@njit(cache=True, parallel=True)
+def _combine(reach, d_out, d_in, h, big, res):
+    for i in prange(reach.size):
+        if reach[i]:
+            v = d_out[i]
+            res[i] = big if v == _INF else np.sqrt(v) - h
+        else:
+            v = d_in[i]
+            res[i] = -big if v == _INF else -(np.sqrt(v) - h)
+
+
+def _sq_edt(sites: np.ndarray, spacing: np.ndarray, periodic) -> np.ndarray:
+    """Squared distance (float32, flat) from every cell to the nearest ``True`` site."""
+    shape = sites.shape
+    D = np.where(sites.ravel(), np.float32(0.0), np.float32(np.inf))
+    nthreads = numba.get_num_threads()
+    for k in range(6):
+        n = shape[k]
+        A = int(np.prod(shape[:k], dtype=np.int64))
+        B = int(np.prod(shape[k + 1:], dtype=np.int64))
+        nchunks = max(1, min(A * B, 8 * nthreads))
+        _edt_pass(D, A, n, B, float(spacing[k]), bool(periodic[k]), nchunks)
+    return D
+
+
+def _fmm(reach: np.ndarray, spacing: np.ndarray, periodic) -> np.ndarray:
+    try:
+        import skfmm
+    except ImportError:
+        raise InputError("method 'fmm' needs scikit-fmm (pip install scikit-fmm)") from None
+    phi = reach.astype(np.float64) - 0.5
+    return skfmm.distance(phi, dx=[float(s) for s in spacing], periodic=list(periodic))
+
+
+def compute_sdf(reachable: np.ndarray, spec: GridSpec, ratio: float = 1.0, method: str = "edt",
+                res_trans: float | None = None, res_rot: float | None = None
+                ) -> tuple[np.ndarray, dict]:
+    """Signed distance field (float32, ``spec.shape``) of a boolean map, plus an info dict.
+
+    The info dict holds ``method``, ``ratio``, ``res_trans``, ``res_rot`` (None = grid step),
+    ``spacing`` (per axis, SDF units), ``offset`` (the half-cell ``h``), ``saturation``
+    (the ``L`` used for degenerate maps) and ``seconds`` (wall time).
+    """
+    if method not in METHODS:
+        raise InputError(f"unknown SDF method '{method}' (expected one of {', '.join(METHODS)})")
+    reach = np.asarray(reachable)
+    if reach.shape != spec.shape:
+        raise InputError(f"reachability map has shape {reach.shape}, grid is {spec.shape}")
+    reach = np.ascontiguousarray(reach, dtype=bool)
+    spacing = axis_spacing(spec, ratio, res_trans, res_rot)
+    periodic = spec.periodic
+    big = _diagonal(spec.shape, spacing, periodic)
+    h = 0.5 * float(spacing.min())
+    t0 = time.perf_counter()
+    n_in = int(np.count_nonzero(reach))
+    if n_in == 0 or n_in == reach.size:
+        sdf = np.full(spec.shape, big if n_in else -big, dtype=np.float32)
+    elif method == "edt":
+        d_out = _sq_edt(~reach, spacing, periodic)
+        d_in = _sq_edt(reach, spacing, periodic)
+        res = np.empty(reach.size, dtype=np.float32)
+        _combine(reach.ravel(), d_out, d_in, np.float32(h), np.float32(big), res)
+        del d_out, d_in
+        sdf = res.reshape(spec.shape)
+    else:
+        sdf = np.asarray(_fmm(reach, spacing, periodic), dtype=np.float32)
+    seconds = time.perf_counter() - t0
+    info = {
+        "method": method,
+        "ratio": float(ratio),
+        "res_trans": None if res_trans is None else float(res_trans),
+        "res_rot": None if res_rot is None else float(res_rot),
+        "spacing": [float(s) for s in spacing],
+        "offset": h if method == "edt" else None,
+        "saturation": big,
+        "seconds": seconds,
+    }
+    return sdf, info
