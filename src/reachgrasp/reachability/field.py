@@ -1,0 +1,222 @@
+"""Batched queries of a reachability SDF at continuous hand poses.
+
+Poses are of the reachability link in the grid's robot frame, given as ``(N, 4, 4)``
+matrices, ``(N, 6)`` rows x, y, z (m), roll, pitch, yaw (rad, ZYX) or ``(N, 7)`` rows x, y, z,
+qx, qy, qz, qw; a single pose (``(4, 4)``, ``(6,)``, ``(7,)``) gives scalar results.
+Matrices and quaternions are converted to ZYX rpy with :func:`reachgrasp.transforms.matrix_to_rpy`.
+
+Value: 6-D multilinear interpolation over the 64 corners of the pose's cell, in SDF units (see
+:mod:`reachgrasp.reachability.sdf`). Periodic angle axes are wrapped (the reference clamped
+them, a known flaw), so the field is continuous across the +-pi seam. Outside the box spanned
+by the grid's nodes (translation, and non-periodic angle axes), the coordinates are clamped
+and the value becomes ``min(v_clamped, -outside_cap) - d``, where ``d`` is the Euclidean
+distance outside the node box in cell units (per-axis excess / step): always negative and
+strictly falling with distance from the box.
+
+Gradient: d value / d (x, y, z, roll, pitch, yaw) in SDF units per metre and per radian. At
+cell faces it is the one-sided derivative of the cell the pose falls in (the lower-index cell).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+from numba import njit, prange
+
+from reachgrasp.errors import InputError
+from reachgrasp.reachability.grid import GridSpec
+from reachgrasp.transforms import matrix_to_rpy, quat_to_matrix
+
+__all__ = ["ReachabilityField", "as_xyzrpy"]
+
+
+def as_xyzrpy(poses) -> tuple[np.ndarray, bool]:
+    """Poses in any supported layout to a C-contiguous ``(N, 6)`` float64 array.
+
+    Returns ``(array, single)``; ``single`` is True when one pose was given. Raises
+    :class:`InputError` for NaN/inf or an unsupported shape.
+    """
+    p = np.asarray(poses, dtype=np.float64)
+    single = p.ndim == 1 or p.shape == (4, 4)
+    if single:
+        p = p[None]
+    if not np.all(np.isfinite(p)):
+        raise InputError("poses contain NaN or infinite values")
+    if p.ndim == 3 and p.shape[1:] == (4, 4):
+        out = np.empty((p.shape[0], 6))
+        out[:, :3] = p[:, :3, 3]
+        out[:, 3:] = matrix_to_rpy(p[:, :3, :3])
+    elif p.ndim == 2 and p.shape[1] == 6:
+        out = np.ascontiguousarray(p)
+    elif p.ndim == 2 and p.shape[1] == 7:
+        out = np.empty((p.shape[0], 6))
+        out[:, :3] = p[:, :3]
+        out[:, 3:] = matrix_to_rpy(quat_to_matrix(p[:, 3:]))
+    else:
+        raise InputError(f"poses must be (N,4,4), (N,6) xyz+rpy or (N,7) xyz+quat, got {p.shape}")
+    return out, single
+
+
+@njit(cache=True, nogil=True)
+def _query(P, lo, hi, sdf, shape, strides, mins, steps, periodic, cap, want_grad, vals, grads):
+    off = np.empty(64, dtype=np.int64)
+    val = np.empty(64)
+    g = np.empty((6, 64))
+    o0 = np.empty(6, dtype=np.int64)
+    o1 = np.empty(6, dtype=np.int64)
+    tt = np.empty(6)
+    ex = np.empty(6)
+    live = np.empty(6, dtype=np.bool_)
+    for q in range(lo, hi):
+        d2 = 0.0
+        for k in range(6):
+            n = shape[k]
+            f = (P[q, k] - mins[k]) / steps[k]
+            e = 0.0
+            if periodic[k]:
+                f = f % n
+                i0 = int(np.floor(f))
+                if i0 >= n:
+                    i0 = n - 1
+                t = f - i0
+                i1 = i0 + 1
+                if i1 == n:
+                    i1 = 0
+                lv = True
+            elif n == 1:
+                e = f
+                i0 = 0
+                i1 = 0
+                t = 0.0
+                lv = False
+            else:
+                lv = True
+                if f < 0.0:
+                    e = f
+                    f = 0.0
+                    lv = False
+                elif f > n - 1:
+                    e = f - (n - 1)
+                    f = float(n - 1)
+                    lv = False
+                i0 = int(np.floor(f))
+                if i0 > n - 2:
+                    i0 = n - 2
+                t = f - i0
+                i1 = i0 + 1
+            o0[k] = i0 * strides[k]
+            o1[k] = i1 * strides[k]
+            tt[k] = t
+            ex[k] = e
+            live[k] = lv
+            d2 += e * e
+        # corner offsets: axis 0 in the highest bit, axis 5 in the lowest
+        off[0] = 0
+        m = 1
+        for k in range(6):
+            for j in range(m - 1, -1, -1):
+                b = off[j]
+                off[2 * j] = b + o0[k]
+                off[2 * j + 1] = b + o1[k]
+            m *= 2
+        for c in range(64):
+            val[c] = sdf[off[c]]
+        L = 64
+        for a in range(5, -1, -1):
+            t = tt[a]
+            half = L // 2
+            for j in range(half):
+                v0 = val[2 * j]
+                v1 = val[2 * j + 1]
+                val[j] = v0 + t * (v1 - v0)
+                if want_grad:
+                    g[a, j] = v1 - v0
+                    for b in range(a + 1, 6):
+                        g0 = g[b, 2 * j]
+                        g[b, j] = g0 + t * (g[b, 2 * j + 1] - g0)
+            L = half
+        v = val[0]
+        if want_grad:
+            for k in range(6):
+                grads[q, k] = g[k, 0] / steps[k] if live[k] else 0.0
+        if d2 > 0.0:
+            d = np.sqrt(d2)
+            if v > -cap:
+                v = -cap
+                if want_grad:
+                    for k in range(6):
+                        grads[q, k] = 0.0
+            v -= d
+            if want_grad:
+                for k in range(6):
+                    if ex[k] != 0.0:
+                        grads[q, k] -= ex[k] / (d * steps[k])
+        vals[q] = v
+
+
+@njit(cache=True, parallel=True)
+def _query_par(P, sdf, shape, strides, mins, steps, periodic, cap, want_grad, vals, grads,
+               nchunks):
+    N = P.shape[0]
+    per = (N + nchunks - 1) // nchunks
+    for c in prange(nchunks):
+        lo = c * per
+        hi = min(N, lo + per)
+        if lo < hi:
+            _query(P, lo, hi, sdf, shape, strides, mins, steps, periodic, cap, want_grad,
+                   vals, grads)
+
+
+@dataclass
+class ReachabilityField:
+    """A reachability SDF (``spec.shape``, SDF units, positive = reachable) to query.
+
+    ``outside_cap`` (SDF units, > 0): outside the node box the value is at most
+    ``-outside_cap - d`` (see module docstring).
+    """
+
+    spec: GridSpec
+    sdf: np.ndarray
+    outside_cap: float = 0.5
+
+    def __post_init__(self):
+        s = np.asarray(self.sdf)
+        if s.shape != self.spec.shape:
+            raise InputError(f"SDF has shape {s.shape}, grid is {self.spec.shape}")
+        if not np.all(np.isfinite(s)):
+            raise InputError("SDF contains NaN or infinite values")
+        if not self.outside_cap > 0:
+            raise InputError("outside_cap must be positive")
+        self.sdf = np.ascontiguousarray(s, dtype=np.float32)
+        self._flat = self.sdf.ravel()
+        self._shape = np.array(self.spec.shape, dtype=np.int64)
+        self._strides = np.array(self.sdf.strides, dtype=np.int64) // self.sdf.itemsize
+        self._mins = self.spec.mins
+        self._steps = self.spec.steps
+        self._periodic = np.array(self.spec.periodic, dtype=np.bool_)
+
+    def _run(self, poses, want_grad: bool):
+        P, single = as_xyzrpy(poses)
+        N = P.shape[0]
+        vals = np.empty(N)
+        grads = np.empty((N, 6) if want_grad else (0, 6))
+        nchunks = max(1, min(N // 4096, 4 * numba.get_num_threads()))
+        args = (P, self._flat, self._shape, self._strides, self._mins, self._steps,
+                self._periodic, float(self.outside_cap), want_grad, vals, grads)
+        if nchunks == 1:
+            _query(P, 0, N, *args[1:])
+        else:
+            _query_par(*args, nchunks)
+        if single:
+            return (vals[0], grads[0]) if want_grad else vals[0]
+        return (vals, grads) if want_grad else vals
+
+    def value(self, poses) -> np.ndarray:
+        """Interpolated SDF values ``(N,)`` (float64) at ``poses``."""
+        return self._run(poses, False)
+
+    def value_and_gradient(self, poses) -> tuple[np.ndarray, np.ndarray]:
+        """Values ``(N,)`` and gradients ``(N, 6)`` w.r.t. x, y, z (per m), r, p, y (per rad)."""
+        return self._run(poses, True)
