@@ -1,0 +1,1 @@
+"""Offline figures (matplotlib, Agg backend, PNG files)."""
