@@ -1,0 +1,135 @@
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from reachgrasp.errors import InputError
+from reachgrasp.reachability.field import ReachabilityField
+from reachgrasp.reachability.grid import preset
+from reachgrasp.reachability.sdf import compute_sdf
+from reachgrasp.transforms import matrix_to_quat, pose_from_xyz_rpy
+
+SPEC = preset("test-coarse")
+RNG = np.random.default_rng(7)
+RANDOM_SDF = RNG.normal(size=SPEC.shape).astype(np.float32)
+FIELD = ReachabilityField(SPEC, RANDOM_SDF)
+
+
+def interior_pose(u):
+    """Map u in [0,1)^6 to a pose inside the node box (angles anywhere)."""
+    u = np.asarray(u, float)
+    lo, st = SPEC.mins, SPEC.steps
+    hi = lo + (np.array(SPEC.shape) - 1) * st
+    p = lo + u * (hi - lo)
+    p[3:] = -np.pi + u[3:] * 2 * np.pi
+    return p
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.integers(0, SPEC.n_cells - 1))
+def test_exact_at_nodes(flat):
+    p = SPEC.poses_of([flat])
+    v, g = FIELD.value_and_gradient(p)
+    assert v[0] == pytest.approx(float(RANDOM_SDF.ravel()[flat]), abs=1e-6)
+    assert g.shape == (1, 6) and np.all(np.isfinite(g))
+
+
+def test_sign_matches_map_at_every_node(spec, shell):
+    sdf, _ = compute_sdf(shell, spec)
+    f = ReachabilityField(spec, sdf)
+    v = f.value(spec.poses_of(np.arange(spec.n_cells)))
+    assert np.array_equal(v > 0, shell.ravel())
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.floats(0, 1, exclude_max=True), min_size=6, max_size=6),
+       st.integers(3, 5), st.floats(1e-9, 1e-6))
+def test_continuous_across_seam(u, axis, eps):
+    p = interior_pose(u)
+    a, b = p.copy(), p.copy()
+    a[axis] = np.pi - eps
+    b[axis] = -np.pi + eps
+    va, vb = FIELD.value(np.stack([a, b]))
+    assert abs(va - vb) < 1e-4
+    c = p.copy()
+    c[axis] += 2 * np.pi
+    assert FIELD.value(c) == pytest.approx(FIELD.value(p), abs=1e-9)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.floats(0.05, 0.95), min_size=6, max_size=6),
+       st.lists(st.integers(0, 3), min_size=6, max_size=6))
+def test_gradient_matches_finite_differences(frac, cell):
+    # a pose inside a cell, at least 5% of a step from any face
+    idx = np.minimum(np.array(cell), np.array(SPEC.shape) - 2)
+    p = SPEC.mins + (idx + np.array(frac)) * SPEC.steps
+    v, g = FIELD.value_and_gradient(p)
+    h = 1e-6 * SPEC.steps
+    for k in range(6):
+        dp = np.zeros(6)
+        dp[k] = h[k]
+        fd = (FIELD.value(p + dp) - FIELD.value(p - dp)) / (2 * h[k])
+        assert g[k] == pytest.approx(fd, rel=1e-4, abs=1e-4)
+
+
+def test_linear_field_is_reproduced_with_exact_gradient():
+    ax = SPEC.axes()
+    X, Y, Z = np.meshgrid(*ax[:3], indexing="ij")
+    lin = (2.0 * X - 3.0 * Y + 0.5 * Z)[..., None, None, None] * np.ones(SPEC.shape[3:])
+    f = ReachabilityField(SPEC, lin.astype(np.float32))
+    P = np.array([interior_pose(RNG.random(6)) for _ in range(50)])
+    v, g = f.value_and_gradient(P)
+    np.testing.assert_allclose(v, 2 * P[:, 0] - 3 * P[:, 1] + 0.5 * P[:, 2], atol=1e-5)
+    np.testing.assert_allclose(g, np.tile([2.0, -3.0, 0.5, 0, 0, 0], (50, 1)), atol=1e-4)
+
+
+def test_outside_box_is_negative_and_falls_monotonically():
+    sdf = np.full(SPEC.shape, 3.0, dtype=np.float32)  # everything reachable
+    f = ReachabilityField(SPEC, sdf, outside_cap=0.5)
+    hi = SPEC.mins + (np.array(SPEC.shape) - 1) * SPEC.steps
+    base = np.array([hi[0], 0.0, 0.4, 0.1, 0.2, 0.3])
+    for direction in ([1, 0, 0], [0, 1, 1], [1, -1, 1]):
+        n = np.asarray(direction, float)
+        t = np.linspace(1e-4, 2.0, 40)
+        start = base.copy()
+        if n[1]:
+            start[1] = hi[1]
+        if n[2] > 0:
+            start[2] = hi[2]
+        P = np.tile(start, (len(t), 1))
+        P[:, :3] += t[:, None] * n
+        v, g = f.value_and_gradient(P)
+        assert np.all(v <= -0.5) and np.all(np.diff(v) < 0)
+        # gradient points back towards the box
+        assert np.all(g[:, :3] @ n < 0)
+    below = f.value(np.array([0.5, 0.0, -1.0, 0, 0, 0]))
+    assert below == pytest.approx(-0.5 - 1.0 / SPEC.z_step)
+
+
+def test_pose_layouts_agree():
+    P = np.array([interior_pose(RNG.random(6)) for _ in range(20)])
+    P[:, 4] = RNG.uniform(-1.4, 1.4, 20)  # keep pitch in (-pi/2, pi/2): unique rpy
+    T = pose_from_xyz_rpy(P[:, :3], P[:, 3:])
+    Q = np.concatenate([P[:, :3], matrix_to_quat(T[:, :3, :3])], axis=1)
+    v6 = FIELD.value(P)
+    np.testing.assert_allclose(FIELD.value(T), v6, atol=1e-9)
+    np.testing.assert_allclose(FIELD.value(Q), v6, atol=1e-9)
+    single = FIELD.value(T[0])
+    assert np.ndim(single) == 0 and single == pytest.approx(v6[0])
+
+
+def test_large_batches_use_the_parallel_path_identically():
+    P = np.array([interior_pose(u) for u in RNG.random((20000, 6))])
+    v, g = FIELD.value_and_gradient(P)
+    v2, g2 = FIELD.value_and_gradient(P[:1000])
+    np.testing.assert_array_equal(v[:1000], v2)
+    np.testing.assert_array_equal(g[:1000], g2)
+
+
+def test_bad_inputs():
+    with pytest.raises(InputError, match="NaN"):
+        FIELD.value(np.array([[0.1, 0, 0, np.nan, 0, 0]]))
+    with pytest.raises(InputError, match="poses must be"):
+        FIELD.value(np.zeros((3, 5)))
+    with pytest.raises(InputError, match="shape"):
+        ReachabilityField(SPEC, np.zeros((2, 2)))
