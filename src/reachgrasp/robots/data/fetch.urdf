@@ -16,8 +16,8 @@
 
   <link name="torso_fixed_link">
     <collision name="torso_column">
-      <origin xyz="-0.04 0 0.20" rpy="0 0 0"/>
-      <geometry><box size="0.20 0.30 0.40"/></geometry>
+      <origin xyz="-0.07 0 0.15" rpy="0 0 0"/>
+      <geometry><box size="0.17 0.30 0.30"/></geometry>
     </collision>
   </link>
   <joint name="torso_fixed_joint" type="fixed">

@@ -1,0 +1,401 @@
+"""Batched, collision-aware inverse kinematics (Levenberg-Marquardt with restarts, numba).
+
+For each target pose of the model's tip (4x4, base frame, metres) the solver runs a damped
+least-squares / Levenberg-Marquardt iteration with adaptive damping, joint limits (clamped;
+continuous joints wrapped to [-pi, pi]) and random restarts. A converged configuration is
+accepted only if it passes the collision check (self-collision and fixtures); otherwise the
+solver restarts. Targets whose position lies outside the sampled positional workspace of the
+tip are reported unreachable at once.
+
+Results are deterministic for a given ``seed`` whatever the number of threads: target ``i``
+draws its restarts from a generator seeded with ``(seed, i)``.
+
+Example::
+
+    solver = IKSolver(model, collision)
+    res = solver.solve(targets)          # targets (N, 4, 4)
+    res.success, res.q, res.position_error, res.rotation_error
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numba as nb
+import numpy as np
+
+from reachgrasp.errors import InputError
+from reachgrasp.robots.collision import CollisionModel, _collides_one, _prim_sdf
+from reachgrasp.robots.kinematics import chain_arrays, forward_kinematics, tip_jacobian, tip_pose
+from reachgrasp.robots.model import RobotModel
+
+__all__ = ["IKSettings", "IKResult", "IKSolver"]
+
+
+@dataclass(frozen=True)
+class IKSettings:
+    """Solver settings. Tolerances in metres and radians."""
+
+    position_tolerance: float = 1e-3
+    rotation_tolerance: float = 1e-2
+    max_iterations: int = 60
+    restarts: int = 12
+    collision_restarts: int = 40  # total starts allowed once a pose converged in collision
+    rotation_weight: float = 0.3  # metres per radian in the LM residual
+    check_collision: bool = True
+    workspace_prefilter: bool = True
+
+
+@dataclass
+class IKResult:
+    """Per-target results; ``q`` rows are NaN where ``success`` is False."""
+
+    success: np.ndarray  # (N,) bool
+    q: np.ndarray  # (N, dof)
+    position_error: np.ndarray  # (N,) m
+    rotation_error: np.ndarray  # (N,) rad
+    attempts: np.ndarray  # (N,) number of starts used (0: rejected by the workspace filter)
+
+
+# ------------------------------------------------------------------------ kernels
+@nb.njit(cache=True, inline="always")
+def _next(state):
+    """splitmix64 step: returns (new state, uniform float in [0, 1))."""
+    state = (state + np.uint64(0x9E3779B97F4A7C15)) & np.uint64(0xFFFFFFFFFFFFFFFF)
+    z = state
+    z = ((z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)) & np.uint64(
+        0xFFFFFFFFFFFFFFFF)
+    z = ((z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)) & np.uint64(
+        0xFFFFFFFFFFFFFFFF)
+    z = z ^ (z >> np.uint64(31))
+    return state, (z >> np.uint64(11)) * (1.0 / 9007199254740992.0)
+
+
+@nb.njit(cache=True, inline="always")
+def _pose_error(Tt, T, e, w):
+    """Residual e = [p_t - p; w * log(R_t R^T)] (base frame); returns (|dp|, angle)."""
+    e[0] = Tt[0, 3] - T[0, 3]
+    e[1] = Tt[1, 3] - T[1, 3]
+    e[2] = Tt[2, 3] - T[2, 3]
+    # R_err = R_t R^T
+    R = np.empty((3, 3))
+    for i in range(3):
+        for j in range(3):
+            R[i, j] = Tt[i, 0] * T[j, 0] + Tt[i, 1] * T[j, 1] + Tt[i, 2] * T[j, 2]
+    c = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
+    c = min(1.0, max(-1.0, c))
+    ang = np.arccos(c)
+    vx, vy, vz = R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]
+    s = np.sqrt(vx * vx + vy * vy + vz * vz)
+    if ang < 1e-6:
+        f = 0.5
+    elif s > 1e-6:
+        f = ang / s
+    else:
+        f = 0.0
+    if s <= 1e-6 and ang > 1e-6:  # rotation by ~pi: axis from the diagonal
+        ax = np.sqrt(max(0.0, (R[0, 0] + 1) / 2))
+        ay = np.sqrt(max(0.0, (R[1, 1] + 1) / 2))
+        az = np.sqrt(max(0.0, (R[2, 2] + 1) / 2))
+        if R[0, 1] < 0:
+            ay = -ay
+        if R[0, 2] < 0:
+            az = -az
+        vx, vy, vz = ax * ang, ay * ang, az * ang
+        f = 1.0
+    e[3] = w * f * vx
+    e[4] = w * f * vy
+    e[5] = w * f * vz
+    return np.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]), ang
+
+
+@nb.njit(cache=True)
+def _tip_static_collides(Ft, s_centre, s_radius, e_kind, e_params, e_inv, ts_s, ts_e):
+    """Spheres carried by the last chain frame (pose ``Ft``) against base-frame elements."""
+    for k in range(ts_s.shape[0]):
+        i = ts_s[k]
+        e = ts_e[k]
+        c = s_centre[i]
+        w0 = Ft[0, 0] * c[0] + Ft[0, 1] * c[1] + Ft[0, 2] * c[2] + Ft[0, 3]
+        w1 = Ft[1, 0] * c[0] + Ft[1, 1] * c[1] + Ft[1, 2] * c[2] + Ft[1, 3]
+        w2 = Ft[2, 0] * c[0] + Ft[2, 1] * c[1] + Ft[2, 2] * c[2] + Ft[2, 3]
+        M = e_inv[e]
+        x = M[0, 0] * w0 + M[0, 1] * w1 + M[0, 2] * w2 + M[0, 3]
+        y = M[1, 0] * w0 + M[1, 1] * w1 + M[1, 2] * w2 + M[1, 3]
+        z = M[2, 0] * w0 + M[2, 1] * w1 + M[2, 2] * w2 + M[2, 3]
+        if _prim_sdf(e_kind[e], e_params[e], x, y, z) < s_radius[i]:
+            return True
+    return False
+
+
+@nb.njit(cache=True)
+def _solve_one(Tt, seed_q, has_seed, rng_state, origins, axes, kinds, var, mult, offset,
+               tip_offset, lower, upper, cont, tol_p, tol_r, max_iter, restarts, col_restarts, w,
+               check_col, s_frame, s_centre, s_radius, e_frame, e_kind, e_params, e_pose,
+               pair_s, pair_e, q_out):
+    J = origins.shape[0]
+    n = lower.shape[0]
+    frames = np.empty((J + 1, 4, 4))
+    pre = np.empty((J, 4, 4))
+    frames_c = np.empty((J + 1, 4, 4))
+    pre_c = np.empty((J, 4, 4))
+    T = np.empty((4, 4))
+    Tc = np.empty((4, 4))
+    Jac = np.empty((6, n))
+    e = np.empty(6)
+    ec = np.empty(6)
+    q = np.empty(n)
+    qc = np.empty(n)
+    A = np.empty((6, 6))
+    world_c = np.empty((s_frame.shape[0], 3))
+    inv_e = np.empty((e_frame.shape[0], 4, 4))
+    state = rng_state
+    best_p = 1e9
+    best_r = 1e9
+    budget = restarts + 1
+    attempt = -1
+    while attempt + 1 < budget:
+        attempt += 1
+        if attempt == 0 and has_seed:
+            for i in range(n):
+                q[i] = min(max(seed_q[i], lower[i]), upper[i])
+        else:
+            for i in range(n):
+                state, u = _next(state)
+                q[i] = lower[i] + u * (upper[i] - lower[i])
+        tip_pose(q, origins, axes, kinds, var, mult, offset, tip_offset, frames, pre, T)
+        dp, dr = _pose_error(Tt, T, e, w)
+        cost = dp * dp + (w * dr) * (w * dr)
+        lam = 1e-3
+        stall = 0
+        for _it in range(max_iter):
+            if dp < tol_p and dr < tol_r:
+                break
+            tip_jacobian(T, pre, axes, kinds, var, mult, Jac)
+            for r in range(3, 6):
+                for c in range(n):
+                    Jac[r, c] *= w
+            # A = J J^T + lam * diag(J J^T) + lam I ; solve A y = e ; dq = J^T y
+            # Active set: a joint resting on a limit that the step pushes further out is
+            # removed from the Jacobian and the step is solved again (at most twice).
+            for _pass in range(3):
+                for r in range(6):
+                    for c in range(r, 6):
+                        s = 0.0
+                        for k in range(n):
+                            s += Jac[r, k] * Jac[c, k]
+                        A[r, c] = s
+                        A[c, r] = s
+                for r in range(6):
+                    A[r, r] += lam * (A[r, r] + 1.0)
+                y = np.linalg.solve(A, e)
+                blocked = False
+                for k in range(n):
+                    s = 0.0
+                    for r in range(6):
+                        s += Jac[r, k] * y[r]
+                    v = q[k] + s
+                    if cont[k]:
+                        v = (v + np.pi) % (2 * np.pi) - np.pi
+                    elif (v > upper[k] and q[k] >= upper[k] - 1e-12) or \
+                            (v < lower[k] and q[k] <= lower[k] + 1e-12):
+                        if Jac[0, k] != 0.0 or Jac[3, k] != 0.0 or Jac[1, k] != 0.0 \
+                                or Jac[4, k] != 0.0 or Jac[2, k] != 0.0 or Jac[5, k] != 0.0:
+                            blocked = True
+                            for r in range(6):
+                                Jac[r, k] = 0.0
+                    qc[k] = min(max(v, lower[k]), upper[k])
+                if not blocked:
+                    break
+            tip_pose(qc, origins, axes, kinds, var, mult, offset, tip_offset, frames_c, pre_c,
+                     Tc)
+            dpc, drc = _pose_error(Tt, Tc, ec, w)
+            cost_c = dpc * dpc + (w * drc) * (w * drc)
+            if cost_c < cost:
+                rel = (cost - cost_c) / cost
+                q[:] = qc
+                T[:, :] = Tc
+                frames[:, :, :] = frames_c
+                pre[:, :, :] = pre_c
+                e[:] = ec
+                dp, dr, cost = dpc, drc, cost_c
+                lam = max(lam * 0.3, 1e-7)
+                stall = stall + 1 if rel < 1e-3 else 0
+            else:
+                lam = min(lam * 5.0, 1e4)
+                stall += 1
+            if stall > 6:
+                break
+        if dp + w * dr < best_p + w * best_r:
+            best_p = dp
+            best_r = dr
+        if dp < tol_p and dr < tol_r:
+            if check_col and _collides_one(frames, s_frame, s_centre, s_radius, e_frame,
+                                           e_kind, e_params, e_pose, pair_s, pair_e, world_c,
+                                           inv_e, 0.0):
+                budget = max(budget, col_restarts)
+                continue
+            q_out[:] = q
+            return True, dp, dr, attempt + 1
+    return False, best_p, best_r, attempt + 1
+
+
+@nb.njit(cache=True, parallel=True)
+def _solve_batch(Ts, seeds, has_seed, base_seed, skip, origins, axes, kinds, var, mult, offset,
+                 tip_offset, lower, upper, cont, tol_p, tol_r, max_iter, restarts, col_restarts, w,
+                 check_col, s_frame, s_centre, s_radius, e_frame, e_kind, e_params, e_pose,
+                 pair_s, pair_e, tip_inv, e_inv, ts_s, ts_e, q_out, ok, perr, rerr, att):
+    for i in nb.prange(Ts.shape[0]):
+        if check_col and not skip[i] and ts_s.shape[0] > 0:
+            Ft = np.empty((4, 4))
+            Tt = Ts[i]
+            for a in range(3):
+                for b in range(4):
+                    Ft[a, b] = Tt[a, 0] * tip_inv[0, b] + Tt[a, 1] * tip_inv[1, b] \
+                        + Tt[a, 2] * tip_inv[2, b]
+                Ft[a, 3] += Tt[a, 3]
+            Ft[3, 0] = 0.0
+            Ft[3, 1] = 0.0
+            Ft[3, 2] = 0.0
+            Ft[3, 3] = 1.0
+            if _tip_static_collides(Ft, s_centre, s_radius, e_kind, e_params, e_inv, ts_s, ts_e):
+                ok[i] = False
+                perr[i] = np.inf
+                rerr[i] = np.inf
+                att[i] = 0
+                for k in range(lower.shape[0]):
+                    q_out[i, k] = np.nan
+                continue
+        if skip[i]:
+            ok[i] = False
+            perr[i] = np.inf
+            rerr[i] = np.inf
+            att[i] = 0
+            for k in range(lower.shape[0]):
+                q_out[i, k] = np.nan
+            continue
+        st = np.uint64(base_seed) * np.uint64(0x100000001B3) + np.uint64(i) * np.uint64(
+            0x9E3779B97F4A7C15)
+        st, _ = _next(st)
+        qi = np.empty(lower.shape[0])
+        s, p, r, a = _solve_one(Ts[i], seeds[i], has_seed[i], st, origins, axes, kinds, var,
+                                mult, offset, tip_offset, lower, upper, cont, tol_p, tol_r,
+                                max_iter, restarts, col_restarts, w, check_col, s_frame,
+                                s_centre, s_radius, e_frame, e_kind, e_params, e_pose, pair_s,
+                                pair_e, qi)
+        ok[i] = s
+        perr[i] = p
+        rerr[i] = r
+        att[i] = a
+        if s:
+            q_out[i] = qi
+        else:
+            for k in range(qi.shape[0]):
+                q_out[i, k] = np.nan
+
+
+# ------------------------------------------------------------------------ public API
+class IKSolver:
+    """Collision-aware IK for the tip of ``model``.
+
+    Parameters
+    ----------
+    model: robot chain; targets are poses of ``model.tip`` in ``model.base``.
+    collision: collision checker (self + fixtures); ``None`` disables collision checks.
+    settings: tolerances and budgets.
+    """
+
+    def __init__(self, model: RobotModel, collision: CollisionModel | None = None,
+                 settings: IKSettings | None = None, workspace_samples: int = 400_000,
+                 workspace_voxel: float = 0.04) -> None:
+        self.model = model
+        self.collision = collision
+        self.settings = settings or IKSettings()
+        self._chain = chain_arrays(model)
+        self._voxel = workspace_voxel
+        self._ws = None
+        if self.settings.workspace_prefilter:
+            self._build_workspace(workspace_samples)
+
+    def _build_workspace(self, n: int) -> None:
+        """Voxel mask of tip positions seen in ``n`` random configurations, dilated by one."""
+        rng = np.random.default_rng(12345)
+        pts = forward_kinematics(self.model, self.model.random_configurations(n, rng))[:, :3, 3]
+        v = self._voxel
+        lo = pts.min(axis=0) - 3 * v
+        idx = np.floor((pts - lo) / v).astype(np.int64)
+        shape = idx.max(axis=0) + 4
+        occ = np.zeros(shape, dtype=bool)
+        occ[idx[:, 0], idx[:, 1], idx[:, 2]] = True
+        dil = occ.copy()
+        for dx in (-1, 0, 1):
+            for dy in (-1, 0, 1):
+                for dz in (-1, 0, 1):
+                    dil |= np.roll(np.roll(np.roll(occ, dx, 0), dy, 1), dz, 2)
+        self._ws = (lo, dil)
+
+    def maybe_reachable(self, positions: np.ndarray) -> np.ndarray:
+        """Cheap necessary condition: position inside the (dilated) sampled workspace."""
+        if self._ws is None:
+            return np.ones(len(positions), dtype=bool)
+        lo, occ = self._ws
+        idx = np.floor((positions - lo) / self._voxel).astype(np.int64)
+        inside = np.all((idx >= 0) & (idx < np.array(occ.shape)), axis=1)
+        out = np.zeros(len(positions), dtype=bool)
+        ii = idx[inside]
+        out[inside] = occ[ii[:, 0], ii[:, 1], ii[:, 2]]
+        return out
+
+    def solve(self, targets: np.ndarray, seeds: np.ndarray | None = None, seed: int = 0,
+              settings: IKSettings | None = None) -> IKResult:
+        """Solve for ``targets (N, 4, 4)`` (or one 4x4); ``seeds (N, dof)`` may hold NaN rows."""
+        s = settings or self.settings
+        Ts = np.asarray(targets, dtype=np.float64)
+        if Ts.ndim == 2:
+            Ts = Ts[None]
+        if Ts.ndim != 3 or Ts.shape[1:] != (4, 4):
+            raise InputError(f"targets must be (N, 4, 4) poses, got shape {np.shape(targets)}")
+        if not np.all(np.isfinite(Ts)):
+            raise InputError("target poses contain NaN or infinite values")
+        R = Ts[:, :3, :3]
+        if np.abs(np.einsum("nij,nkj->nik", R, R) - np.eye(3)).max(initial=0) > 1e-6:
+            raise InputError("target rotations are not orthonormal")
+        N, dof = len(Ts), self.model.dof
+        if seeds is None:
+            S = np.zeros((N, dof))
+            has = np.zeros(N, dtype=np.bool_)
+        else:
+            S = np.asarray(seeds, dtype=np.float64).reshape(N, dof)
+            has = np.all(np.isfinite(S), axis=1)
+            S = np.where(np.isfinite(S), S, 0.0)
+        skip = ~self.maybe_reachable(Ts[:, :3, 3]) if s.workspace_prefilter else \
+            np.zeros(N, dtype=bool)
+        col = self.collision
+        check = bool(s.check_collision and col is not None and len(col.pair_s) > 0)
+        cargs = col.kernel_args() if col is not None else _empty_collision()
+        if col is not None:
+            ts_s, ts_e, e_inv = col.tip_static_pairs()
+        else:
+            ts_s, ts_e, e_inv = np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros((0, 4, 4))
+        from reachgrasp.transforms import invert
+
+        tip_inv = np.ascontiguousarray(invert(self.model.tip_offset))
+        q = np.empty((N, dof))
+        ok = np.zeros(N, dtype=np.bool_)
+        pe = np.empty(N)
+        re = np.empty(N)
+        att = np.empty(N, dtype=np.int64)
+        o, a, k, v, m, of, to = self._chain
+        _solve_batch(np.ascontiguousarray(Ts), np.ascontiguousarray(S), has,
+                     int(seed) & 0xFFFFFFFF, skip, o, a, k, v, m, of, to, self.model.lower,
+                     self.model.upper, self.model.continuous, s.position_tolerance,
+                     s.rotation_tolerance, s.max_iterations, s.restarts, s.collision_restarts,
+                     s.rotation_weight, check, *cargs, tip_inv, e_inv, ts_s, ts_e, q, ok, pe,
+                     re, att)
+        return IKResult(ok, q, pe, re, att)
+
+
+def _empty_collision() -> tuple:
+    return (np.zeros(0, np.int64), np.zeros((0, 3)), np.zeros(0), np.zeros(0, np.int64),
+            np.zeros(0, np.int64), np.zeros((0, 3)), np.zeros((0, 4, 4)), np.zeros(0, np.int64),
+            np.zeros(0, np.int64))
