@@ -26,8 +26,9 @@ Degenerate maps: an all-reachable map is ``+L`` everywhere and an all-unreachabl
 with ``L`` the grid diagonal in the same units (finite, never a crash).
 
 Methods: ``"edt"`` (default) is an exact separable Euclidean distance transform
-(Felzenszwalb-Huttenlocher lower envelope of parabolas per axis, periodic axes by tiling each
-line three times), numba-compiled and parallel over lines. ``"fmm"`` calls scikit-fmm
+(Felzenszwalb-Huttenlocher lower envelope of parabolas per axis; periodic axes by tiling each
+line with half a period on either side, or brute force on rings of <= 4 cells), numba-compiled
+and parallel over lines. ``"fmm"`` calls scikit-fmm
 (``skfmm.distance(binary - 0.5, dx=spacing, periodic=...)``), the reference's method.
 Both return float32.
 """
@@ -73,11 +74,13 @@ def _diagonal(shape, spacing, periodic) -> float:
 @njit(cache=True, nogil=True)
 def _dt_line(f, n, w, periodic, out, pos, fv, z):
     """1-D squared distance transform of ``f`` (n,) with spacing ``w`` into ``out``."""
-    m = 3 * n if periodic else n
-    off = n if periodic else 0
+    # periodic: sites at -half .. n - 1 + half cover every image within n / 2 of an output
+    half = n // 2 + 1 if periodic else 0
+    m = n + 2 * half
+    off = half
     k = -1
     for j in range(m):
-        fq = f[j % n]
+        fq = f[(j - off + n * half) % n]
         if fq == _INF:
             continue
         s = (j - off) * w
@@ -111,13 +114,28 @@ def _dt_line(f, n, w, periodic, out, pos, fv, z):
         out[p] = d * d + fv[kk]
 
 
+@njit(cache=True, nogil=True)
+def _dt_ring_small(f, n, w, out):
+    """Brute-force 1-D pass on a short periodic line (e.g. a roll axis of 2 cells)."""
+    for p in range(n):
+        best = f[p]
+        for q in range(n):
+            d = abs(p - q)
+            if n - d < d:
+                d = n - d
+            v = f[q] + (d * w) * (d * w)
+            if v < best:
+                best = v
+        out[p] = best
+
+
 @njit(cache=True, parallel=True)
 def _edt_pass(D, A, n, B, w, periodic, nchunks):
     """One axis pass in place on the flat array ``D`` viewed as ``(A, n, B)``."""
     L = A * B
     per = (L + nchunks - 1) // nchunks
     for c in prange(nchunks):
-        m = 3 * n if periodic else n
+        m = 2 * n + 2
         f = np.empty(n)
         out = np.empty(n)
         pos = np.empty(m + 1)
@@ -131,7 +149,10 @@ def _edt_pass(D, A, n, B, w, periodic, nchunks):
             base = a * n * B + b
             for i in range(n):
                 f[i] = D[base + i * B]
-            _dt_line(f, n, w, periodic, out, pos, fv, z)
+            if periodic and n <= 4:
+                _dt_ring_small(f, n, w, out)
+            else:
+                _dt_line(f, n, w, periodic, out, pos, fv, z)
             for i in range(n):
                 D[base + i * B] = out[i]
 
