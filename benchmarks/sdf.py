@@ -7,14 +7,19 @@ Usage::
 
 For each grid a synthetic but realistic map is built (see :func:`synthetic_map`) unless
 ``--map`` gives a stored reachability file. Reports median wall time, peak memory of the call
-(tracemalloc, numpy allocations), sign agreement with scikit-fmm and the largest |difference|
-(grid-cell units).
+(tracemalloc: numpy allocations made during the call; scikit-fmm's internal C++ buffers are not
+seen by it), the peak resident set size of a fresh child process that builds the map and runs
+one SDF (``RSS``, whole process including the interpreter, numba and the map), sign agreement
+with scikit-fmm and the largest and mean |difference| (grid-cell units).
 """
 
 from __future__ import annotations
 
 import argparse
+import resource
 import statistics
+import subprocess
+import sys
 import time
 import tracemalloc
 
@@ -61,7 +66,22 @@ def _measure(fn, repeats):
     return statistics.median(times), peak, result
 
 
+def _child(grid: str, method: str, ratio: float) -> None:
+    spec = preset(grid)
+    compute_sdf(synthetic_map(spec), spec, ratio=ratio, method=method)
+    print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)  # KiB on Linux
+
+
+def _rss_mib(grid: str, method: str, ratio: float) -> float:
+    out = subprocess.run([sys.executable, __file__, "--child", grid, method, str(ratio)],
+                         check=True, capture_output=True, text=True).stdout
+    return int(out.split()[-1]) / 1024.0
+
+
 def main(argv=None):
+    if argv is None and len(sys.argv) > 1 and sys.argv[1] == "--child":
+        _child(sys.argv[2], sys.argv[3], float(sys.argv[4]))
+        return
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--grids", nargs="+", default=["fetch-paper", "fetch-dense"])
     ap.add_argument("--map", default=None, help="a stored .reach file instead of synthetic maps")
@@ -69,6 +89,7 @@ def main(argv=None):
     ap.add_argument("--fmm-repeats", type=int, default=1)
     ap.add_argument("--ratio", type=float, default=1.0)
     ap.add_argument("--no-fmm", action="store_true", help="skip scikit-fmm")
+    ap.add_argument("--no-rss", action="store_true", help="skip the child-process RSS runs")
     args = ap.parse_args(argv)
 
     import numba
@@ -95,8 +116,9 @@ def main(argv=None):
         t_e, m_e, (s_e, _) = _measure(
             lambda reach=reach, spec=spec: compute_sdf(reach, spec, ratio=args.ratio),
             args.repeats)
-        print(f"  edt: {t_e:.3f} s, peak {m_e / 2**20:.0f} MiB", flush=True)
-        row = [name, reach.size, t_e, m_e]
+        rss_e = float("nan") if (args.map or args.no_rss) else _rss_mib(name, "edt", args.ratio)
+        print(f"  edt: {t_e:.3f} s, peak {m_e / 2**20:.0f} MiB, RSS {rss_e:.0f} MiB", flush=True)
+        row = [name, reach.size, t_e, m_e, rss_e]
         if not args.no_fmm:
             t_f, m_f, (s_f, _) = _measure(
                 lambda reach=reach, spec=spec: compute_sdf(reach, spec, ratio=args.ratio,
@@ -105,20 +127,24 @@ def main(argv=None):
             agree = float(np.mean(np.sign(s_e) == np.sign(s_f)))
             diff = float(np.abs(s_e - s_f).max())
             mean_diff = float(np.abs(s_e - s_f).mean())
-            print(f"  fmm: {t_f:.3f} s, peak {m_f / 2**20:.0f} MiB", flush=True)
-            row += [t_f, m_f, agree, diff, mean_diff]
+            rss_f = (float("nan") if (args.map or args.no_rss)
+                     else _rss_mib(name, "fmm", args.ratio))
+            print(f"  fmm: {t_f:.3f} s, peak {m_f / 2**20:.0f} MiB, RSS {rss_f:.0f} MiB",
+                  flush=True)
+            row += [t_f, m_f, rss_f, agree, diff, mean_diff]
         rows.append(row)
 
     print()
-    hdr = (f"{'grid':<16}{'cells':>12}{'edt s':>9}{'edt MiB':>9}"
+    hdr = (f"{'grid':<16}{'cells':>12}{'edt s':>9}{'edt MiB':>9}{'edt RSS':>9}"
            + ("" if args.no_fmm else
-              f"{'fmm s':>9}{'fmm MiB':>9}{'speedup':>9}{'sign ok':>9}{'max|d|':>8}{'mean|d|':>8}"))
+              f"{'fmm s':>9}{'fmm MiB':>9}{'fmm RSS':>9}{'speedup':>9}{'sign ok':>9}"
+              f"{'max|d|':>8}{'mean|d|':>8}"))
     print(hdr)
     for r in rows:
-        line = f"{r[0]:<16}{r[1]:>12,}{r[2]:>9.3f}{r[3] / 2**20:>9.0f}"
+        line = f"{r[0]:<16}{r[1]:>12,}{r[2]:>9.3f}{r[3] / 2**20:>9.0f}{r[4]:>9.0f}"
         if not args.no_fmm:
-            line += (f"{r[4]:>9.2f}{r[5] / 2**20:>9.0f}{r[4] / r[2]:>8.1f}x"
-                     f"{r[6]:>9.5f}{r[7]:>8.3f}{r[8]:>8.3f}")
+            line += (f"{r[5]:>9.2f}{r[6] / 2**20:>9.0f}{r[7]:>9.0f}{r[5] / r[2]:>8.1f}x"
+                     f"{r[8]:>9.5f}{r[9]:>8.3f}{r[10]:>8.3f}")
         print(line)
 
 

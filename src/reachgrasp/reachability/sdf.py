@@ -173,12 +173,14 @@ def _sq_edt(sites: np.ndarray, spacing: np.ndarray, periodic) -> np.ndarray:
     shape = sites.shape
     D = np.where(sites.ravel(), np.float32(0.0), np.float32(np.inf))
     nthreads = numba.get_num_threads()
-    for k in range(6):
-        n = shape[k]
-        A = int(np.prod(shape[:k], dtype=np.int64))
-        B = int(np.prod(shape[k + 1:], dtype=np.int64))
-        nchunks = max(1, min(A * B, 8 * nthreads))
-        _edt_pass(D, A, n, B, float(spacing[k]), bool(periodic[k]), nchunks)
+    # many small chunks, handed out dynamically: robust when another process holds a core
+    with numba.parallel_chunksize(1):
+        for k in range(6):
+            n = shape[k]
+            A = int(np.prod(shape[:k], dtype=np.int64))
+            B = int(np.prod(shape[k + 1:], dtype=np.int64))
+            nchunks = max(1, min(A * B, 32 * nthreads))
+            _edt_pass(D, A, n, B, float(spacing[k]), bool(periodic[k]), nchunks)
     return D
 
 
