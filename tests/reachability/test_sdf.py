@@ -59,6 +59,14 @@ def test_non_periodic_angle_axis_does_not_wrap():
     reach = np.random.default_rng(5).random(spec.shape) < 0.4
     sdf, _ = compute_sdf(reach, spec)
     np.testing.assert_allclose(sdf, brute_force(reach, spec, axis_spacing(spec)), atol=1e-5)
+    # the last (contiguous) axis non-periodic and longer than the others
+    spec = GridSpec(0, 0.2, 0.1, 0, 0.2, 0.1, 0, 0.3, 0.1, -np.pi, np.pi, np.pi,
+                    -np.pi, np.pi, np.pi / 2, -np.pi / 2, np.pi / 2, np.pi / 8)
+    assert spec.periodic[5] is False and spec.shape[5] == 8
+    reach = np.random.default_rng(6).random(spec.shape) < 0.2
+    sdf, _ = compute_sdf(reach, spec, ratio=0.7)
+    np.testing.assert_allclose(sdf, brute_force(reach, spec, axis_spacing(spec, 0.7)),
+                               atol=1e-5)
 
 
 def test_periodic_axes_are_equivariant_under_rolls(spec, shell):

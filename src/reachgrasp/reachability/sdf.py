@@ -130,8 +130,8 @@ def _dt_ring_small(f, n, w, out):
 
 
 @njit(cache=True, parallel=True)
-def _edt_pass(D, A, n, B, w, periodic, nchunks):
-    """One axis pass in place on the flat array ``D`` viewed as ``(A, n, B)``."""
+def _edt_pass(D1, D2, A, n, B, w, periodic, nchunks):
+    """One axis pass in place on the flat arrays ``D1``, ``D2`` viewed as ``(A, n, B)``."""
     L = A * B
     per = (L + nchunks - 1) // nchunks
     for c in prange(nchunks):
@@ -147,14 +147,68 @@ def _edt_pass(D, A, n, B, w, periodic, nchunks):
             a = line // B
             b = line - a * B
             base = a * n * B + b
+            for D in (D1, D2):
+                for i in range(n):
+                    f[i] = D[base + i * B]
+                if periodic and n <= 4:
+                    _dt_ring_small(f, n, w, out)
+                else:
+                    _dt_line(f, n, w, periodic, out, pos, fv, z)
+                for i in range(n):
+                    D[base + i * B] = out[i]
+
+
+@njit(cache=True, nogil=True)
+def _nearest_1d(site, want, n, periodic, w, out):
+    """Squared 1-D distance (spacing ``w``) from each cell to the nearest ``site == want``."""
+    far = 4 * n + 4
+    last = -far
+    if periodic:
+        for i in range(n):
+            if site[i] == want:
+                last = i - n
+    for i in range(n):
+        if site[i] == want:
+            last = i
+        out[i] = i - last
+    nxt = far + n
+    if periodic:
+        for i in range(n - 1, -1, -1):
+            if site[i] == want:
+                nxt = i + n
+    for i in range(n - 1, -1, -1):
+        if site[i] == want:
+            nxt = i
+        d = nxt - i
+        if d < out[i]:
+            out[i] = d
+        if out[i] >= far:
+            out[i] = _INF
+        else:
+            out[i] = (out[i] * w) * (out[i] * w)
+
+
+@njit(cache=True, parallel=True)
+def _first_pass(reach, D1, D2, n, w, periodic, nchunks):
+    """Pass along the last (contiguous) axis straight from the map: D1 to unreachable cells,
+    D2 to reachable ones."""
+    L = reach.size // n
+    per = (L + nchunks - 1) // nchunks
+    for c in prange(nchunks):
+        site = np.empty(n, dtype=np.bool_)
+        out = np.empty(n)
+        lo = c * per
+        hi = min(L, lo + per)
+        for line in range(lo, hi):
+            base = line * n
             for i in range(n):
-                f[i] = D[base + i * B]
-            if periodic and n <= 4:
-                _dt_ring_small(f, n, w, out)
-            else:
-                _dt_line(f, n, w, periodic, out, pos, fv, z)
+                site[i] = reach[base + i]
+            _nearest_1d(site, False, n, periodic, w, out)
             for i in range(n):
-                D[base + i * B] = out[i]
+                D1[base + i] = out[i]
+            _nearest_1d(site, True, n, periodic, w, out)
+            for i in range(n):
+                D2[base + i] = out[i]
 
 
 @njit(cache=True, parallel=True)
@@ -168,20 +222,26 @@ def _combine(reach, d_out, d_in, h, big, res):
             res[i] = -big if v == _INF else -(np.sqrt(v) - h)
 
 
-def _sq_edt(sites: np.ndarray, spacing: np.ndarray, periodic) -> np.ndarray:
-    """Squared distance (float32, flat) from every cell to the nearest ``True`` site."""
-    shape = sites.shape
-    D = np.where(sites.ravel(), np.float32(0.0), np.float32(np.inf))
+def _sq_edts(reach: np.ndarray, spacing: np.ndarray, periodic) -> tuple[np.ndarray, np.ndarray]:
+    """Squared distances (float32, flat) from every cell to the nearest unreachable cell
+    (``d_out``) and to the nearest reachable cell (``d_in``)."""
+    shape = reach.shape
+    flat = reach.ravel()
+    d_out = np.empty(flat.size, dtype=np.float32)
+    d_in = np.empty(flat.size, dtype=np.float32)
     nthreads = numba.get_num_threads()
     # many small chunks, handed out dynamically: robust when another process holds a core
     with numba.parallel_chunksize(1):
-        for k in range(6):
+        L = flat.size // shape[5]
+        _first_pass(flat, d_out, d_in, shape[5], float(spacing[5]), bool(periodic[5]),
+                    max(1, min(L, 32 * nthreads)))
+        for k in range(5):
             n = shape[k]
             A = int(np.prod(shape[:k], dtype=np.int64))
             B = int(np.prod(shape[k + 1:], dtype=np.int64))
             nchunks = max(1, min(A * B, 32 * nthreads))
-            _edt_pass(D, A, n, B, float(spacing[k]), bool(periodic[k]), nchunks)
-    return D
+            _edt_pass(d_out, d_in, A, n, B, float(spacing[k]), bool(periodic[k]), nchunks)
+    return d_out, d_in
 
 
 def _fmm(reach: np.ndarray, spacing: np.ndarray, periodic) -> np.ndarray:
@@ -217,8 +277,7 @@ def compute_sdf(reachable: np.ndarray, spec: GridSpec, ratio: float = 1.0, metho
     if n_in == 0 or n_in == reach.size:
         sdf = np.full(spec.shape, big if n_in else -big, dtype=np.float32)
     elif method == "edt":
-        d_out = _sq_edt(~reach, spacing, periodic)
-        d_in = _sq_edt(reach, spacing, periodic)
+        d_out, d_in = _sq_edts(reach, spacing, periodic)
         res = np.empty(reach.size, dtype=np.float32)
         _combine(reach.ravel(), d_out, d_in, np.float32(h), np.float32(big), res)
         del d_out, d_in
