@@ -88,14 +88,15 @@ def test_outside_box_is_negative_and_falls_monotonically():
     f = ReachabilityField(SPEC, sdf, outside_cap=0.5)
     hi = SPEC.mins + (np.array(SPEC.shape) - 1) * SPEC.steps
     base = np.array([hi[0], 0.0, 0.4, 0.1, 0.2, 0.3])
+    # rays leaving the box through a face, an edge and a corner of the node box
     for direction in ([1, 0, 0], [0, 1, 1], [1, -1, 1]):
         n = np.asarray(direction, float)
         t = np.linspace(1e-4, 2.0, 40)
         start = base.copy()
-        if n[1]:
-            start[1] = hi[1]
-        if n[2] > 0:
-            start[2] = hi[2]
+        start[1] = {1: hi[1], -1: SPEC.mins[1], 0: 0.0}[int(n[1])]
+        start[2] = hi[2] if n[2] > 0 else 0.4
+        if n[0] == 0:
+            start[0] = 0.5
         P = np.tile(start, (len(t), 1))
         P[:, :3] += t[:, None] * n
         v, g = f.value_and_gradient(P)

@@ -53,12 +53,11 @@ def test_hand_spheres_block_colliding_orientations_only(full_map, spec):
     obstacle = Sphere(pose=pose_from_xyz_rpy(np.array([1.0, 0.0, 0.4]), np.zeros(3)),
                       radius=0.08)
     b = blocked_cells(full_map, [obstacle], hand=hand)
-    i = spec.nearest_index(np.array([0.6, 0.0, 0.4, 0.0, 0.0, 0.0]))  # 0.4 m away, facing it
-    # facing +x: the sphere centre is at x = 0.9, 0.1 m from the obstacle centre -> hit
+    # hand at x = 0.6 (0.4 m from the obstacle centre, outside it): facing +x puts the hand
+    # sphere at x = 0.9, 0.1 m from the obstacle centre -> hit; facing -x -> free
     facing = spec.nearest_index(np.array([0.6, 0.0, 0.4, 0.0, 0.0, 0.0]))
     away = spec.nearest_index(np.array([0.6, 0.0, 0.4, 0.0, 0.0, np.pi]))
     assert b.ravel()[facing] and not b.ravel()[away]
-    assert i == facing
     # brute force over every cell: the culling must not miss any collision
     P = _positions(spec).reshape(-1, 3)
     ax = spec.axes()
