@@ -1,0 +1,458 @@
+"""Hand-object geometry: forward kinematics, legality, virtual contacts and autograsp.
+
+Everything here is in the OBJECT frame (metres): the hand pose ``T_hand`` is the root link's
+frame in the object frame; obstacles (table, boxes, ...) are given in the object frame too.
+Legality: a hand state is illegal when any collision sample point of any link is deeper than
+``collision_tol`` inside the object or an obstacle. Primitive obstacles are exact (numba
+signed distance); mesh obstacles are replaced by their oriented bounding box.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass, field
+
+import numba as nb
+import numpy as np
+
+from reachgrasp.grasping.objects import GraspObject, friction
+from reachgrasp.grasping.sdf import sdf_dist, sdf_point
+from reachgrasp.robots.geometry import Box, Capsule, Cylinder, Mesh, Shape, Sphere
+from reachgrasp.transforms import invert
+
+__all__ = ["CollisionWorld", "Contact", "VirtualContactGeometry", "AutograspResult",
+           "virtual_contacts", "is_legal", "autograsp", "link_min_distance"]
+
+COLLISION_TOL = 0.0005   # m of penetration tolerated (grid interpolation noise)
+CONTACT_TOL = 0.002      # m: a link sample this close to the object is touching
+
+
+@dataclass(frozen=True)
+class Contact:
+    """A real contact: ``point`` on the object surface and unit ``normal`` pointing INTO the
+    object (direction of the normal force), both in the object frame (m); ``mu`` friction."""
+
+    point: np.ndarray
+    normal: np.ndarray
+    link: str
+    mu: float
+
+    def to_dict(self) -> dict:
+        return {"point": [float(x) for x in self.point], "normal": [float(x) for x in self.normal],
+                "link": self.link, "mu": float(self.mu)}
+
+
+@dataclass
+class CollisionWorld:
+    """The object plus obstacles (shapes posed in the object frame) for legality checks."""
+
+    obj: GraspObject
+    obstacles: list[Shape] = field(default_factory=list)
+    collision_tol: float = COLLISION_TOL
+
+    def __post_init__(self):
+        self.prims = _pack_obstacles(self.obstacles)
+
+    @property
+    def grid_args(self):
+        g = self.obj.sdf
+        return g.lo, g.pitch, g.values, g.grad
+
+
+def table_plane(obj: GraspObject, height: float | None = None, size: float = 2.0) -> Box:
+    """A table top (thick box) whose upper face is at ``height`` (default: object's lowest z)."""
+    z = float(obj.mesh.bounds[0, 2]) if height is None else float(height)
+    T = np.eye(4)
+    T[:3, 3] = [obj.center_of_mass[0], obj.center_of_mass[1], z - 0.05]
+    return Box(pose=T, name="table", size=np.array([size, size, 0.1]))
+
+
+def _pack_obstacles(shapes: list[Shape]):
+    """Obstacles as (type (m,), inverse poses (m,4,4), params (m,3)) for the numba kernels.
+
+    type 1 box (half sizes), 2 sphere (r), 3 cylinder (r, half length), 4 capsule (r, half l).
+    """
+    types, invs, params = [], [], []
+    for s in shapes:
+        if isinstance(s, Box):
+            types.append(1)
+            params.append(0.5 * np.asarray(s.size, float))
+            invs.append(invert(s.pose))
+        elif isinstance(s, Sphere):
+            types.append(2)
+            params.append([s.radius, 0, 0])
+            invs.append(invert(s.pose))
+        elif isinstance(s, Capsule):
+            types.append(4)
+            params.append([s.radius, 0.5 * s.length, 0])
+            invs.append(invert(s.pose))
+        elif isinstance(s, Cylinder):
+            types.append(3)
+            params.append([s.radius, 0.5 * s.length, 0])
+            invs.append(invert(s.pose))
+        elif isinstance(s, Mesh):
+            warnings.warn(f"mesh obstacle '{s.name}' approximated by its bounding box",
+                          stacklevel=3)
+            lo, hi = s.mesh.bounds
+            T = s.pose.copy()
+            T[:3, 3] = T[:3, :3] @ (0.5 * (lo + hi)) + T[:3, 3]
+            types.append(1)
+            params.append(0.5 * (hi - lo))
+            invs.append(invert(T))
+        else:  # pragma: no cover
+            raise TypeError(f"unsupported obstacle {type(s).__name__}")
+    m = len(types)
+    return (np.array(types, dtype=np.int64), np.ascontiguousarray(np.array(invs).reshape(m, 4, 4)),
+            np.ascontiguousarray(np.array(params, dtype=float).reshape(m, 3)))
+
+
+# --------------------------------------------------------------------------- numba kernels
+
+@nb.njit(cache=True, fastmath=True)
+def prim_sdf(kind, inv, prm, x, y, z):
+    """Signed distance (m) of a point to one packed primitive obstacle."""
+    px = inv[0, 0] * x + inv[0, 1] * y + inv[0, 2] * z + inv[0, 3]
+    py = inv[1, 0] * x + inv[1, 1] * y + inv[1, 2] * z + inv[1, 3]
+    pz = inv[2, 0] * x + inv[2, 1] * y + inv[2, 2] * z + inv[2, 3]
+    if kind == 1:
+        qx = abs(px) - prm[0]
+        qy = abs(py) - prm[1]
+        qz = abs(pz) - prm[2]
+        ox = max(qx, 0.0)
+        oy = max(qy, 0.0)
+        oz = max(qz, 0.0)
+        return np.sqrt(ox * ox + oy * oy + oz * oz) + min(max(qx, max(qy, qz)), 0.0)
+    if kind == 2:
+        return np.sqrt(px * px + py * py + pz * pz) - prm[0]
+    if kind == 3:
+        dr = np.sqrt(px * px + py * py) - prm[0]
+        dz = abs(pz) - prm[1]
+        a = max(dr, 0.0)
+        b = max(dz, 0.0)
+        return np.sqrt(a * a + b * b) + min(max(dr, dz), 0.0)
+    zc = min(max(pz, -prm[1]), prm[1])
+    dz = pz - zc
+    return np.sqrt(px * px + py * py + dz * dz) - prm[0]
+
+
+@nb.njit(cache=True, fastmath=True)
+def fk_links(T_root, q, jtype, jparent, jchild, jorigin, jaxis, out):
+    """Link frames ``out (nl, 4, 4)`` from the root pose and joint values (topological joints)."""
+    out[0] = T_root
+    M = np.empty((4, 4))
+    for j in range(q.shape[0]):
+        M[:, :] = 0.0
+        M[3, 3] = 1.0
+        if jtype[j] == 1:
+            ax, ay, az = jaxis[j, 0], jaxis[j, 1], jaxis[j, 2]
+            c = np.cos(q[j])
+            s = np.sin(q[j])
+            C = 1.0 - c
+            M[0, 0] = c + ax * ax * C
+            M[0, 1] = ax * ay * C - az * s
+            M[0, 2] = ax * az * C + ay * s
+            M[1, 0] = ay * ax * C + az * s
+            M[1, 1] = c + ay * ay * C
+            M[1, 2] = ay * az * C - ax * s
+            M[2, 0] = az * ax * C - ay * s
+            M[2, 1] = az * ay * C + ax * s
+            M[2, 2] = c + az * az * C
+        else:
+            M[0, 0] = 1.0
+            M[1, 1] = 1.0
+            M[2, 2] = 1.0
+            if jtype[j] == 2:
+                M[0, 3] = jaxis[j, 0] * q[j]
+                M[1, 3] = jaxis[j, 1] * q[j]
+                M[2, 3] = jaxis[j, 2] * q[j]
+        out[jchild[j]] = out[jparent[j]] @ jorigin[j] @ M
+
+
+@nb.njit(cache=True, fastmath=True)
+def link_min_sdf(poses, pts, pts_start, bs_center, bs_radius, lo, pitch, vals, grad,
+                 otype, oinv, oprm, cutoff, out):
+    """Per-link minimum signed distance (object and obstacles) of the link samples.
+
+    Links whose bounding sphere is farther than ``cutoff`` get a lower bound instead.
+    """
+    nl = poses.shape[0]
+    for li in range(nl):
+        T = poses[li]
+        cx = T[0, 0] * bs_center[li, 0] + T[0, 1] * bs_center[li, 1] + T[0, 2] * bs_center[li, 2] + T[0, 3]
+        cy = T[1, 0] * bs_center[li, 0] + T[1, 1] * bs_center[li, 1] + T[1, 2] * bs_center[li, 2] + T[1, 3]
+        cz = T[2, 0] * bs_center[li, 0] + T[2, 1] * bs_center[li, 1] + T[2, 2] * bs_center[li, 2] + T[2, 3]
+        r = bs_radius[li]
+        best = 1e9
+        dobj = sdf_point(cx, cy, cz, lo, pitch, vals, grad)[0] - r
+        check_obj = dobj <= cutoff
+        if not check_obj:
+            best = dobj
+        for k in range(otype.shape[0]):
+            dk = prim_sdf(otype[k], oinv[k], oprm[k], cx, cy, cz) - r
+            if dk > cutoff and dk < best:
+                best = dk
+        if pts_start[li + 1] > pts_start[li]:
+            for i in range(pts_start[li], pts_start[li + 1]):
+                x = T[0, 0] * pts[i, 0] + T[0, 1] * pts[i, 1] + T[0, 2] * pts[i, 2] + T[0, 3]
+                y = T[1, 0] * pts[i, 0] + T[1, 1] * pts[i, 1] + T[1, 2] * pts[i, 2] + T[1, 3]
+                z = T[2, 0] * pts[i, 0] + T[2, 1] * pts[i, 1] + T[2, 2] * pts[i, 2] + T[2, 3]
+                if check_obj:
+                    d = sdf_point(x, y, z, lo, pitch, vals, grad)[0]
+                    if d < best:
+                        best = d
+                for k in range(otype.shape[0]):
+                    d = prim_sdf(otype[k], oinv[k], oprm[k], x, y, z)
+                    if d < best:
+                        best = d
+        else:
+            best = 1e9
+        out[li] = best
+
+
+@nb.njit(cache=True, fastmath=True)
+def _tf(T, p, i):
+    x = T[0, 0] * p[i, 0] + T[0, 1] * p[i, 1] + T[0, 2] * p[i, 2] + T[0, 3]
+    y = T[1, 0] * p[i, 0] + T[1, 1] * p[i, 1] + T[1, 2] * p[i, 2] + T[1, 3]
+    z = T[2, 0] * p[i, 0] + T[2, 1] * p[i, 1] + T[2, 2] * p[i, 2] + T[2, 3]
+    return x, y, z
+
+
+@nb.njit(cache=True, fastmath=True)
+def hand_collides(poses, pts, link_cl, cl_start, cl_center, cl_radius, bs_center, bs_radius,
+                  lo, pitch, vals, grad, otype, oinv, oprm, tol):
+    """True if any link sample lies more than ``tol`` inside the object or an obstacle.
+
+    Two-level broadphase: link bounding spheres, then sample-cluster spheres.
+    """
+    nl = poses.shape[0]
+    no = otype.shape[0]
+    margin = 0.003  # slack for the approximate grid distance
+    for li in range(nl):
+        if link_cl[li + 1] == link_cl[li]:
+            continue
+        T = poses[li]
+        cx, cy, cz = _tf(T, bs_center, li)
+        r = bs_radius[li]
+        near_obj = sdf_dist(cx, cy, cz, lo, pitch, vals) - r < margin
+        near_obs = False
+        for k in range(no):
+            if prim_sdf(otype[k], oinv[k], oprm[k], cx, cy, cz) - r < 0.0:
+                near_obs = True
+        if not near_obj and not near_obs:
+            continue
+        for c in range(link_cl[li], link_cl[li + 1]):
+            x, y, z = _tf(T, cl_center, c)
+            rc = cl_radius[c]
+            c_obj = near_obj and sdf_dist(x, y, z, lo, pitch, vals) - rc < margin
+            c_obs = False
+            if near_obs:
+                for k in range(no):
+                    if prim_sdf(otype[k], oinv[k], oprm[k], x, y, z) - rc < 0.0:
+                        c_obs = True
+            if not c_obj and not c_obs:
+                continue
+            for i in range(cl_start[c], cl_start[c + 1]):
+                x, y, z = _tf(T, pts, i)
+                if c_obj:
+                    if sdf_dist(x, y, z, lo, pitch, vals) < -tol:
+                        return True
+                if c_obs:
+                    for k in range(no):
+                        if prim_sdf(otype[k], oinv[k], oprm[k], x, y, z) < -tol:
+                            return True
+    return False
+
+
+@nb.njit(cache=True, fastmath=True)
+def vc_geometry(poses, vc_link, vc_point, vc_normal, lo, pitch, vals, grad,
+                out_d, out_cos, out_p, out_n):
+    """Virtual contacts in the object frame: distance (m, >= 0) to the surface, cosine between
+    the contact normal and the direction to the closest surface point, position, normal."""
+    for c in range(vc_link.shape[0]):
+        T = poses[vc_link[c]]
+        px, py, pz = vc_point[c, 0], vc_point[c, 1], vc_point[c, 2]
+        x = T[0, 0] * px + T[0, 1] * py + T[0, 2] * pz + T[0, 3]
+        y = T[1, 0] * px + T[1, 1] * py + T[1, 2] * pz + T[1, 3]
+        z = T[2, 0] * px + T[2, 1] * py + T[2, 2] * pz + T[2, 3]
+        nx0, ny0, nz0 = vc_normal[c, 0], vc_normal[c, 1], vc_normal[c, 2]
+        nx = T[0, 0] * nx0 + T[0, 1] * ny0 + T[0, 2] * nz0
+        ny = T[1, 0] * nx0 + T[1, 1] * ny0 + T[1, 2] * nz0
+        nz = T[2, 0] * nx0 + T[2, 1] * ny0 + T[2, 2] * nz0
+        d, gx, gy, gz = sdf_point(x, y, z, lo, pitch, vals, grad)
+        out_p[c, 0] = x
+        out_p[c, 1] = y
+        out_p[c, 2] = z
+        out_n[c, 0] = nx
+        out_n[c, 1] = ny
+        out_n[c, 2] = nz
+        if d >= 0.0:  # direction toward the closest surface point is -grad
+            out_d[c] = d
+            out_cos[c] = -(nx * gx + ny * gy + nz * gz)
+        else:  # inside: the closest surface point lies along +grad
+            out_d[c] = -d
+            out_cos[c] = nx * gx + ny * gy + nz * gz
+
+
+# --------------------------------------------------------------------------- Python API
+
+@dataclass
+class VirtualContactGeometry:
+    """Virtual contacts of one state in the object frame: ``distance`` (m), ``cos`` (normal vs.
+    direction to the closest surface point), ``points`` and unit ``normals`` (nc, 3), ``mu``."""
+
+    distance: np.ndarray
+    cos: np.ndarray
+    points: np.ndarray
+    normals: np.ndarray
+    mu: np.ndarray
+
+
+def _poses(hand, T_hand, q):
+    A = hand.arrays
+    out = np.empty((len(hand.links), 4, 4))
+    fk_links(np.ascontiguousarray(T_hand, dtype=float), np.ascontiguousarray(q, dtype=float),
+             A["jtype"], A["jparent"], A["jchild"], A["jorigin"], A["jaxis"], out)
+    return out
+
+
+def hand_mu(hand, obj: GraspObject) -> np.ndarray:
+    """Friction of each virtual contact's link material against the object material."""
+    return np.array([friction(m, obj.material) for m in hand.vc_materials()])
+
+
+def virtual_contacts(hand, obj: GraspObject, T_hand: np.ndarray, dofs: np.ndarray,
+                     q: np.ndarray | None = None) -> VirtualContactGeometry:
+    """Geometry of all virtual contacts for the hand at ``T_hand`` with ``dofs``."""
+    q = hand.joint_values(dofs) if q is None else q
+    poses = _poses(hand, T_hand, q)
+    nc = len(hand.vc_link)
+    d, c = np.empty(nc), np.empty(nc)
+    p, n = np.empty((nc, 3)), np.empty((nc, 3))
+    A = hand.arrays
+    g = obj.sdf
+    vc_geometry(poses, A["vc_link"], A["vc_point"], A["vc_normal"], g.lo, g.pitch, g.values,
+                g.grad, d, c, p, n)
+    return VirtualContactGeometry(d, c, p, n, hand_mu(hand, obj))
+
+
+def link_min_distance(hand, world: CollisionWorld, poses: np.ndarray,
+                      cutoff: float = 0.01) -> np.ndarray:
+    """Per-link minimum signed distance (m) to object/obstacles (lower bound beyond cutoff)."""
+    A = hand.arrays
+    out = np.empty(len(hand.links))
+    link_min_sdf(poses, A["pts"], A["pts_start"], A["bs_center"], A["bs_radius"],
+                 *world.grid_args, *world.prims, cutoff, out)
+    return out
+
+
+def is_legal(hand, world: CollisionWorld, T_hand: np.ndarray, q: np.ndarray) -> bool:
+    """True if the hand at ``T_hand`` with joint values ``q`` collides with nothing."""
+    A = hand.arrays
+    poses = _poses(hand, T_hand, q)
+    return not hand_collides(poses, A["pts"], A["link_cl"], A["cl_start"], A["cl_center"],
+                             A["cl_radius"], A["bs_center"], A["bs_radius"], *world.grid_args,
+                             *world.prims, world.collision_tol)
+
+
+@dataclass
+class AutograspResult:
+    """Hand closed until each link touched: DOF and joint values, and the real contacts."""
+
+    dofs: np.ndarray
+    joints: np.ndarray
+    contacts: list[Contact]
+
+
+def autograsp(hand, world: CollisionWorld, T_hand: np.ndarray, dofs: np.ndarray,
+              step: float | None = None, contact_tol: float = CONTACT_TOL,
+              max_points_per_link: int = 4) -> AutograspResult:
+    """Close the DOFs along their ``closing`` directions until every moving link touches.
+
+    Each DOF advances in steps; when a link would penetrate, the step is bisected and the
+    still-moving joints on the chain to that link stop (breakaway: a blocked proximal link
+    stops only its own joint, so the distal joint keeps closing). Contacts are reported per
+    touching link as up to ``max_points_per_link`` spread-out points of its contact patch.
+    """
+    A = hand.arrays
+    d = np.clip(np.asarray(dofs, dtype=float).copy(), hand.dof_limits[:, 0], hand.dof_limits[:, 1])
+    q = hand.joint_values(d)
+    span = hand.dof_limits[:, 1] - hand.dof_limits[:, 0]
+    dstep = span / 40.0 if step is None else np.full(hand.n_dofs, float(step))
+    jdof = A["jdof"]
+    moving = np.array([jdof[j] >= 0 and hand.dof_closing[jdof[j]] != 0 for j in range(len(q))])
+    stopped = ~moving
+    tol = world.collision_tol
+
+    def coupled(dv):
+        return hand.joint_values(dv)
+
+    def penetrating(qv):
+        poses = _poses(hand, T_hand, qv)
+        return link_min_distance(hand, world, poses, cutoff=0.01) < -tol
+
+    dof_of = [np.flatnonzero(jdof == i) for i in range(hand.n_dofs)]
+    for _ in range(400):
+        if stopped.all():
+            break
+        # a DOF keeps advancing while any joint it drives still moves
+        live = np.array([bool(len(js)) and not stopped[js].all() for js in dof_of])
+        d_new = np.clip(d + np.where(live, hand.dof_closing, 0.0) * dstep,
+                        hand.dof_limits[:, 0], hand.dof_limits[:, 1])
+        q_target = np.where(stopped, q, coupled(d_new))
+        if np.allclose(q_target, q, atol=1e-12):
+            break
+        bad = penetrating(q_target)
+        if not bad.any():
+            q, d = q_target, d_new
+            continue
+        # bisect the fraction of this step that stays collision-free
+        lo_t, hi_t = 0.0, 1.0
+        for _ in range(10):
+            mid = 0.5 * (lo_t + hi_t)
+            qm = np.where(stopped, q, coupled(d + mid * (d_new - d)))
+            if penetrating(qm).any():
+                hi_t = mid
+            else:
+                lo_t = mid
+        d_lo = d + lo_t * (d_new - d)
+        q = np.where(stopped, q, coupled(d_lo))
+        d = d_lo
+        q_hi = np.where(stopped, q, coupled(d + hi_t * (d_new - d)))
+        bad = penetrating(q_hi)
+        for li in np.flatnonzero(bad):
+            for j in hand.chain_joints(int(li)):
+                stopped[j] = True
+        if not bad.any():  # numerical corner case: avoid stalling
+            q, d = q_target, d_new
+    contacts = _contacts(hand, world, _poses(hand, T_hand, q), contact_tol, max_points_per_link)
+    return AutograspResult(d, q, contacts)
+
+
+def _contacts(hand, world, poses, contact_tol, kmax) -> list[Contact]:
+    obj = world.obj
+    out: list[Contact] = []
+    A = hand.arrays
+    for li, lk in enumerate(hand.links):
+        s, e = A["pts_start"][li], A["pts_start"][li + 1]
+        if e == s:
+            continue
+        P = lk.points @ poses[li, :3, :3].T + poses[li, :3, 3]
+        dist, grad = obj.query(P)
+        touch = np.flatnonzero(dist < contact_tol)
+        if touch.size == 0:
+            continue
+        mu = friction(lk.material, obj.material)
+        # farthest-point selection over the contact patch, starting at the deepest sample
+        chosen = [touch[np.argmin(dist[touch])]]
+        while len(chosen) < kmax:
+            dd = np.min(np.linalg.norm(P[touch][:, None, :] - P[chosen][None, :, :], axis=2),
+                        axis=1)
+            k = int(np.argmax(dd))
+            if dd[k] < 0.004:
+                break
+            chosen.append(touch[k])
+        for i in chosen:
+            n_out = grad[i]
+            point = P[i] - dist[i] * n_out
+            out.append(Contact(point=point, normal=-n_out, link=lk.name, mu=mu))
+    return out

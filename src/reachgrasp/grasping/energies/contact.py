@@ -1,0 +1,34 @@
+"""GraspIt's contact energy (distances in mm as in GraspIt).
+
+``E = (1/N) sum_i [ d_i + 50 (1 - cos theta_i) ]`` over all N virtual contacts, ``d_i`` the
+distance (mm) from the contact to the closest object point and ``cos theta_i`` the cosine
+between the contact normal and the direction to that point.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from reachgrasp.grasping.energies.base import Energy, register_energy
+
+__all__ = ["ContactEnergy", "contact_energy"]
+
+M_TO_MM = 1000.0
+
+
+def _contact(state) -> float:
+    vc = state.vc
+    return float(np.mean(vc.distance * M_TO_MM + 50.0 * (1.0 - vc.cos)))
+
+
+def contact_energy(state) -> float:
+    """Contact energy C of ``state`` (memoised in ``state.terms['contact']``)."""
+    return state.term("contact", _contact)
+
+
+@register_energy("contact", "contact_energy")
+class ContactEnergy(Energy):
+    """Contact energy: virtual contacts close to and facing the object."""
+
+    def evaluate(self, state) -> float:
+        return contact_energy(state)

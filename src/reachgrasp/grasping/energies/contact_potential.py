@@ -1,0 +1,26 @@
+"""GraspIt's "contacts and potential" energy (GUIDED_POTENTIAL_QUALITY_ENERGY, SA-C&P).
+
+``E = P`` if the potential quality energy ``P < 0`` (potential force closure), else the
+contact energy ``C``. Both terms are left in ``state.terms`` for combined energies.
+"""
+
+from __future__ import annotations
+
+from reachgrasp.grasping.energies.base import Energy, register_energy
+from reachgrasp.grasping.energies.contact import contact_energy
+from reachgrasp.grasping.energies.potential import potential_energy
+
+__all__ = ["ContactPotentialEnergy"]
+
+
+@register_energy("contact_potential", "guided_potential", "sa_cp")
+class ContactPotentialEnergy(Energy):
+    """SA-C&P: potential quality where it shows closure, contact energy elsewhere."""
+
+    uses_potential = True
+
+    def evaluate(self, state) -> float:
+        p = potential_energy(state)
+        if p < 0:
+            return p
+        return contact_energy(state)

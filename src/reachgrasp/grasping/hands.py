@@ -1,0 +1,490 @@
+"""Hands as data: a YAML description read by one generic loader, plus batched kinematics.
+
+File format (units metres and radians; see ``grasping/hands/*.yaml``)::
+
+    name: barrett
+    root: palm                      # root link; "the hand pose" is this link's frame
+    approach: {xyz: [...], direction: [...]}   # approach frame in the root frame
+    sample_spacing: 0.006           # collision sample spacing on link surfaces (m)
+    links:   [{name, material, collision: [shape mappings as robots.geometry],
+              sample_spacing?}]   # per-link override
+    joints:  [{name, type: revolute|prismatic|fixed, parent, child, xyz, rpy, axis,
+               dof, ratio, offset, limits}]      # joint = ratio * dof + offset
+    dofs:    [{name, limits, default, closing}]  # closing: +1/-1 autograsp direction, 0 held
+    eigengrasps: {origin, vectors, limits?, max_jump?, closing}
+    virtual_contacts: [{link, xyz, normal}]      # in the link frame, normal out of the link
+
+A joint's child frame is ``parent @ Trans(xyz) Rot(rpy) @ Motion(axis, q)``. Every problem in a
+file raises :class:`~reachgrasp.errors.ModelError` with a one-line message.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from reachgrasp.errors import InputError, ModelError
+from reachgrasp.grasping.objects import MATERIALS
+from reachgrasp.robots.geometry import Box, Capsule, Cylinder, Mesh, Shape, Sphere, shape_from_dict
+from reachgrasp.transforms import axis_angle_to_matrix, pose_from_xyz_rpy
+
+__all__ = ["Hand", "HandLink", "HandJoint", "load_hand", "available_hands", "HANDS_DIR",
+           "surface_points"]
+
+HANDS_DIR = Path(__file__).parent / "hands"
+JOINT_TYPES = {"fixed": 0, "revolute": 1, "prismatic": 2}
+CLUSTER_CELL = 0.02  # m: collision samples are grouped in cells of this size
+
+
+@dataclass
+class HandLink:
+    """A rigid link: collision shapes and surface samples in the link frame (m)."""
+
+    name: str
+    material: str
+    shapes: list[Shape]
+    points: np.ndarray
+    sphere_center: np.ndarray
+    sphere_radius: float
+
+
+@dataclass
+class HandJoint:
+    """A joint moving ``child`` relative to ``parent`` (link indices); value = ratio*dof+offset."""
+
+    name: str
+    type: str
+    parent: int
+    child: int
+    origin: np.ndarray
+    axis: np.ndarray
+    dof: int
+    ratio: float
+    offset: float
+    limits: np.ndarray
+
+
+@dataclass
+class Hand:
+    """A hand description with its DOFs, eigengrasps and virtual contacts (see module doc)."""
+
+    name: str
+    links: list[HandLink]
+    joints: list[HandJoint]
+    dof_names: list[str]
+    dof_limits: np.ndarray
+    dof_default: np.ndarray
+    dof_closing: np.ndarray
+    eigengrasps: np.ndarray
+    eg_origin: np.ndarray
+    eg_limits: np.ndarray
+    eg_max_jump: np.ndarray
+    eg_closing: int
+    vc_link: np.ndarray
+    vc_point: np.ndarray
+    vc_normal: np.ndarray
+    approach: np.ndarray
+    source: str = ""
+    arrays: dict = field(default_factory=dict, repr=False)
+
+    @property
+    def n_dofs(self) -> int:
+        return len(self.dof_names)
+
+    @property
+    def n_eigengrasps(self) -> int:
+        return self.eigengrasps.shape[0]
+
+    @property
+    def link_names(self) -> list[str]:
+        return [lk.name for lk in self.links]
+
+    def link_index(self, name: str) -> int:
+        for i, lk in enumerate(self.links):
+            if lk.name == name:
+                return i
+        raise InputError(f"hand {self.name} has no link '{name}'")
+
+    def vc_materials(self) -> list[str]:
+        return [self.links[i].material for i in self.vc_link]
+
+    def dofs_from_eigen(self, amplitudes: np.ndarray) -> np.ndarray:
+        """DOF values ``(..., ndof)`` = origin + E^T a, clamped to DOF limits."""
+        a = np.asarray(amplitudes, dtype=float)
+        d = self.eg_origin + a @ self.eigengrasps
+        return np.clip(d, self.dof_limits[:, 0], self.dof_limits[:, 1])
+
+    def eigen_from_dofs(self, dofs: np.ndarray) -> np.ndarray:
+        """Least-squares eigengrasp amplitudes of DOF values (clamped to amplitude limits)."""
+        d = np.asarray(dofs, dtype=float) - self.eg_origin
+        a = np.linalg.lstsq(self.eigengrasps.T, d.T, rcond=None)[0].T
+        return np.clip(a, self.eg_limits[:, 0], self.eg_limits[:, 1])
+
+    def joint_values(self, dofs: np.ndarray) -> np.ndarray:
+        """Joint values ``(..., nj)`` from DOF values ``(..., ndof)`` (couplings, clamped)."""
+        d = np.asarray(dofs, dtype=float)
+        A = self.arrays
+        q = A["ratio"] * d[..., A["jdof_safe"]] + A["offset"]
+        q = np.where(A["jdof"] >= 0, q, 0.0)
+        return np.clip(q, A["jlim"][:, 0], A["jlim"][:, 1])
+
+    def link_poses(self, T_root: np.ndarray, q: np.ndarray) -> np.ndarray:
+        """Link frames ``(..., nl, 4, 4)`` for root poses ``(..., 4, 4)`` and joints ``(..., nj)``."""
+        T_root = np.asarray(T_root, dtype=float)
+        q = np.asarray(q, dtype=float)
+        batch = np.broadcast_shapes(T_root.shape[:-2], q.shape[:-1])
+        out = np.zeros(batch + (len(self.links), 4, 4))
+        out[..., 0, :, :] = T_root
+        for j, jt in enumerate(self.joints):
+            M = np.broadcast_to(np.eye(4), batch + (4, 4)).copy()
+            if jt.type == "revolute":
+                M[..., :3, :3] = axis_angle_to_matrix(jt.axis, q[..., j])
+            elif jt.type == "prismatic":
+                M[..., :3, 3] = q[..., j, None] * jt.axis
+            out[..., jt.child, :, :] = out[..., jt.parent, :, :] @ jt.origin @ M
+        return out
+
+    def fk(self, T_root: np.ndarray, dofs: np.ndarray) -> np.ndarray:
+        """Link frames for DOF values (couplings applied)."""
+        return self.link_poses(T_root, self.joint_values(dofs))
+
+    def chain_joints(self, link: int) -> list[int]:
+        """Indices of the joints from the root to ``link``."""
+        out = []
+        lj = self.arrays["link_joint"]
+        while link != 0:
+            j = int(lj[link])
+            out.append(j)
+            link = self.joints[j].parent
+        return out[::-1]
+
+
+# --------------------------------------------------------------------------- sampling
+
+def _grid_face(u: float, v: float, spacing: float) -> np.ndarray:
+    nu = max(2, int(np.ceil(u / spacing)) + 1)
+    nv = max(2, int(np.ceil(v / spacing)) + 1)
+    a, b = np.meshgrid(np.linspace(-u / 2, u / 2, nu), np.linspace(-v / 2, v / 2, nv),
+                       indexing="ij")
+    return np.stack([a.ravel(), b.ravel()], axis=1)
+
+
+def surface_points(shape: Shape, spacing: float) -> np.ndarray:
+    """Points ``(n, 3)`` on the surface of a primitive, in its parent frame, ``spacing`` m apart."""
+    if isinstance(shape, Box):
+        sx, sy, sz = np.asarray(shape.size, float)
+        pts = []
+        for ax, (u, v, w) in enumerate([(sy, sz, sx), (sx, sz, sy), (sx, sy, sz)]):
+            uv = _grid_face(u, v, spacing)
+            for sgn in (-1, 1):
+                p = np.zeros((len(uv), 3))
+                others = [i for i in range(3) if i != ax]
+                p[:, others[0]] = uv[:, 0]
+                p[:, others[1]] = uv[:, 1]
+                p[:, ax] = sgn * w / 2
+                pts.append(p)
+        local = np.unique(np.round(np.vstack(pts), 9), axis=0)
+    elif isinstance(shape, Sphere):
+        n = max(12, int(4 * np.pi * shape.radius**2 / spacing**2))
+        i = np.arange(n) + 0.5
+        phi = np.arccos(1 - 2 * i / n)
+        th = np.pi * (1 + 5**0.5) * i
+        local = shape.radius * np.stack([np.cos(th) * np.sin(phi), np.sin(th) * np.sin(phi),
+                                         np.cos(phi)], axis=1)
+    elif isinstance(shape, (Cylinder, Capsule)):
+        r, L = float(shape.radius), float(shape.length)
+        nc = max(8, int(np.ceil(2 * np.pi * r / spacing)))
+        nz = max(2, int(np.ceil(L / spacing)) + 1)
+        t = np.linspace(0, 2 * np.pi, nc, endpoint=False)
+        z = np.linspace(-L / 2, L / 2, nz)
+        T, Z = np.meshgrid(t, z, indexing="ij")
+        side = np.stack([r * np.cos(T).ravel(), r * np.sin(T).ravel(), Z.ravel()], axis=1)
+        caps = []
+        for rr in np.arange(r, 0, -spacing):
+            k = max(6, int(np.ceil(2 * np.pi * rr / spacing)))
+            tt = np.linspace(0, 2 * np.pi, k, endpoint=False)
+            ring = np.stack([rr * np.cos(tt), rr * np.sin(tt), np.zeros(k)], axis=1)
+            caps.append(ring)
+        caps.append(np.zeros((1, 3)))
+        disk = np.vstack(caps)
+        if isinstance(shape, Capsule):
+            sph = surface_points(Sphere(radius=r), spacing)
+            ends = np.vstack([sph[sph[:, 2] >= 0] + [0, 0, L / 2], sph[sph[:, 2] < 0] - [0, 0, L / 2]])
+            local = np.vstack([side, ends])
+        else:
+            local = np.vstack([side, disk + [0, 0, L / 2], disk - [0, 0, L / 2]])
+    elif isinstance(shape, Mesh):
+        import trimesh
+
+        n = int(np.clip(shape.mesh.area / spacing**2, 50, 5000))
+        local = trimesh.sample.sample_surface_even(shape.mesh, n, seed=0)[0]
+    else:  # pragma: no cover - all shape types handled above
+        raise ModelError(f"unsupported collision shape {type(shape).__name__}")
+    return local @ shape.pose[:3, :3].T + shape.pose[:3, 3]
+
+
+# --------------------------------------------------------------------------- loading
+
+def available_hands() -> list[str]:
+    """Names of the hands shipped in ``grasping/hands``."""
+    return sorted(p.stem for p in HANDS_DIR.glob("*.yaml"))
+
+
+def _vec(src: str, what: str, value, n: int) -> np.ndarray:
+    try:
+        v = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ModelError(f"{src}: {what} must be {n} numbers") from None
+    if v.shape != (n,) or not np.all(np.isfinite(v)):
+        raise ModelError(f"{src}: {what} must be {n} finite numbers")
+    return v
+
+
+def load_hand(name_or_path: str | Path) -> Hand:
+    """Load a hand by shipped name (``barrett``, ``fetch_gripper``, ...) or YAML path."""
+    import yaml
+
+    p = Path(name_or_path)
+    if not p.suffix:
+        p = HANDS_DIR / f"{name_or_path}.yaml"
+    if not p.is_file():
+        raise ModelError(f"unknown hand '{name_or_path}' (available: {', '.join(available_hands())})")
+    try:
+        data = yaml.safe_load(p.read_text())
+    except yaml.YAMLError as exc:
+        raise ModelError(f"cannot parse hand file {p}: {str(exc).splitlines()[0]}") from None
+    try:
+        return _build_hand(data, str(p), p.parent)
+    except ModelError:
+        raise
+    except InputError as exc:
+        raise ModelError(f"{p}: {exc}") from None
+    except (KeyError, TypeError, ValueError, AttributeError) as exc:
+        raise ModelError(f"{p}: malformed hand description ({type(exc).__name__}: {exc})") from None
+
+
+def _build_hand(data, src: str, base: Path) -> Hand:
+    if not isinstance(data, dict):
+        raise ModelError(f"{src}: expected a mapping at the top level")
+    for key in ("name", "links", "joints", "dofs", "eigengrasps", "virtual_contacts"):
+        if key not in data:
+            raise ModelError(f"{src}: missing '{key}'")
+    spacing = float(data.get("sample_spacing", 0.005))
+    if not spacing > 0:
+        raise ModelError(f"{src}: sample_spacing must be positive")
+    raw_links = data["links"]
+    if not isinstance(raw_links, list) or not raw_links:
+        raise ModelError(f"{src}: 'links' must be a non-empty list")
+    names = [str(lk.get("name", "")) for lk in raw_links]
+    if len(set(names)) != len(names) or "" in names:
+        raise ModelError(f"{src}: link names must be unique and non-empty")
+    root = str(data.get("root", names[0]))
+    if root not in names:
+        raise ModelError(f"{src}: root link '{root}' is not among the links")
+    order = [root] + [n for n in names if n != root]
+    by_name = {str(lk["name"]): lk for lk in raw_links}
+    links = []
+    for n in order:
+        lk = by_name[n]
+        mat = str(lk.get("material", "plastic"))
+        if mat not in MATERIALS:
+            raise ModelError(f"{src}: link '{n}' has unknown material '{mat}'")
+        shapes = [shape_from_dict(d, base) for d in (lk.get("collision") or [])]
+        lsp = float(lk.get("sample_spacing", spacing))
+        if not lsp > 0:
+            raise ModelError(f"{src}: link '{n}' sample_spacing must be positive")
+        pts = (np.vstack([surface_points(s, lsp) for s in shapes]) if shapes
+               else np.zeros((0, 3)))
+        if len(pts):
+            c = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
+            r = float(np.linalg.norm(pts - c, axis=1).max()) + 1e-4
+        else:
+            c, r = np.zeros(3), 0.0
+        links.append(HandLink(n, mat, shapes, np.ascontiguousarray(pts), c, r))
+    lidx = {n: i for i, n in enumerate(order)}
+
+    raw_dofs = data["dofs"]
+    if not isinstance(raw_dofs, list) or not raw_dofs:
+        raise ModelError(f"{src}: 'dofs' must be a non-empty list")
+    dof_names = [str(d["name"]) for d in raw_dofs]
+    if len(set(dof_names)) != len(dof_names):
+        raise ModelError(f"{src}: DOF names must be unique")
+    dlim = np.array([_vec(src, f"dof '{d['name']}' limits", d["limits"], 2) for d in raw_dofs])
+    if np.any(dlim[:, 0] > dlim[:, 1]):
+        raise ModelError(f"{src}: a DOF has lower limit above its upper limit")
+    ddef = np.array([float(d.get("default", lo)) for d, (lo, _) in zip(raw_dofs, dlim, strict=True)])
+    dclose = np.array([float(np.sign(float(d.get("closing", 0)))) for d in raw_dofs])
+
+    joints = []
+    child_seen = {}
+    for jd in data["joints"]:
+        jn = str(jd.get("name", ""))
+        jtype = str(jd.get("type", "fixed"))
+        if jtype not in JOINT_TYPES:
+            raise ModelError(f"{src}: joint '{jn}' has unknown type '{jtype}'")
+        for key in ("parent", "child"):
+            if str(jd.get(key)) not in lidx:
+                raise ModelError(f"{src}: joint '{jn}' {key} link '{jd.get(key)}' is not defined")
+        par, ch = lidx[str(jd["parent"])], lidx[str(jd["child"])]
+        if ch == 0 or ch in child_seen:
+            raise ModelError(f"{src}: link '{jd['child']}' has more than one parent joint")
+        child_seen[ch] = len(joints)
+        origin = pose_from_xyz_rpy(_vec(src, f"joint '{jn}' xyz", jd.get("xyz", [0, 0, 0]), 3),
+                                   _vec(src, f"joint '{jn}' rpy", jd.get("rpy", [0, 0, 0]), 3))
+        axis = _vec(src, f"joint '{jn}' axis", jd.get("axis", [0, 0, 1]), 3)
+        if jtype != "fixed":
+            if np.linalg.norm(axis) < 1e-9:
+                raise ModelError(f"{src}: joint '{jn}' has a zero axis")
+            axis = axis / np.linalg.norm(axis)
+        dof = -1
+        if jtype != "fixed":
+            dn = str(jd.get("dof", ""))
+            if dn not in dof_names:
+                raise ModelError(f"{src}: joint '{jn}' is driven by unknown DOF '{dn}'")
+            dof = dof_names.index(dn)
+        ratio, offset = float(jd.get("ratio", 1.0)), float(jd.get("offset", 0.0))
+        if dof >= 0:
+            ends = ratio * dlim[dof] + offset
+            lim = np.array([ends.min(), ends.max()])
+        else:
+            lim = np.zeros(2)
+        if "limits" in jd:
+            lim = _vec(src, f"joint '{jn}' limits", jd["limits"], 2)
+        joints.append(HandJoint(jn, jtype, par, ch, origin, axis, dof, ratio, offset, lim))
+    missing = [order[i] for i in range(1, len(order)) if i not in child_seen]
+    if missing:
+        raise ModelError(f"{src}: link '{missing[0]}' is not attached by any joint")
+    # topological order: parents before children
+    ordered, placed = [], {0}
+    pending = list(joints)
+    while pending:
+        ready = [j for j in pending if j.parent in placed]
+        if not ready:
+            raise ModelError(f"{src}: the joints form a cycle")
+        for j in ready:
+            ordered.append(j)
+            placed.add(j.child)
+            pending.remove(j)
+    joints = ordered
+
+    eg = data["eigengrasps"]
+    E = np.asarray(eg.get("vectors"), dtype=float)
+    if E.ndim != 2 or E.shape[1] != len(dof_names) or not np.all(np.isfinite(E)):
+        raise ModelError(f"{src}: eigengrasp vectors must be rows of {len(dof_names)} numbers")
+    nrm = np.linalg.norm(E, axis=1, keepdims=True)
+    if np.any(nrm < 1e-12):
+        raise ModelError(f"{src}: an eigengrasp vector is zero")
+    E = E / nrm
+    origin = _vec(src, "eigengrasp origin", eg.get("origin", ddef), len(dof_names))
+    if "limits" in eg:
+        elim = np.asarray(eg["limits"], dtype=float)
+        if elim.shape != (E.shape[0], 2) or np.any(elim[:, 0] >= elim[:, 1]):
+            raise ModelError(f"{src}: eigengrasp limits must be one [min, max] per eigengrasp")
+    else:
+        elim = np.tile([-4.0, 4.0], (E.shape[0], 1))
+    if "max_jump" in eg:
+        mj = _vec(src, "eigengrasp max_jump", eg["max_jump"], E.shape[0])
+    else:
+        mj = (elim[:, 1] - elim[:, 0]) / 4.0  # GraspIt: 2.0 on [-4, 4]
+    closing = int(eg.get("closing", E.shape[0] - 1))
+    if not 0 <= closing < E.shape[0]:
+        raise ModelError(f"{src}: eigengrasp 'closing' index out of range")
+
+    vcs = data["virtual_contacts"]
+    if not isinstance(vcs, list) or not vcs:
+        raise ModelError(f"{src}: 'virtual_contacts' must be a non-empty list")
+    vl, vp, vn = [], [], []
+    for v in vcs:
+        if str(v.get("link")) not in lidx:
+            raise ModelError(f"{src}: virtual contact on unknown link '{v.get('link')}'")
+        vl.append(lidx[str(v["link"])])
+        vp.append(_vec(src, "virtual contact xyz", v.get("xyz"), 3))
+        n = _vec(src, "virtual contact normal", v.get("normal"), 3)
+        if np.linalg.norm(n) < 1e-9:
+            raise ModelError(f"{src}: virtual contact normal is zero")
+        vn.append(n / np.linalg.norm(n))
+    ap = data.get("approach", {}) or {}
+    direction = _vec(src, "approach direction", ap.get("direction", [0, 0, 1]), 3)
+    if np.linalg.norm(direction) < 1e-9:
+        raise ModelError(f"{src}: approach direction is zero")
+    A = _frame_with_z(direction / np.linalg.norm(direction))
+    A[:3, 3] = _vec(src, "approach xyz", ap.get("xyz", [0, 0, 0]), 3)
+
+    hand = Hand(name=str(data["name"]), links=links, joints=joints, dof_names=dof_names,
+                dof_limits=dlim, dof_default=ddef, dof_closing=dclose, eigengrasps=E,
+                eg_origin=origin, eg_limits=elim, eg_max_jump=mj, eg_closing=closing,
+                vc_link=np.array(vl, dtype=np.int64), vc_point=np.array(vp),
+                vc_normal=np.array(vn), approach=A, source=src)
+    hand.arrays = _pack(hand)
+    return hand
+
+
+def _frame_with_z(z: np.ndarray) -> np.ndarray:
+    """A 4x4 frame whose z axis is ``z`` (deterministic choice of x)."""
+    ref = np.array([1.0, 0, 0]) if abs(z[0]) < 0.9 else np.array([0, 1.0, 0])
+    x = ref - z * (ref @ z)
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    T = np.eye(4)
+    T[:3, 0], T[:3, 1], T[:3, 2] = x, y, z
+    return T
+
+
+def _pack(hand: Hand) -> dict:
+    """Contiguous arrays for the numba kernels."""
+    nj = len(hand.joints)
+    nl = len(hand.links)
+    link_joint = -np.ones(nl, dtype=np.int64)
+    for j, jt in enumerate(hand.joints):
+        link_joint[jt.child] = j
+    # points grouped into small clusters (bounding spheres) for a two-level broadphase;
+    # each link's points stay contiguous, sorted by cluster
+    pts_all, cl_start, cl_center, cl_radius, link_cl = [], [0], [], [], [0]
+    counts = []
+    for lk in hand.links:
+        P = lk.points
+        if len(P):
+            key = np.floor((P - P.min(axis=0)) / CLUSTER_CELL).astype(np.int64)
+            _, inv = np.unique(key, axis=0, return_inverse=True)
+            inv = inv.ravel()
+            order = np.argsort(inv, kind="stable")
+            P = P[order]
+            lk.points = np.ascontiguousarray(P)
+            inv = inv[order]
+            for c in range(inv.max() + 1):
+                Q = P[inv == c]
+                ctr = 0.5 * (Q.min(axis=0) + Q.max(axis=0))
+                cl_center.append(ctr)
+                cl_radius.append(float(np.linalg.norm(Q - ctr, axis=1).max()) + 1e-4)
+                cl_start.append(cl_start[-1] + len(Q))
+        link_cl.append(len(cl_center))
+        pts_all.append(P)
+        counts.append(len(P))
+    start = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+    jdof = np.array([jt.dof for jt in hand.joints], dtype=np.int64)
+    return {
+        "jtype": np.array([JOINT_TYPES[jt.type] for jt in hand.joints], dtype=np.int64),
+        "jparent": np.array([jt.parent for jt in hand.joints], dtype=np.int64),
+        "jchild": np.array([jt.child for jt in hand.joints], dtype=np.int64),
+        "jorigin": np.ascontiguousarray(np.array([jt.origin for jt in hand.joints]).reshape(nj, 4, 4)),
+        "jaxis": np.ascontiguousarray(np.array([jt.axis for jt in hand.joints]).reshape(nj, 3)),
+        "jdof": jdof,
+        "jdof_safe": np.maximum(jdof, 0),
+        "ratio": np.array([jt.ratio for jt in hand.joints], dtype=float),
+        "offset": np.array([jt.offset for jt in hand.joints], dtype=float),
+        "jlim": np.array([jt.limits for jt in hand.joints], dtype=float).reshape(nj, 2),
+        "link_joint": link_joint,
+        "pts": np.ascontiguousarray(np.vstack([lk.points for lk in hand.links])),
+        "cl_start": np.array(cl_start, dtype=np.int64),
+        "cl_center": np.ascontiguousarray(np.array(cl_center, dtype=float).reshape(-1, 3)),
+        "cl_radius": np.array(cl_radius, dtype=float),
+        "link_cl": np.array(link_cl, dtype=np.int64),
+        "pts_start": start,
+        "bs_center": np.ascontiguousarray(np.array([lk.sphere_center for lk in hand.links])),
+        "bs_radius": np.array([lk.sphere_radius for lk in hand.links], dtype=float),
+        "vc_link": hand.vc_link,
+        "vc_point": np.ascontiguousarray(hand.vc_point),
+        "vc_normal": np.ascontiguousarray(hand.vc_normal),
+    }

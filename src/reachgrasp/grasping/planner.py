@@ -1,0 +1,184 @@
+"""Grasp planner: annealing chains (optionally in parallel processes), then autograsp + epsilon.
+
+Entry points: :class:`GraspPlanner` (reusable for one hand/object/scene) and
+:func:`plan_grasps` (one call). Frames: the hand pose is searched in the object frame; the
+``object_pose_world`` only maps results to the world.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from reachgrasp.errors import InputError
+from reachgrasp.grasping.annealing import (
+    ANNEAL_DEFAULT,
+    AnnealingSchedule,
+    BestList,
+    ChainResult,
+    run_chain,
+)
+from reachgrasp.grasping.contacts import CollisionWorld, autograsp, hand_mu, table_plane
+from reachgrasp.grasping.energies import Energy, get_energy
+from reachgrasp.grasping.hands import Hand, load_hand
+from reachgrasp.grasping.objects import GraspObject, load_object
+from reachgrasp.grasping.quality import epsilon_6d
+from reachgrasp.grasping.results import Grasp, PlanResult
+from reachgrasp.grasping.search_state import PlanningContext, SearchSpace
+from reachgrasp.robots.geometry import Shape
+from reachgrasp.transforms import check_finite
+
+__all__ = ["PlannerConfig", "GraspPlanner", "plan_grasps"]
+
+
+@dataclass
+class PlannerConfig:
+    """Planner parameters (GraspIt's defaults). ``chains`` > 1 runs independent chains with
+    seeds ``seed + i`` in up to ``processes`` worker processes and merges their best lists."""
+
+    steps: int = 10000
+    seed: int = 0
+    schedule: AnnealingSchedule = field(default_factory=lambda: ANNEAL_DEFAULT)
+    max_tries: int = 11
+    best_size: int = 20
+    #: states kept by annealing and autograsped; the ``best_size`` returned grasps are the
+    #: force-closure ones first, then by energy. ``candidates == best_size`` is GraspIt's rule.
+    candidates: int = 40
+    chains: int = 1
+    processes: int | None = None
+    autograsp: bool = True
+    n_edges: int = 8
+
+
+class GraspPlanner:
+    """Plans grasps of ``obj`` with ``hand`` among ``obstacles`` (shapes in the object frame).
+
+    ``energy`` is an :class:`Energy` instance or a registered name (default SA-C&P);
+    ``table=True`` adds a table top at the object's lowest point.
+    """
+
+    def __init__(self, hand: Hand | str, obj: GraspObject | str, energy: Energy | str =
+                 "contact_potential", obstacles: list[Shape] | None = None, table: bool = False,
+                 object_pose_world: np.ndarray | None = None,
+                 config: PlannerConfig | None = None, energy_options: dict | None = None):
+        self.hand = load_hand(hand) if isinstance(hand, str) else hand
+        self.obj = load_object(obj) if isinstance(obj, str) else obj
+        self.energy = (get_energy(energy, **(energy_options or {})) if isinstance(energy, str)
+                       else energy)
+        if not isinstance(self.energy, Energy):
+            raise InputError("energy must be an Energy instance or a registered energy name")
+        obstacles = list(obstacles or [])
+        if table:
+            obstacles.append(table_plane(self.obj))
+        self.world = CollisionWorld(self.obj, obstacles)
+        Tw = np.eye(4) if object_pose_world is None else check_finite(
+            "object pose", object_pose_world)
+        if Tw.shape != (4, 4):
+            raise InputError("object pose must be a 4x4 matrix")
+        self.context = PlanningContext(self.hand, self.obj, self.world, Tw,
+                                       mu=hand_mu(self.hand, self.obj))
+        self.space = SearchSpace.for_hand(self.hand)
+        self.config = config or PlannerConfig()
+
+    # ------------------------------------------------------------------ running
+    def plan(self, steps: int | None = None, seed: int | None = None) -> PlanResult:
+        """Anneal, merge chains, autograsp the best states and score them (6-D epsilon)."""
+        cfg = self.config
+        steps = cfg.steps if steps is None else int(steps)
+        seed = cfg.seed if seed is None else int(seed)
+        if steps < 1:
+            raise InputError("steps must be at least 1")
+        if cfg.chains < 1:
+            raise InputError("chains must be at least 1")
+        t0 = time.perf_counter()
+        seeds = [seed + i for i in range(cfg.chains)]
+        chains = self._run_chains(steps, seeds)
+        anneal_s = max(c.seconds for c in chains)
+        merged = BestList(max(cfg.candidates, cfg.best_size), self.obj.max_radius)
+        for c in chains:
+            merged.merge(c.best)
+        cands = [self.finalize(e.energy, e.state) for e in merged.entries]
+        plain = cands[: cfg.best_size]  # GraspIt: the lowest-energy states
+        fc_plain = float(np.mean([g.force_closure for g in plain])) if plain else 0.0
+        grasps = sorted(cands, key=lambda g: (not g.force_closure, g.energy))[: cfg.best_size]
+        seconds = time.perf_counter() - t0
+        first = chains[0]
+        return PlanResult(
+            grasps=grasps, hand=self.hand.name, object=self.obj.summary(), seed=seed,
+            steps=steps, attempts=sum(c.attempts for c in chains),
+            failed_steps=sum(c.failed_steps for c in chains),
+            evaluations=sum(c.evaluations for c in chains), seconds=seconds,
+            anneal_seconds=anneal_s, chains=len(chains), energy=self.energy.name,
+            schedule=asdict(cfg.schedule), energy_trace=first.energy_trace,
+            best_trace=first.best_trace,
+            extras={"steps_per_second": steps / max(anneal_s, 1e-9),
+                    "candidates": len(cands),
+                    "force_closure_fraction_lowest_energy": fc_plain})
+
+    def run_chain(self, steps: int, seed: int) -> ChainResult:
+        """One annealing chain in this process."""
+        cfg = self.config
+        return run_chain(self.context, self.energy, self.space, steps, cfg.schedule, seed,
+                         cfg.max_tries, max(cfg.candidates, cfg.best_size))
+
+    def _run_chains(self, steps: int, seeds: list[int]) -> list[ChainResult]:
+        nproc = self.config.processes or min(len(seeds), os.cpu_count() or 1)
+        if len(seeds) == 1 or nproc <= 1:
+            return [self.run_chain(steps, s) for s in seeds]
+        import multiprocessing as mp
+        from concurrent.futures import ProcessPoolExecutor
+
+        global _WORKER_PLANNER
+        _WORKER_PLANNER = self
+        ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else None
+        with ProcessPoolExecutor(max_workers=nproc, mp_context=ctx) as ex:
+            chains = list(ex.map(_worker_chain, [steps] * len(seeds), seeds))
+        for c in chains:  # re-attach the (unpickled-away) context
+            for e in c.best.entries:
+                e.state.context = self.context
+        return chains
+
+    def finalize(self, energy: float, state) -> Grasp:
+        """Autograsp an annealed state and score its real contacts."""
+        T = state.pose_object.copy()
+        if self.config.autograsp:
+            ag = autograsp(self.hand, self.world, T, state.dofs)
+            dofs, joints, contacts = ag.dofs, ag.joints, ag.contacts
+        else:
+            dofs, joints, contacts = state.dofs.copy(), state.joints.copy(), []
+        if contacts:
+            q = epsilon_6d(np.array([c.point for c in contacts]),
+                           np.array([c.normal for c in contacts]),
+                           np.array([c.mu for c in contacts]), self.obj.center_of_mass,
+                           self.obj.max_radius, self.config.n_edges)
+            eps, vol = q.epsilon, q.volume
+        else:
+            eps, vol = -1.0, 0.0
+        return Grasp(pose_object=T, pose_world=self.context.object_pose_world @ T,
+                     pregrasp_dofs=state.dofs.copy(), dofs=dofs, joints=joints,
+                     energy=float(energy), epsilon=float(eps), volume=float(vol),
+                     contacts=contacts, terms=dict(state.terms))
+
+
+_WORKER_PLANNER: GraspPlanner | None = None
+
+
+def _worker_chain(steps: int, seed: int) -> ChainResult:
+    planner = _WORKER_PLANNER
+    assert planner is not None
+    res = planner.run_chain(steps, seed)
+    for e in res.best.entries:  # keep the return small: drop the shared context
+        e.state.context = None
+    res.extras = {}
+    return res
+
+
+def plan_grasps(hand: Hand | str, obj: GraspObject | str, steps: int = 10000, seed: int = 0,
+                energy: Energy | str = "contact_potential", obstacles: list[Shape] | None = None,
+                table: bool = False, chains: int = 1, **config) -> PlanResult:
+    """Plan grasps in one call (see :class:`GraspPlanner` and :class:`PlannerConfig`)."""
+    cfg = PlannerConfig(steps=steps, seed=seed, chains=chains, **config)
+    return GraspPlanner(hand, obj, energy, obstacles, table, config=cfg).plan()

@@ -1,0 +1,136 @@
+"""Typed planning results and their JSON form (metres, radians, object frame unless noted)."""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from reachgrasp.grasping.contacts import Contact
+
+__all__ = ["Grasp", "PlanResult", "Contact", "write_json_atomic"]
+
+
+def _mat(a: np.ndarray) -> list:
+    return [[float(x) for x in row] for row in np.asarray(a)]
+
+
+@dataclass
+class Grasp:
+    """One planned grasp.
+
+    ``pose_object``/``pose_world``: hand root pose (4x4, m) in the object/world frame;
+    ``pregrasp_dofs``: DOFs of the annealed state; ``dofs``/``joints``: after autograsp;
+    ``energy``: annealing energy of the state; ``epsilon``/``volume``: 6-D L1 quality of the
+    real contacts (epsilon -1 when not force closure); ``terms``: energy terms (e.g. contact,
+    potential) of the annealed state.
+    """
+
+    pose_object: np.ndarray
+    pose_world: np.ndarray
+    pregrasp_dofs: np.ndarray
+    dofs: np.ndarray
+    joints: np.ndarray
+    energy: float
+    epsilon: float
+    volume: float
+    contacts: list[Contact]
+    terms: dict = field(default_factory=dict)
+
+    @property
+    def force_closure(self) -> bool:
+        return self.epsilon > 0
+
+    def to_dict(self) -> dict:
+        return {
+            "pose_object": _mat(self.pose_object),
+            "pose_world": _mat(self.pose_world),
+            "pregrasp_dofs": [float(x) for x in self.pregrasp_dofs],
+            "dofs": [float(x) for x in self.dofs],
+            "joints": [float(x) for x in self.joints],
+            "energy": float(self.energy),
+            "epsilon": float(self.epsilon),
+            "volume": float(self.volume),
+            "terms": {k: float(v) for k, v in self.terms.items()},
+            "contacts": [c.to_dict() for c in self.contacts],
+        }
+
+
+@dataclass
+class PlanResult:
+    """A planning run: grasps sorted by energy plus run statistics.
+
+    ``steps``: annealing steps per chain (k advanced); ``attempts``: steps tried including
+    failed ones; ``evaluations``: neighbour states generated; ``seconds``: wall time of the
+    whole run; ``anneal_seconds``: time in annealing; ``energy_trace``/``best_trace``: current and
+    best energy per step of the first chain.
+    """
+
+    grasps: list[Grasp]
+    hand: str
+    object: dict
+    seed: int
+    steps: int
+    attempts: int
+    failed_steps: int
+    evaluations: int
+    seconds: float
+    anneal_seconds: float
+    chains: int
+    energy: str
+    schedule: dict
+    energy_trace: np.ndarray
+    best_trace: np.ndarray
+    extras: dict = field(default_factory=dict)
+
+    @property
+    def force_closure_fraction(self) -> float:
+        if not self.grasps:
+            return 0.0
+        return float(np.mean([g.force_closure for g in self.grasps]))
+
+    def to_dict(self, traces: bool = False) -> dict:
+        d = {
+            "hand": self.hand,
+            "object": self.object,
+            "seed": int(self.seed),
+            "steps": int(self.steps),
+            "attempts": int(self.attempts),
+            "failed_steps": int(self.failed_steps),
+            "evaluations": int(self.evaluations),
+            "seconds": float(self.seconds),
+            "anneal_seconds": float(self.anneal_seconds),
+            "chains": int(self.chains),
+            "energy": self.energy,
+            "schedule": self.schedule,
+            "force_closure_fraction": self.force_closure_fraction,
+            "grasps": [g.to_dict() for g in self.grasps],
+        }
+        d.update({k: v for k, v in self.extras.items() if isinstance(v, (int, float, str, list))})
+        if traces:
+            d["energy_trace"] = [float(x) for x in self.energy_trace]
+        return d
+
+    def write_json(self, path: str | Path, traces: bool = False) -> Path:
+        return write_json_atomic(path, self.to_dict(traces))
+
+
+def write_json_atomic(path: str | Path, data: dict) -> Path:
+    """Write ``data`` as JSON to ``path`` via a temporary file and ``os.replace``."""
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
+    try:
+        with os.fdopen(fd, "w") as fh:
+            json.dump(data, fh, indent=1)
+            fh.write("\n")
+        os.replace(tmp, p)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return p

@@ -1,0 +1,184 @@
+"""Signed-distance grids with gradients and fast (numba) trilinear point queries.
+
+A grid samples a signed distance field (metres, negative inside) on a regular lattice
+``lo + h * (i, j, k)``; ``grad`` holds the unit outward gradient at each node. Queries outside
+the lattice extend the field from the nearest boundary node (distance to the implied surface
+point), so far-away points still get a sensible distance and direction.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numba as nb
+import numpy as np
+
+__all__ = ["SDFGrid", "grid_from_function", "sdf_point", "sdf_query"]
+
+
+@dataclass
+class SDFGrid:
+    """Regular signed-distance lattice: ``values (nx, ny, nz)`` and ``grad (nx, ny, nz, 3)``."""
+
+    lo: np.ndarray
+    pitch: float
+    values: np.ndarray
+    grad: np.ndarray
+
+    @property
+    def shape(self) -> np.ndarray:
+        return np.array(self.values.shape, dtype=np.int64)
+
+    @property
+    def hi(self) -> np.ndarray:
+        return self.lo + (self.shape - 1) * self.pitch
+
+    def query(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Signed distance ``(...)`` and unit outward gradient ``(..., 3)`` at ``points (..., 3)``."""
+        p = np.ascontiguousarray(np.asarray(points, dtype=np.float64).reshape(-1, 3))
+        d = np.empty(p.shape[0])
+        g = np.empty((p.shape[0], 3))
+        sdf_query(p, self.lo, self.pitch, self.values, self.grad, d, g)
+        shape = np.asarray(points).shape[:-1]
+        return d.reshape(shape), g.reshape(shape + (3,))
+
+    def signed_distance(self, points: np.ndarray) -> np.ndarray:
+        return self.query(points)[0]
+
+    @classmethod
+    def minimum(cls, grids: list[SDFGrid]) -> SDFGrid:
+        """Union (pointwise minimum) of grids sharing one lattice."""
+        vals = np.stack([g.values for g in grids])
+        k = np.argmin(vals, axis=0)
+        v = np.take_along_axis(vals, k[None], 0)[0]
+        gr = np.stack([g.grad for g in grids])
+        gsel = np.take_along_axis(gr, k[None, ..., None], 0)[0]
+        return cls(grids[0].lo.copy(), grids[0].pitch, v, gsel)
+
+
+def lattice(lo: np.ndarray, hi: np.ndarray, pitch: float) -> tuple[np.ndarray, tuple[int, ...]]:
+    """Node coordinates ``(N, 3)`` of the lattice covering ``[lo, hi]`` and its shape."""
+    n = np.ceil((np.asarray(hi) - np.asarray(lo)) / pitch).astype(int) + 1
+    axes = [lo[i] + pitch * np.arange(n[i]) for i in range(3)]
+    pts = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+    return pts, tuple(int(x) for x in n)
+
+
+def _unit_gradient(values: np.ndarray, pitch: float) -> np.ndarray:
+    g = np.stack(np.gradient(values, pitch), axis=-1)
+    n = np.linalg.norm(g, axis=-1, keepdims=True)
+    return g / np.where(n > 1e-12, n, 1.0)
+
+
+def grid_from_function(fn, lo: np.ndarray, hi: np.ndarray, pitch: float) -> SDFGrid:
+    """Sample ``fn(points (N,3)) -> signed distance (N,)`` on a lattice over ``[lo, hi]``."""
+    lo = np.asarray(lo, dtype=float)
+    pts, shape = lattice(lo, hi, pitch)
+    vals = np.asarray(fn(pts), dtype=float).reshape(shape)
+    return SDFGrid(lo, float(pitch), np.ascontiguousarray(vals),
+                   np.ascontiguousarray(_unit_gradient(vals, pitch)))
+
+
+@nb.njit(cache=True, fastmath=True)
+def _interp(x, y, z, lo, pitch, vals, grad):
+    nx, ny, nz = vals.shape
+    fx = (x - lo[0]) / pitch
+    fy = (y - lo[1]) / pitch
+    fz = (z - lo[2]) / pitch
+    ix = min(max(int(np.floor(fx)), 0), nx - 2)
+    iy = min(max(int(np.floor(fy)), 0), ny - 2)
+    iz = min(max(int(np.floor(fz)), 0), nz - 2)
+    tx = min(max(fx - ix, 0.0), 1.0)
+    ty = min(max(fy - iy, 0.0), 1.0)
+    tz = min(max(fz - iz, 0.0), 1.0)
+    d = 0.0
+    gx = 0.0
+    gy = 0.0
+    gz = 0.0
+    for a in range(2):
+        wa = tx if a else 1.0 - tx
+        for b in range(2):
+            wb = ty if b else 1.0 - ty
+            for c in range(2):
+                w = wa * wb * (tz if c else 1.0 - tz)
+                d += w * vals[ix + a, iy + b, iz + c]
+                gx += w * grad[ix + a, iy + b, iz + c, 0]
+                gy += w * grad[ix + a, iy + b, iz + c, 1]
+                gz += w * grad[ix + a, iy + b, iz + c, 2]
+    n = np.sqrt(gx * gx + gy * gy + gz * gz)
+    if n > 1e-12:
+        gx /= n
+        gy /= n
+        gz /= n
+    return d, gx, gy, gz
+
+
+@nb.njit(cache=True, fastmath=True)
+def sdf_dist(x, y, z, lo, pitch, vals):
+    """Signed distance only (no gradient) at one point.
+
+    Outside the lattice it returns ``sqrt(d(c)^2 + |p - c|^2)`` with ``c`` the clamped point,
+    a lower bound of the true distance (the object lies inside the lattice box)."""
+    nx, ny, nz = vals.shape
+    fx = (x - lo[0]) / pitch
+    fy = (y - lo[1]) / pitch
+    fz = (z - lo[2]) / pitch
+    gap = 0.0
+    if fx < 0.0 or fy < 0.0 or fz < 0.0 or fx > nx - 1 or fy > ny - 1 or fz > nz - 1:
+        cx = min(max(fx, 0.0), nx - 1.0)
+        cy = min(max(fy, 0.0), ny - 1.0)
+        cz = min(max(fz, 0.0), nz - 1.0)
+        gap = pitch * np.sqrt((fx - cx) ** 2 + (fy - cy) ** 2 + (fz - cz) ** 2)
+        fx, fy, fz = cx, cy, cz
+    ix = min(int(fx), nx - 2)
+    iy = min(int(fy), ny - 2)
+    iz = min(int(fz), nz - 2)
+    tx = fx - ix
+    ty = fy - iy
+    tz = fz - iz
+    c00 = vals[ix, iy, iz] * (1 - tx) + vals[ix + 1, iy, iz] * tx
+    c01 = vals[ix, iy, iz + 1] * (1 - tx) + vals[ix + 1, iy, iz + 1] * tx
+    c10 = vals[ix, iy + 1, iz] * (1 - tx) + vals[ix + 1, iy + 1, iz] * tx
+    c11 = vals[ix, iy + 1, iz + 1] * (1 - tx) + vals[ix + 1, iy + 1, iz + 1] * tx
+    c0 = c00 * (1 - ty) + c10 * ty
+    c1 = c01 * (1 - ty) + c11 * ty
+    d = c0 * (1 - tz) + c1 * tz
+    if gap > 0.0:
+        return np.sqrt(d * d + gap * gap)
+    return d
+
+
+@nb.njit(cache=True, fastmath=True)
+def sdf_point(x, y, z, lo, pitch, vals, grad):
+    """Signed distance and unit outward gradient at one point (see module docstring)."""
+    nx, ny, nz = vals.shape
+    hx = lo[0] + (nx - 1) * pitch
+    hy = lo[1] + (ny - 1) * pitch
+    hz = lo[2] + (nz - 1) * pitch
+    cx = min(max(x, lo[0]), hx)
+    cy = min(max(y, lo[1]), hy)
+    cz = min(max(z, lo[2]), hz)
+    if cx == x and cy == y and cz == z:
+        return _interp(x, y, z, lo, pitch, vals, grad)
+    d, gx, gy, gz = _interp(cx, cy, cz, lo, pitch, vals, grad)
+    # implied closest surface point of the clamped query, then Euclidean extension
+    sx = cx - d * gx
+    sy = cy - d * gy
+    sz = cz - d * gz
+    vx = x - sx
+    vy = y - sy
+    vz = z - sz
+    dist = np.sqrt(vx * vx + vy * vy + vz * vz)
+    if dist > 1e-12:
+        return dist, vx / dist, vy / dist, vz / dist
+    return d, gx, gy, gz
+
+
+@nb.njit(cache=True)
+def sdf_query(points, lo, pitch, vals, grad, out_d, out_g):
+    for i in range(points.shape[0]):
+        d, gx, gy, gz = sdf_point(points[i, 0], points[i, 1], points[i, 2], lo, pitch, vals, grad)
+        out_d[i] = d
+        out_g[i, 0] = gx
+        out_g[i, 1] = gy
+        out_g[i, 2] = gz
