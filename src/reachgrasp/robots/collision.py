@@ -76,13 +76,15 @@ def covering_spheres(kind: int, params: np.ndarray, max_spheres: int = 48
         return c, np.full(len(c), 0.5 * np.linalg.norm(ext / n))
     r, hl = float(params[0]), float(params[1])
     if kind == T_CAPSULE:
-        n = max(1, int(np.ceil(2 * hl / r)))
+        n = min(max_spheres - 1, max(1, int(np.ceil(2 * hl / r))))
         z = np.linspace(-hl, hl, n + 1)
-        return np.stack([np.zeros_like(z), np.zeros_like(z), z], axis=1), np.full(n + 1, r)
+        h = 2 * hl / n  # neighbouring spheres overlap enough to cover the swept side
+        return (np.stack([np.zeros_like(z), np.zeros_like(z), z], axis=1),
+                np.full(n + 1, np.hypot(r, 0.5 * h)))
     # cylinder
     L = 2 * hl
     if r <= L:
-        n = max(1, int(np.ceil(L / r)))
+        n = min(max_spheres, max(1, int(np.ceil(L / r))))
         h = L / n
         z = (np.arange(n) + 0.5) * h - hl
         c = np.stack([np.zeros(n), np.zeros(n), z], axis=1)

@@ -38,8 +38,8 @@ class IKSettings:
 
     position_tolerance: float = 1e-3
     rotation_tolerance: float = 1e-2
-    max_iterations: int = 60
-    restarts: int = 12
+    max_iterations: int = 30
+    restarts: int = 16
     collision_restarts: int = 40  # total starts allowed once a pose converged in collision
     rotation_weight: float = 0.3  # metres per radian in the LM residual
     check_collision: bool = True
@@ -152,6 +152,8 @@ def _solve_one(Tt, seed_q, has_seed, rng_state, origins, axes, kinds, var, mult,
     state = rng_state
     best_p = 1e9
     best_r = 1e9
+    check_it = 8
+    check_cost = 0.05 ** 2  # still ~5 cm off after 8 iterations: abandon this start
     budget = restarts + 1
     attempt = -1
     while attempt + 1 < budget:
@@ -224,7 +226,7 @@ def _solve_one(Tt, seed_q, has_seed, rng_state, origins, axes, kinds, var, mult,
             else:
                 lam = min(lam * 5.0, 1e4)
                 stall += 1
-            if stall > 6:
+            if stall > 6 or (_it == check_it and cost > check_cost):
                 break
         if dp + w * dr < best_p + w * best_r:
             best_p = dp

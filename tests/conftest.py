@@ -1,0 +1,33 @@
+"""Shared fixtures: bundled robots and the third-party Panda (pybullet_data), loaded once."""
+
+from __future__ import annotations
+
+import os
+
+import pytest
+
+from reachgrasp.robots.collision import CollisionModel
+from reachgrasp.robots.model import RobotModel
+from reachgrasp.robots.registry import load_robot
+
+
+@pytest.fixture(scope="session")
+def fetch():
+    return load_robot("fetch")
+
+
+@pytest.fixture(scope="session")
+def staubli():
+    return load_robot("staubli_barrett")
+
+
+@pytest.fixture(scope="session")
+def panda_path():
+    pybullet_data = pytest.importorskip("pybullet_data")
+    return os.path.join(pybullet_data.getDataPath(), "franka_panda", "panda.urdf")
+
+
+@pytest.fixture(scope="session")
+def panda(panda_path):
+    model = RobotModel.from_urdf(panda_path, base="panda_link0", tip="panda_hand", name="panda")
+    return model, CollisionModel(model, margin=0.01)
