@@ -1,4 +1,4 @@
-"""``reachgrasp reach ...``: inspect, query, re-SDF, embed obstacles into and plot ``.reach`` maps.
+"""reachgrasp reach: inspect, query, re-SDF, embed obstacles into and plot .reach maps.
 
 Poses are of the reachability link in the map's robot frame: x, y, z in metres, roll, pitch,
 yaw in radians (ZYX). SDF values are in grid-cell units (positive = reachable).
