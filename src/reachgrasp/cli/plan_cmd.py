@@ -55,7 +55,8 @@ def add_plan_arguments(p: argparse.ArgumentParser) -> None:
                         "equal to --best for GraspIt's plain rule)")
     p.add_argument("--table", action="store_true",
                    help="add a table top at the object's lowest point")
-    p.add_argument("-o", "--output", default="grasps.json", help="output JSON (default grasps.json)")
+    p.add_argument("-o", "--output", default="grasps.json",
+                   help="output JSON (default grasps.json)")
     p.add_argument("--plot-energy", metavar="PNG", default=None,
                    help="write a plot of the annealing energy over steps")
     p.add_argument("--quiet", action="store_true", help="print nothing on success")

@@ -111,7 +111,8 @@ def propose(cur, lo, hi, jump, circ, T, max_tries, com, A_inv,
             g_lo, g_pitch, g_vals, g_grad,
             otype, oinv, oprm, tol, vc_link, vc_point, vc_normal,
             out_v, out_T, out_dofs, out_q, poses, out_d, out_cos, out_p, out_n):
-    """Draw up to ``max_tries`` neighbours (``T <= 0``: use ``cur`` itself); return the 1-based try of the first legal one
+    """Draw up to ``max_tries`` neighbours (``T <= 0``: ``cur`` itself); return the 1-based
+    try of the first legal one
     (its variables, pose, DOFs, joints and virtual-contact geometry in the ``out_*``
     arrays) or ``-max_tries`` when every try collided."""
     for t in range(max_tries):

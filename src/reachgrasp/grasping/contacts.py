@@ -169,6 +169,14 @@ def fk_links(T_root, q, jtype, jparent, jchild, jorigin, jaxis, out):
 
 
 @nb.njit(cache=True, fastmath=True)
+def _tf(T, p, i):
+    x = T[0, 0] * p[i, 0] + T[0, 1] * p[i, 1] + T[0, 2] * p[i, 2] + T[0, 3]
+    y = T[1, 0] * p[i, 0] + T[1, 1] * p[i, 1] + T[1, 2] * p[i, 2] + T[1, 3]
+    z = T[2, 0] * p[i, 0] + T[2, 1] * p[i, 1] + T[2, 2] * p[i, 2] + T[2, 3]
+    return x, y, z
+
+
+@nb.njit(cache=True, fastmath=True)
 def link_min_sdf(poses, pts, pts_start, bs_center, bs_radius, lo, pitch, vals, grad,
                  otype, oinv, oprm, cutoff, out):
     """Per-link minimum signed distance (object and obstacles) of the link samples.
@@ -178,9 +186,7 @@ def link_min_sdf(poses, pts, pts_start, bs_center, bs_radius, lo, pitch, vals, g
     nl = poses.shape[0]
     for li in range(nl):
         T = poses[li]
-        cx = T[0, 0] * bs_center[li, 0] + T[0, 1] * bs_center[li, 1] + T[0, 2] * bs_center[li, 2] + T[0, 3]
-        cy = T[1, 0] * bs_center[li, 0] + T[1, 1] * bs_center[li, 1] + T[1, 2] * bs_center[li, 2] + T[1, 3]
-        cz = T[2, 0] * bs_center[li, 0] + T[2, 1] * bs_center[li, 1] + T[2, 2] * bs_center[li, 2] + T[2, 3]
+        cx, cy, cz = _tf(T, bs_center, li)
         r = bs_radius[li]
         best = 1e9
         dobj = sdf_point(cx, cy, cz, lo, pitch, vals, grad)[0] - r
@@ -193,9 +199,7 @@ def link_min_sdf(poses, pts, pts_start, bs_center, bs_radius, lo, pitch, vals, g
                 best = dk
         if pts_start[li + 1] > pts_start[li]:
             for i in range(pts_start[li], pts_start[li + 1]):
-                x = T[0, 0] * pts[i, 0] + T[0, 1] * pts[i, 1] + T[0, 2] * pts[i, 2] + T[0, 3]
-                y = T[1, 0] * pts[i, 0] + T[1, 1] * pts[i, 1] + T[1, 2] * pts[i, 2] + T[1, 3]
-                z = T[2, 0] * pts[i, 0] + T[2, 1] * pts[i, 1] + T[2, 2] * pts[i, 2] + T[2, 3]
+                x, y, z = _tf(T, pts, i)
                 if check_obj:
                     d = sdf_point(x, y, z, lo, pitch, vals, grad)[0]
                     if d < best:
@@ -207,14 +211,6 @@ def link_min_sdf(poses, pts, pts_start, bs_center, bs_radius, lo, pitch, vals, g
         else:
             best = 1e9
         out[li] = best
-
-
-@nb.njit(cache=True, fastmath=True)
-def _tf(T, p, i):
-    x = T[0, 0] * p[i, 0] + T[0, 1] * p[i, 1] + T[0, 2] * p[i, 2] + T[0, 3]
-    y = T[1, 0] * p[i, 0] + T[1, 1] * p[i, 1] + T[1, 2] * p[i, 2] + T[1, 3]
-    z = T[2, 0] * p[i, 0] + T[2, 1] * p[i, 1] + T[2, 2] * p[i, 2] + T[2, 3]
-    return x, y, z
 
 
 @nb.njit(cache=True, fastmath=True)

@@ -131,7 +131,7 @@ class Hand:
         return np.clip(q, A["jlim"][:, 0], A["jlim"][:, 1])
 
     def link_poses(self, T_root: np.ndarray, q: np.ndarray) -> np.ndarray:
-        """Link frames ``(..., nl, 4, 4)`` for root poses ``(..., 4, 4)`` and joints ``(..., nj)``."""
+        """Link frames ``(..., nl, 4, 4)`` for root poses ``(..., 4, 4)``, joints ``(..., nj)``."""
         T_root = np.asarray(T_root, dtype=float)
         q = np.asarray(q, dtype=float)
         batch = np.broadcast_shapes(T_root.shape[:-2], q.shape[:-1])
@@ -211,7 +211,8 @@ def surface_points(shape: Shape, spacing: float) -> np.ndarray:
         disk = np.vstack(caps)
         if isinstance(shape, Capsule):
             sph = surface_points(Sphere(radius=r), spacing)
-            ends = np.vstack([sph[sph[:, 2] >= 0] + [0, 0, L / 2], sph[sph[:, 2] < 0] - [0, 0, L / 2]])
+            ends = np.vstack([sph[sph[:, 2] >= 0] + [0, 0, L / 2],
+                              sph[sph[:, 2] < 0] - [0, 0, L / 2]])
             local = np.vstack([side, ends])
         else:
             local = np.vstack([side, disk + [0, 0, L / 2], disk - [0, 0, L / 2]])
@@ -250,7 +251,8 @@ def load_hand(name_or_path: str | Path) -> Hand:
     if not p.suffix:
         p = HANDS_DIR / f"{name_or_path}.yaml"
     if not p.is_file():
-        raise ModelError(f"unknown hand '{name_or_path}' (available: {', '.join(available_hands())})")
+        raise ModelError(f"unknown hand '{name_or_path}' "
+                         f"(available: {', '.join(available_hands())})")
     try:
         data = yaml.safe_load(p.read_text())
     except yaml.YAMLError as exc:
@@ -314,7 +316,8 @@ def _build_hand(data, src: str, base: Path) -> Hand:
     dlim = np.array([_vec(src, f"dof '{d['name']}' limits", d["limits"], 2) for d in raw_dofs])
     if np.any(dlim[:, 0] > dlim[:, 1]):
         raise ModelError(f"{src}: a DOF has lower limit above its upper limit")
-    ddef = np.array([float(d.get("default", lo)) for d, (lo, _) in zip(raw_dofs, dlim, strict=True)])
+    ddef = np.array([float(d.get("default", lo))
+                     for d, (lo, _) in zip(raw_dofs, dlim, strict=True)])
     dclose = np.array([float(np.sign(float(d.get("closing", 0)))) for d in raw_dofs])
 
     joints = []
@@ -468,7 +471,8 @@ def _pack(hand: Hand) -> dict:
         "jtype": np.array([JOINT_TYPES[jt.type] for jt in hand.joints], dtype=np.int64),
         "jparent": np.array([jt.parent for jt in hand.joints], dtype=np.int64),
         "jchild": np.array([jt.child for jt in hand.joints], dtype=np.int64),
-        "jorigin": np.ascontiguousarray(np.array([jt.origin for jt in hand.joints]).reshape(nj, 4, 4)),
+        "jorigin": np.ascontiguousarray(
+            np.array([jt.origin for jt in hand.joints]).reshape(nj, 4, 4)),
         "jaxis": np.ascontiguousarray(np.array([jt.axis for jt in hand.joints]).reshape(nj, 3)),
         "jdof": jdof,
         "jdof_safe": np.maximum(jdof, 0),

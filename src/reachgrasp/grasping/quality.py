@@ -219,7 +219,8 @@ def hull_epsilon_3d(P):
             continue
         nv = 0
         for f in range(nf):
-            if alive[f] and N[f, 0] * P[p, 0] + N[f, 1] * P[p, 1] + N[f, 2] * P[p, 2] - N[f, 3] > tol:
+            h = N[f, 0] * P[p, 0] + N[f, 1] * P[p, 1] + N[f, 2] * P[p, 2] - N[f, 3]
+            if alive[f] and h > tol:
                 vis[nv] = f
                 nv += 1
         if nv == 0:

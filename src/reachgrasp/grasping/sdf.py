@@ -34,7 +34,7 @@ class SDFGrid:
         return self.lo + (self.shape - 1) * self.pitch
 
     def query(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Signed distance ``(...)`` and unit outward gradient ``(..., 3)`` at ``points (..., 3)``."""
+        """Signed distance ``(...)`` and unit outward gradient ``(..., 3)`` at ``points``."""
         p = np.ascontiguousarray(np.asarray(points, dtype=np.float64).reshape(-1, 3))
         d = np.empty(p.shape[0])
         g = np.empty((p.shape[0], 3))

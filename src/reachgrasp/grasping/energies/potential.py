@@ -83,9 +83,11 @@ def scaled_forces(d_mm, cos, normals, mu, n_edges):
         dirs[3, 1] = -1.0
         dirs[4, 2] = 1.0
         dirs[5, 2] = -1.0
-        dirs[6, 0] = -mx
-        dirs[6, 1] = -my
-        dirs[6, 2] = -mz
+        mn = np.sqrt(mx * mx + my * my + mz * mz)
+        if mn > 1e-9 * F.shape[0]:  # only a well-defined mean direction
+            dirs[6, 0] = -mx / mn
+            dirs[6, 1] = -my / mn
+            dirs[6, 2] = -mz / mn
         q = 7
         for i in range(nc):
             if s[i] > 0.0:

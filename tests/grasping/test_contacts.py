@@ -1,0 +1,119 @@
+"""Legality, virtual contacts and autograsp (with Barrett breakaway)."""
+
+import numpy as np
+import pytest
+
+from reachgrasp.grasping.contacts import (
+    CollisionWorld,
+    autograsp,
+    is_legal,
+    table_plane,
+    virtual_contacts,
+)
+from reachgrasp.grasping.hands import load_hand
+from reachgrasp.grasping.objects import load_object
+from reachgrasp.grasping.quality import epsilon_6d
+from reachgrasp.robots.geometry import Sphere
+
+
+@pytest.fixture(scope="module")
+def fetch():
+    return load_hand("fetch_gripper")
+
+
+@pytest.fixture(scope="module")
+def barrett():
+    return load_hand("barrett")
+
+
+@pytest.fixture(scope="module")
+def box():
+    return load_object("box:0.06:0.05:0.12")
+
+
+def fetch_pose_over_box():
+    """Gripper approach (+x) pointing down (-z), fingers along object y; tests set the height."""
+    T = np.eye(4)
+    T[:3, :3] = np.column_stack([[0, 0, -1], [0, 1, 0], [1, 0, 0]])
+    return T
+
+
+def test_legality_object_table_and_obstacles(fetch, box):
+    world = CollisionWorld(box)
+    q_open = fetch.joint_values(np.array([0.05]))
+    T = fetch_pose_over_box()
+    T[2, 3] = 0.5
+    assert is_legal(fetch, world, T, q_open)
+    T[2, 3] = 0.10  # pads straddle the 5 cm wide box: legal while open
+    assert is_legal(fetch, world, T, q_open)
+    assert not is_legal(fetch, world, T, fetch.joint_values(np.array([0.0])))  # closed: inside
+    T[2, 3] = 0.05  # palm pushed into the top of the box
+    assert not is_legal(fetch, world, T, q_open)
+    T2 = T.copy()
+    T2[2, 3] = 0.5
+    blocked = CollisionWorld(box, [Sphere(pose=T2, radius=0.06)])
+    assert not is_legal(fetch, blocked, T2, q_open)
+    below = T.copy()
+    below[:3, 3] = [0.3, 0, 0.02]  # beside the box but through the table
+    assert is_legal(fetch, world, below, q_open)
+    assert not is_legal(fetch, CollisionWorld(box, [table_plane(box)]), below, q_open)
+
+
+def test_virtual_contact_distances_and_alignment(fetch, box):
+    T = fetch_pose_over_box()
+    T[2, 3] = 0.10
+    vc = virtual_contacts(fetch, box, T, np.array([0.04]))
+    # pad contacts (4 first) face the 5 cm wide box sides from 4 cm - 2.5 cm = 1.5 cm away
+    assert np.allclose(vc.distance[:4], 0.015, atol=1.5e-3)
+    assert np.all(vc.cos[:4] > 0.99)
+    assert vc.mu[0] == pytest.approx(1.0)  # rubber pad on plastic
+
+
+def test_fetch_autograsp_squeezes_both_pads(fetch, box):
+    world = CollisionWorld(box)
+    T = fetch_pose_over_box()
+    T[2, 3] = 0.10
+    ag = autograsp(fetch, world, T, np.array([0.05]))
+    links = {c.link for c in ag.contacts}
+    assert links == {"r_gripper_finger_link", "l_gripper_finger_link"}
+    assert np.allclose(ag.joints, 0.025, atol=1.5e-3)
+    assert is_legal(fetch, world, T, ag.joints)
+    for c in ag.contacts:
+        assert abs(abs(c.point[1]) - 0.025) < 1.5e-3
+        assert np.dot(c.normal, [0, -np.sign(c.point[1]), 0]) > 0.98  # pushes into the box
+    q = epsilon_6d(np.array([c.point for c in ag.contacts]),
+                   np.array([c.normal for c in ag.contacts]),
+                   np.array([c.mu for c in ag.contacts]), box.center_of_mass, box.max_radius)
+    assert q.epsilon > 0
+
+
+def test_barrett_breakaway_distal_keeps_closing(barrett):
+    # a small bar in the thumb's proximal sweep, near its flexion axis
+    bar = load_object("box:0.04:0.01:0.01", pitch=0.002)
+    world = CollisionWorld(bar)
+    T = np.eye(4)
+    T[:3, 3] = [0, 0.06, -0.02]
+    ag = autograsp(barrett, world, T, np.zeros(4))
+    q = dict(zip([j.name for j in barrett.joints], ag.joints, strict=True))
+    assert {c.link for c in ag.contacts} == {"f3_proximal"}
+    assert q["f3_prox"] < np.deg2rad(60)  # blocked early
+    coupled = (q["f3_prox"] - np.deg2rad(5)) / 3 + np.deg2rad(40)
+    assert q["f3_dist"] > coupled + np.deg2rad(20)  # distal kept closing
+    assert q["f1_prox"] == pytest.approx(2.513 + np.deg2rad(5), abs=1e-6)  # free fingers close
+    assert is_legal(barrett, world, T, ag.joints)
+
+
+def test_barrett_wraps_a_cylinder_in_force_closure(barrett):
+    cyl = load_object("cylinder:0.03:0.3")
+    world = CollisionWorld(cyl)
+    T = np.eye(4)
+    T[:3, :3] = np.column_stack([[0, 0, 1], [0, 1, 0], [-1, 0, 0]])
+    T[:3, 3] = [0.032, 0, 0.15]
+    assert is_legal(barrett, world, T, barrett.joint_values(np.zeros(4)))
+    ag = autograsp(barrett, world, T, np.zeros(4))
+    links = {c.link for c in ag.contacts}
+    assert {"f1_distal", "f2_distal", "f3_distal"} <= links
+    q = epsilon_6d(np.array([c.point for c in ag.contacts]),
+                   np.array([c.normal for c in ag.contacts]),
+                   np.array([c.mu for c in ag.contacts]), cyl.center_of_mass, cyl.max_radius)
+    assert q.epsilon > 0

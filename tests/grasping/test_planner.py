@@ -1,0 +1,73 @@
+"""End-to-end planning, parallel chains and the ``reachgrasp plan`` command."""
+
+import json
+
+import numpy as np
+import pytest
+
+from reachgrasp.cli import main
+from reachgrasp.grasping.planner import GraspPlanner, PlannerConfig, plan_grasps
+
+
+def test_fetch_box_plan_finds_force_closure():
+    res = plan_grasps("fetch_gripper", "box:0.06:0.05:0.12", steps=2500, seed=1, candidates=20)
+    assert 10 <= len(res.grasps) <= 20  # distinct states only (duplicates merged)
+    assert res.force_closure_fraction >= 0.5
+    g = res.grasps[0]
+    assert g.pose_object.shape == (4, 4) and np.allclose(g.pose_world, g.pose_object)
+    assert g.epsilon > 0 and g.contacts and all(c.mu == 1.0 for c in g.contacts)
+    assert res.steps == 2500 and res.attempts >= 2500
+    assert "contact" in g.terms or "potential" in g.terms
+    energies = [x.energy for x in res.grasps if x.force_closure]
+    assert energies == sorted(energies)
+
+
+def test_world_pose_and_table():
+    Tw = np.eye(4)
+    Tw[:3, 3] = [0.8, 0.1, 0.7]
+    p = GraspPlanner("fetch_gripper", "box:0.06:0.05:0.12", table=True, object_pose_world=Tw,
+                     config=PlannerConfig(steps=800, candidates=20))
+    res = p.plan()
+    for g in res.grasps:
+        assert np.allclose(g.pose_world, Tw @ g.pose_object)
+        # nothing of the hand below the table top (z = 0 in the object frame)
+        poses = p.hand.fk(g.pose_object, g.dofs)
+        for lk, T in zip(p.hand.links, poses, strict=True):
+            if len(lk.points):
+                assert (lk.points @ T[:3, :3].T + T[:3, 3])[:, 2].min() > -1e-3
+
+
+def test_parallel_chains_merge():
+    p = GraspPlanner("fetch_gripper", "sphere:0.04",
+                     config=PlannerConfig(steps=400, chains=2, processes=2, candidates=20))
+    res = p.plan()
+    assert res.chains == 2 and res.attempts >= 800
+    assert 0 < len(res.grasps) <= 20
+
+
+def test_cli_plan_writes_json(tmp_path):
+    out = tmp_path / "g.json"
+    png = tmp_path / "e.png"
+    rc = main(["plan", "--hand", "fetch_gripper", "--object", "cylinder:0.03:0.15",
+               "--steps", "600", "--seed", "2", "-o", str(out), "--plot-energy", str(png),
+               "--quiet"])
+    assert rc == 0 and png.stat().st_size > 1000
+    d = json.loads(out.read_text())
+    assert d["steps"] == 600 and d["seed"] == 2 and d["hand"] == "fetch_gripper"
+    assert set(d["object"]) >= {"name", "center_of_mass", "max_radius"}
+    assert d["seconds"] > 0
+    g = d["grasps"][0]
+    assert np.array(g["pose_object"]).shape == (4, 4)
+    assert {"dofs", "energy", "epsilon", "volume", "contacts"} <= set(g)
+    for c in g["contacts"]:
+        assert set(c) >= {"point", "normal", "link", "mu"}
+    assert not list(tmp_path.glob(".*.tmp"))  # atomic write leaves no temp file
+
+
+def test_cli_errors_are_one_line(capsys):
+    assert main(["plan", "--hand", "nope", "--object", "mug", "-o", "/tmp/x.json"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("reachgrasp: error:") and err.count("\n") == 1
+    assert main(["plan", "--object", "cylinder:x:1", "-o", "/tmp/x.json"]) == 2
+    with pytest.raises(SystemExit):
+        main(["plan", "--object", "mug", "--steps", "0"])
