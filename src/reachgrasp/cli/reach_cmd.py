@@ -210,7 +210,6 @@ def register(subparsers) -> None:
     s.add_argument("-o", "--output", required=True)
     s.set_defaults(func=_cmd_plot)
 
-    # ------------------------------------------------------------------------------------
-    # LEAD: `reach build` goes here (IK-based map build in reachgrasp.reachability.build),
-    # e.g. s = sub.add_parser("build", ...); s.set_defaults(func=_cmd_build).
-    # ------------------------------------------------------------------------------------
+    from reachgrasp.cli.reach_build_cmd import add_build_parser
+
+    add_build_parser(sub)

@@ -1,0 +1,54 @@
+"""``reachgrasp reach build``: offline reachability map build (progress bar, resumable)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+from pathlib import Path
+
+
+def add_build_parser(sub: argparse._SubParsersAction) -> None:
+    s = sub.add_parser("build", help="build a reachability map with collision-aware IK")
+    s.add_argument("--robot", default="fetch", help="bundled robot name or URDF path")
+    s.add_argument("--base", default=None, help="base link (URDF robots; default: grid frame)")
+    s.add_argument("--grid", default="fetch-paper",
+                   help="grid preset (fetch-paper, fetch-dense, staubli-barrett-paper, "
+                        "test-coarse)")
+    s.add_argument("-o", "--output", required=True, help="output .reach file")
+    s.add_argument("--workers", type=int, default=None, help="threads (default: all cores)")
+    s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--ratio", type=float, default=1.0, help="SDF metric ratio r")
+    s.add_argument("--sdf-method", choices=["edt", "fmm"], default="edt")
+    s.add_argument("--no-progress", action="store_true")
+    s.add_argument("--json", action="store_true", help="print a JSON summary")
+    s.set_defaults(func=cmd_build)
+
+
+def cmd_build(args) -> int:
+    from reachgrasp.reachability.build import build_map
+    from reachgrasp.reachability.grid import preset
+    from reachgrasp.reachability.storage import save
+    from reachgrasp.robots.registry import load_robot
+
+    spec = preset(args.grid)
+    robot = load_robot(args.robot, tip=spec.link, base=args.base or spec.frame)
+    out = Path(args.output)
+    chunks = out.with_name(out.name + ".chunks")
+    rmap = build_map(robot, spec, seed=args.seed, workers=args.workers, chunk_dir=chunks,
+                     progress=not args.no_progress, sdf_method=args.sdf_method,
+                     ratio=args.ratio)
+    save(rmap, out)
+    shutil.rmtree(chunks, ignore_errors=True)
+    summary = {"output": str(out), "robot": rmap.robot, "grid": args.grid,
+               "cells": rmap.spec.n_cells, "reachable": rmap.n_reachable,
+               "build_seconds": round(rmap.timings["build_seconds"], 3),
+               "sdf_seconds": round(rmap.timings["sdf_seconds"], 4),
+               "resumed_chunks": rmap.build["resumed_chunks"]}
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        print(f"{summary['reachable']:,} of {summary['cells']:,} poses reachable "
+              f"({summary['reachable'] / summary['cells']:.1%}); build "
+              f"{summary['build_seconds']:.1f} s, SDF {summary['sdf_seconds']:.2f} s -> {out}")
+    return 0

@@ -1,0 +1,312 @@
+"""Offline build of a reachability map (the paper's Algorithm 1), chunked and resumable.
+
+Every grid pose (the reachability link's pose in the robot base frame, metres / ZYX rpy) is
+checked with the collision-aware IK of :mod:`reachgrasp.robots.ik`. The grid is cut into
+independent *chunks*, one per (x, y) column (all z and orientations), so that:
+
+* chunks can run anywhere behind the :class:`ChunkExecutor` interface (here: in-process with
+  every core through numba threads; a cluster executor only has to call :func:`solve_chunk`);
+* each finished chunk is written atomically to ``<output>.chunks/`` and a restarted build
+  (after Ctrl-C or ``kill -9``) only solves the chunks that are missing;
+* the result depends only on the seed: chunk ``c`` uses IK seed ``seed * 1_000_003 + c``, and
+  a second pass inside the chunk retries failed cells from the joint solution of a reachable
+  neighbour cell (z +- 1 and each angle +- 1, wrapped), so the map is identical whatever the
+  number of workers.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tempfile
+import time
+from collections.abc import Callable, Iterable, Iterator
+from dataclasses import asdict, dataclass, replace
+from pathlib import Path
+from typing import Protocol
+
+import numpy as np
+
+from reachgrasp.errors import FileFormatError, InputError
+from reachgrasp.reachability.grid import GridSpec
+from reachgrasp.reachability.storage import ReachabilityMap
+from reachgrasp.robots.geometry import shape_to_dict
+from reachgrasp.robots.ik import IKSettings, IKSolver
+from reachgrasp.robots.registry import Robot
+
+#: IK budget of the map build: fewer random restarts than a one-off query, because the
+#: propagation passes retry every failed cell from its reachable neighbours' solutions.
+BUILD_IK_SETTINGS = IKSettings(restarts=6, collision_restarts=12)
+
+__all__ = ["BUILD_IK_SETTINGS", "ChunkResult", "ChunkExecutor", "LocalExecutor", "solve_chunk",
+           "build_map", "chunk_count", "propagate_xy"]
+
+
+@dataclass
+class ChunkResult:
+    """Outcome of one (x, y) column: reachability and joint values of its cells."""
+
+    chunk: int
+    reachable: np.ndarray  # (cells_per_chunk,) bool, C order over (z, roll, pitch, yaw)
+    q: np.ndarray  # (cells_per_chunk, dof) float32, NaN where unreachable
+    seconds: float
+
+
+class ChunkExecutor(Protocol):
+    """Runs ``fn(chunk_id)`` for every chunk id and yields the results in any order."""
+
+    def run(self, fn: Callable[[int], ChunkResult], chunks: Iterable[int]
+            ) -> Iterator[ChunkResult]: ...
+
+
+class LocalExecutor:
+    """In-process executor: chunks one after another, each using ``workers`` numba threads."""
+
+    def __init__(self, workers: int | None = None) -> None:
+        self.workers = workers
+
+    def run(self, fn, chunks):
+        import numba
+
+        n = numba.config.NUMBA_NUM_THREADS
+        w = n if self.workers is None else max(1, min(int(self.workers), n))
+        prev = numba.get_num_threads()
+        numba.set_num_threads(w)
+        try:
+            for c in chunks:
+                yield fn(c)
+        finally:
+            numba.set_num_threads(prev)
+
+
+def chunk_count(spec: GridSpec) -> int:
+    nx, ny = spec.shape[:2]
+    return nx * ny
+
+
+def _cells_per_chunk(spec: GridSpec) -> int:
+    return int(np.prod(spec.shape[2:]))
+
+
+def _neighbour_seeds(ok: np.ndarray, q: np.ndarray, shape: tuple[int, ...],
+                     fresh: np.ndarray) -> np.ndarray:
+    """For each cell, the joint values of a ``fresh`` reachable neighbour (NaN row if none).
+
+    Neighbours are z +- 1 (not wrapped) and roll / pitch / yaw +- 1 (wrapped).
+    """
+    dof = q.shape[1]
+    src = (ok & fresh).reshape(shape)
+    qg = q.reshape(shape + (dof,))
+    seeds = np.full(shape + (dof,), np.nan)
+    have = np.zeros(shape, dtype=bool)
+    for axis in range(4):
+        for step in (1, -1):
+            if axis == 0:  # z is not periodic: shift without wrap
+                src_ok = np.zeros_like(src)
+                src_q = np.full_like(qg, np.nan)
+                if step == 1:
+                    src_ok[1:], src_q[1:] = src[:-1], qg[:-1]
+                else:
+                    src_ok[:-1], src_q[:-1] = src[1:], qg[1:]
+            else:
+                src_ok = np.roll(src, step, axis=axis)
+                src_q = np.roll(qg, step, axis=axis)
+            take = src_ok & ~have
+            seeds[take] = src_q[take]
+            have |= take
+    return seeds.reshape(-1, dof)
+
+
+def solve_chunk(solver: IKSolver, spec: GridSpec, chunk: int, seed: int,
+                retry_settings: IKSettings | None = None, max_passes: int = 6) -> ChunkResult:
+    """Solve every cell of one (x, y) column.
+
+    A plain pass with random restarts, then up to ``max_passes`` propagation passes that
+    retry each failed cell from the solution of a neighbour found in the previous pass.
+    """
+    t0 = time.perf_counter()
+    m = _cells_per_chunk(spec)
+    flat = np.arange(chunk * m, (chunk + 1) * m, dtype=np.int64)
+    T = spec.matrices_of(flat)
+    s = seed * 1_000_003 + chunk
+    res = solver.solve(T, seed=s)
+    ok, q = res.success.copy(), res.q.copy()
+    fresh = ok.copy()
+    rs = retry_settings or replace(solver.settings, restarts=0, collision_restarts=2)
+    for k in range(max_passes):
+        if not fresh.any() or ok.all():
+            break
+        seeds = _neighbour_seeds(ok, q, spec.shape[2:], fresh)
+        retry = ~ok & np.all(np.isfinite(seeds), axis=1)
+        if not retry.any():
+            break
+        r2 = solver.solve(T[retry], seeds=seeds[retry], seed=s + 7 * (k + 1), settings=rs)
+        idx = np.nonzero(retry)[0]
+        fresh = np.zeros_like(ok)
+        fresh[idx[r2.success]] = True
+        ok[idx] = r2.success
+        q[idx[r2.success]] = r2.q[r2.success]
+    return ChunkResult(chunk, ok, q.astype(np.float32), time.perf_counter() - t0)
+
+
+def propagate_xy(solver: IKSolver, spec: GridSpec, reachable: np.ndarray, q: np.ndarray,
+                 seed: int, settings: IKSettings, max_passes: int = 4) -> int:
+    """Retry unreachable cells from reachable x / y neighbours (across chunks), in place.
+
+    Runs after all chunks, on the assembled map, so it does not depend on how chunks were
+    scheduled. Returns the number of cells added.
+    """
+    shape = spec.shape
+    dof = q.shape[1]
+    ok = reachable.reshape(shape)
+    qg = q.reshape(shape + (dof,))
+    fresh = ok.copy()
+    added = 0
+    for k in range(max_passes):
+        seeds = np.full(shape + (dof,), np.nan)
+        have = np.zeros(shape, dtype=bool)
+        for axis in (0, 1):
+            for step in (1, -1):
+                src_ok = np.zeros_like(fresh)
+                src_q = np.full_like(qg, np.nan)
+                a = [slice(None)] * 6
+                b = [slice(None)] * 6
+                a[axis], b[axis] = (slice(1, None), slice(None, -1)) if step == 1 else \
+                    (slice(None, -1), slice(1, None))
+                src_ok[tuple(a)] = fresh[tuple(b)]
+                src_q[tuple(a)] = qg[tuple(b)]
+                take = src_ok & ~have & ~ok
+                seeds[take] = src_q[take]
+                have |= take
+        idx = np.flatnonzero(have)
+        if len(idx) == 0:
+            break
+        T = spec.matrices_of(idx)
+        r = solver.solve(T, seeds=seeds.reshape(-1, dof)[idx], seed=seed * 31 + k,
+                         settings=settings)
+        fresh = np.zeros_like(ok)
+        good = idx[r.success]
+        fresh.ravel()[good] = True
+        ok.ravel()[good] = True
+        qg.reshape(-1, dof)[good] = r.q[r.success]
+        added += len(good)
+        if len(good) == 0:
+            break
+    return added
+
+
+def _build_key(robot: Robot, spec: GridSpec, seed: int, settings: IKSettings) -> str:
+    blob = json.dumps({"model": robot.model.model_hash, "spec": spec.to_dict(), "seed": seed,
+                       "ik": asdict(settings), "margin": robot.collision.margin,
+                       "fixtures": [shape_to_dict(f) for f in robot.fixtures]},
+                      sort_keys=True, default=str)
+    return hashlib.sha256(blob.encode()).hexdigest()[:16]
+
+
+def _write_chunk(d: Path, key: str, r: ChunkResult) -> None:
+    fd, tmp = tempfile.mkstemp(dir=d, suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            np.savez(f, key=np.array(key), chunk=r.chunk, reachable=r.reachable, q=r.q,
+                     seconds=r.seconds)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, d / f"chunk_{r.chunk:06d}.npz")
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def _read_chunks(d: Path, key: str, m: int, dof: int) -> dict[int, ChunkResult]:
+    done = {}
+    for p in sorted(d.glob("chunk_*.npz")):
+        try:
+            with np.load(p) as z:
+                if str(z["key"]) != key:
+                    continue  # from another build: ignore, it will be overwritten
+                r = ChunkResult(int(z["chunk"]), z["reachable"].astype(bool),
+                                z["q"].astype(np.float32), float(z["seconds"]))
+        except Exception:
+            continue  # a damaged chunk is simply solved again
+        if r.reachable.shape == (m,) and r.q.shape == (m, dof):
+            done[r.chunk] = r
+    return done
+
+
+def build_map(robot: Robot, spec: GridSpec, *, seed: int = 0, workers: int | None = None,
+              settings: IKSettings | None = None, chunk_dir: str | Path | None = None,
+              executor: ChunkExecutor | None = None, progress: bool = True,
+              sdf_method: str = "edt", ratio: float = 1.0) -> ReachabilityMap:
+    """Build the reachability map of ``robot`` over ``spec`` (see module docstring).
+
+    ``chunk_dir`` holds finished chunks for resuming (None: no resume, nothing on disk).
+    The returned map carries the SDF (``sdf_method``, ``ratio``) and build metadata.
+    """
+    model = robot.model
+    if spec.link != model.tip or spec.frame != model.base:
+        raise InputError(f"grid is for link '{spec.link}' in frame '{spec.frame}' but the robot "
+                         f"model is {model.base} -> {model.tip}")
+    settings = settings or BUILD_IK_SETTINGS
+    t_start = time.perf_counter()
+    solver = IKSolver(model, robot.collision, settings)
+    n_chunks = chunk_count(spec)
+    m = _cells_per_chunk(spec)
+    key = _build_key(robot, spec, seed, settings)
+    done: dict[int, ChunkResult] = {}
+    cdir = Path(chunk_dir) if chunk_dir is not None else None
+    if cdir is not None:
+        if cdir.exists() and not cdir.is_dir():
+            raise FileFormatError(f"chunk directory {cdir} exists and is not a directory")
+        cdir.mkdir(parents=True, exist_ok=True)
+        done = _read_chunks(cdir, key, m, model.dof)
+    todo = [c for c in range(n_chunks) if c not in done]
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=n_chunks * m, initial=len(done) * m, unit="cell", unit_scale=True,
+                   desc=f"reach {robot.name}", smoothing=0.1)
+        bar.set_postfix(reachable=sum(int(r.reachable.sum()) for r in done.values()))
+    ex = executor or LocalExecutor(workers)
+    n_reach = sum(int(r.reachable.sum()) for r in done.values())
+    try:
+        for r in ex.run(lambda c: solve_chunk(solver, spec, c, seed), todo):
+            done[r.chunk] = r
+            n_reach += int(r.reachable.sum())
+            if cdir is not None:
+                _write_chunk(cdir, key, r)
+            if bar is not None:
+                bar.update(m)
+                bar.set_postfix(reachable=n_reach)
+    finally:
+        if bar is not None:
+            bar.close()
+    reachable = np.concatenate([done[c].reachable for c in range(n_chunks)])
+    q = np.concatenate([done[c].q for c in range(n_chunks)])
+    import numba
+
+    prev = numba.get_num_threads()
+    if workers is not None:
+        numba.set_num_threads(max(1, min(int(workers), numba.config.NUMBA_NUM_THREADS)))
+    try:
+        added = propagate_xy(solver, spec, reachable, q, seed,
+                             replace(settings, restarts=0, collision_restarts=2))
+    finally:
+        numba.set_num_threads(prev)
+    reachable = reachable.reshape(spec.shape)
+    flat = np.nonzero(reachable.ravel())[0]
+    build_seconds = time.perf_counter() - t_start
+    rmap = ReachabilityMap(
+        spec=spec, reachable=reachable, joint_indices=flat, joint_values=q[flat],
+        joint_names=model.joint_names, robot=robot.name, model_hash=model.model_hash,
+        fixtures=[shape_to_dict(f) for f in robot.fixtures],
+        build={"seed": seed, "workers": workers, "ik": asdict(settings),
+               "collision_margin": robot.collision.margin, "chunks": n_chunks,
+               "resumed_chunks": n_chunks - len(todo), "key": key,
+               "cells_added_by_xy_propagation": added},
+        timings={"build_seconds": build_seconds,
+                 "chunk_seconds_sum": float(sum(r.seconds for r in done.values())),
+                 "cells_per_second": spec.n_cells / build_seconds})
+    return rmap.with_sdf(method=sdf_method, ratio=ratio)
