@@ -110,3 +110,29 @@ def test_bad_arguments(spec):
         compute_sdf(good, spec, ratio=0.0)
     with pytest.raises(InputError, match="res_rot"):
         compute_sdf(good, spec, res_rot=-1.0)
+
+
+@pytest.mark.parametrize("long_axis", [4, 5])
+def test_long_periodic_axis_is_exact(long_axis):
+    # 20 cells on pitch (lower-envelope pass with wrap-around tiling, not brute force) or on
+    # yaw (the first pass, straight from the map)
+    steps = {4: (np.pi / 10, np.pi), 5: (np.pi, np.pi / 10)}[long_axis]
+    spec = GridSpec(0, 0.2, 0.1, 0, 0.2, 0.1, 0, 0.2, 0.1, -np.pi, np.pi, np.pi,
+                    -np.pi, np.pi, steps[0], -np.pi, np.pi, steps[1])
+    assert spec.shape[long_axis] == 20 and spec.periodic[long_axis]
+    for seed, frac in ((0, 0.05), (1, 0.5), (2, 0.9)):
+        reach = np.random.default_rng(seed).random(spec.shape) < frac
+        for ratio in (0.5, 1.0, 3.0):
+            sdf, _ = compute_sdf(reach, spec, ratio=ratio)
+            np.testing.assert_allclose(sdf, brute_force(reach, spec, axis_spacing(spec, ratio)),
+                                       atol=1e-5)
+    # a single reachable ring cell: distances wrap both ways
+    one = np.zeros(spec.shape, bool)
+    one[0, 0, 0, 0, 0, 0] = True
+    sdf, _ = compute_sdf(one, spec)
+    idx = [0, 0, 0, 0, 0, 0]
+    got = []
+    for k in (1, 19, 10):
+        idx[long_axis] = k
+        got.append(sdf[tuple(idx)])
+    np.testing.assert_allclose(got, [-0.5, -0.5, -9.5])

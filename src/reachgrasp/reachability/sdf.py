@@ -27,7 +27,7 @@ with ``L`` the grid diagonal in the same units (finite, never a crash).
 
 Methods: ``"edt"`` (default) is an exact separable Euclidean distance transform
 (Felzenszwalb-Huttenlocher lower envelope of parabolas per axis; periodic axes by tiling each
-line with half a period on either side, or brute force on rings of <= 4 cells), numba-compiled
+line with half a period on either side, or brute force on rings of <= 16 cells), numba-compiled
 and parallel over lines. ``"fmm"`` calls scikit-fmm
 (``skfmm.distance(binary - 0.5, dx=spacing, periodic=...)``), the reference's method.
 Both return float32.
@@ -48,6 +48,7 @@ __all__ = ["compute_sdf", "axis_spacing", "METHODS"]
 
 METHODS = ("edt", "fmm")
 _INF = np.inf
+_RING_MAX = 16  # periodic lines up to this length use the brute-force O(n^2) pass
 
 
 def axis_spacing(spec: GridSpec, ratio: float = 1.0, res_trans: float | None = None,
@@ -115,15 +116,15 @@ def _dt_line(f, n, w, periodic, out, pos, fv, z):
 
 
 @njit(cache=True, nogil=True)
-def _dt_ring_small(f, n, w, out):
-    """Brute-force 1-D pass on a short periodic line (e.g. a roll axis of 2 cells)."""
+def _dt_ring_small(f, n, cost, out):
+    """Brute-force 1-D pass on a short periodic line; ``cost[d]`` = (wrap distance d * w)^2."""
     for p in range(n):
         best = f[p]
         for q in range(n):
-            d = abs(p - q)
-            if n - d < d:
-                d = n - d
-            v = f[q] + (d * w) * (d * w)
+            d = p - q
+            if d < 0:
+                d = -d
+            v = f[q] + cost[d]
             if v < best:
                 best = v
         out[p] = best
@@ -141,6 +142,10 @@ def _edt_pass(D1, D2, A, n, B, w, periodic, nchunks):
         pos = np.empty(m + 1)
         fv = np.empty(m + 1)
         z = np.empty(m + 2)
+        cost = np.empty(n)
+        for d in range(n):
+            dd = min(d, n - d) * w
+            cost[d] = dd * dd
         lo = c * per
         hi = min(L, lo + per)
         for line in range(lo, hi):
@@ -150,8 +155,8 @@ def _edt_pass(D1, D2, A, n, B, w, periodic, nchunks):
             for D in (D1, D2):
                 for i in range(n):
                     f[i] = D[base + i * B]
-                if periodic and n <= 4:
-                    _dt_ring_small(f, n, w, out)
+                if periodic and n <= _RING_MAX:
+                    _dt_ring_small(f, n, cost, out)
                 else:
                     _dt_line(f, n, w, periodic, out, pos, fv, z)
                 for i in range(n):
