@@ -131,6 +131,25 @@ def propose(cur, lo, hi, jump, circ, T, max_tries, com, A_inv,
     return -max_tries
 
 
+@nb.njit(cache=True)
+def _state_distances(t, R, T, rho):
+    n = t.shape[0]
+    out = np.empty(n)
+    for i in range(n):
+        dx = t[i, 0] - T[0, 3]
+        dy = t[i, 1] - T[1, 3]
+        dz = t[i, 2] - T[2, 3]
+        dt = np.sqrt(dx * dx + dy * dy + dz * dz) / rho
+        tr = 0.0
+        for a in range(3):
+            for b in range(3):
+                tr += R[i, a, b] * T[a, b]
+        c = min(max((tr - 1.0) / 2.0, -1.0), 1.0)
+        dr = 0.5 * np.arccos(c) / np.pi
+        out[i] = max(dt, dr)
+    return out
+
+
 @dataclass
 class BestEntry:
     energy: float
@@ -154,10 +173,7 @@ class BestList:
         """GraspIt's state distance ``max(d_t, d_r)`` from pose ``T`` to every entry."""
         if not self.entries:
             return np.zeros(0)
-        dt = np.linalg.norm(self._t - T[:3, 3], axis=1) / self.rho
-        tr = np.einsum("nij,ij->n", self._R, T[:3, :3])
-        dr = 0.5 * np.arccos(np.clip((tr - 1.0) / 2.0, -1.0, 1.0)) / np.pi
-        return np.maximum(dt, dr)
+        return _state_distances(self._t, self._R, np.asarray(T, dtype=float), self.rho)
 
     def worst(self) -> float:
         return self.entries[-1].energy if self.entries else np.inf
@@ -175,8 +191,10 @@ class BestList:
         keep.append(BestEntry(float(energy), state))
         keep.sort(key=lambda e: e.energy)
         self.entries = keep[: self.size]
-        self._t = np.array([e.state.pose_object[:3, 3] for e in self.entries]).reshape(-1, 3)
-        self._R = np.array([e.state.pose_object[:3, :3] for e in self.entries]).reshape(-1, 3, 3)
+        self._t = np.ascontiguousarray(
+            np.array([e.state.pose_object[:3, 3] for e in self.entries]).reshape(-1, 3))
+        self._R = np.ascontiguousarray(
+            np.array([e.state.pose_object[:3, :3] for e in self.entries]).reshape(-1, 3, 3))
         return True
 
     def merge(self, other: BestList) -> None:
@@ -187,7 +205,8 @@ class BestList:
 
 @dataclass
 class ChainResult:
-    """One annealing chain: best states, energy trace per step (current and best), counts."""
+    """One annealing chain: best states, energy trace per step (current and best), counts;
+    ``seconds`` is wall time, ``extras['cpu_seconds']`` the process CPU time."""
 
     best: BestList
     energy_trace: np.ndarray
@@ -254,13 +273,17 @@ def run_chain(context: PlanningContext, energy, space: SearchSpace, steps: int,
     done = attempts = failed = evals = 0
     limit = 3 * steps + 100 if max_attempts is None else int(max_attempts)
     best_e = np.inf
+    kept = True  # the start state holds the first buffer
     t0 = time.perf_counter()
+    c0 = time.process_time()
     rand = np.random.default_rng(seed).random
     while done < steps and attempts < limit:
         attempts += 1
         t_nbr = schedule.neighbour_temperature(k)
         t_acc = schedule.acceptance_temperature(k)
-        buf = fresh()
+        if kept:
+            buf = fresh()
+            kept = False
         r = propose(cur_v, lo, hi, jump, circ, t_nbr, max_tries, *geo, *buf)
         evals += abs(r)
         if r < 0:
@@ -274,6 +297,7 @@ def run_chain(context: PlanningContext, energy, space: SearchSpace, steps: int,
             accept = np.exp((cur_e - e_new) * schedule.err_adj / t_acc) > rand()
         if accept:
             cur_v, cur_e, cur_state = buf[0], e_new, state
+            kept = True
             if best.consider(e_new, state) and e_new < best_e:
                 best_e = e_new
         e_trace[done] = cur_e
@@ -281,5 +305,7 @@ def run_chain(context: PlanningContext, energy, space: SearchSpace, steps: int,
         done += 1
         k += 1
     seconds = time.perf_counter() - t0
+    cpu = time.process_time() - c0
     return ChainResult(best, e_trace[:done], b_trace[:done], done, attempts, failed, evals,
-                       seconds, int(seed), {"final_state": cur_state, "final_energy": cur_e})
+                       seconds, int(seed), {"final_state": cur_state, "final_energy": cur_e,
+                                            "cpu_seconds": cpu})

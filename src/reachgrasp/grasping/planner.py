@@ -115,6 +115,8 @@ class GraspPlanner:
             schedule=asdict(cfg.schedule), energy_trace=first.energy_trace,
             best_trace=first.best_trace,
             extras={"steps_per_second": steps / max(anneal_s, 1e-9),
+                    "anneal_cpu_seconds": max(c.extras.get("cpu_seconds", c.seconds)
+                                              for c in chains),
                     "candidates": len(cands),
                     "force_closure_fraction_lowest_energy": fc_plain})
 
@@ -172,7 +174,7 @@ def _worker_chain(steps: int, seed: int) -> ChainResult:
     res = planner.run_chain(steps, seed)
     for e in res.best.entries:  # keep the return small: drop the shared context
         e.state.context = None
-    res.extras = {}
+    res.extras = {"cpu_seconds": res.extras.get("cpu_seconds", res.seconds)}
     return res
 
 

@@ -214,7 +214,13 @@ def hull_epsilon_3d(P):
         nf += 1
     vis = np.empty(cap, dtype=np.int64)
     edges = np.empty((3 * cap, 2), dtype=np.int64)
-    for p in range(m):
+    # far points first: the hull grows fast and most later points test as interior
+    key = np.empty(m)
+    for i in range(m):
+        key[i] = -((P[i, 0] - cx) ** 2 + (P[i, 1] - cy) ** 2 + (P[i, 2] - cz) ** 2)
+    order = np.argsort(key)
+    for oi in range(m):
+        p = order[oi]
         if p == i0 or p == i1 or p == i2 or p == i3:
             continue
         nv = 0
@@ -233,19 +239,20 @@ def hull_epsilon_3d(P):
                 edges[ne, 1] = F[f, (e + 1) % 3]
                 ne += 1
             alive[f] = False
-        if nf + ne > cap:  # compact dead faces
-            k = 0
-            for f in range(nf):
-                if alive[f]:
-                    F[k] = F[f]
-                    N[k] = N[f]
+        # compact: drop the faces just made invisible (keeps the scans over live faces)
+        k = 0
+        for f in range(nf):
+            if alive[f]:
+                if k != f:
+                    F[k, 0], F[k, 1], F[k, 2] = F[f, 0], F[f, 1], F[f, 2]
+                    N[k, 0], N[k, 1], N[k, 2], N[k, 3] = N[f, 0], N[f, 1], N[f, 2], N[f, 3]
                     alive[k] = True
-                    k += 1
-            for f in range(k, nf):
-                alive[f] = False
-            nf = k
-            if nf + ne > cap:
-                return -1.0
+                k += 1
+        for f in range(k, nf):
+            alive[f] = False
+        nf = k
+        if nf + ne > cap:
+            return -1.0
         for e in range(ne):
             a, b = edges[e, 0], edges[e, 1]
             horizon = True

@@ -7,7 +7,7 @@ between the contact normal and the direction to that point.
 
 from __future__ import annotations
 
-import numpy as np
+import numba as nb
 
 from reachgrasp.grasping.energies.base import Energy, register_energy
 
@@ -16,9 +16,18 @@ __all__ = ["ContactEnergy", "contact_energy"]
 M_TO_MM = 1000.0
 
 
+@nb.njit(cache=True)
+def contact_energy_kernel(distance_m, cos):
+    """Mean over contacts of ``d_mm + 50 (1 - cos)``."""
+    acc = 0.0
+    for i in range(distance_m.shape[0]):
+        acc += distance_m[i] * M_TO_MM + 50.0 * (1.0 - cos[i])
+    return acc / distance_m.shape[0]
+
+
 def _contact(state) -> float:
     vc = state.vc
-    return float(np.mean(vc.distance * M_TO_MM + 50.0 * (1.0 - vc.cos)))
+    return contact_energy_kernel(vc.distance, vc.cos)
 
 
 def contact_energy(state) -> float:
