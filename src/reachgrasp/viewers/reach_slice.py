@@ -9,7 +9,8 @@ At the grid height nearest ``z`` (metres, robot frame ``spec.frame``), the figur
   arrow per yaw cell, for the grid orientation nearest the given
   ``roll`` and ``pitch`` (default 0, 0: horizontal approaches): the arrow is the hand's
   approach direction (x axis of the reachability link, projected onto x-y), green if that
-  pose is reachable, red if not.
+  pose is reachable, red if not;
+* dashed outlines where embedded obstacles (``build["embedded_obstacles"]``) cut the slice.
 """
 
 from __future__ import annotations
@@ -21,6 +22,33 @@ import numpy as np
 from reachgrasp.errors import InputError
 
 __all__ = ["plot_slice"]
+
+
+def _draw_obstacles(axp, rmap, zc, xs, ys, dx, dy) -> None:
+    """Dashed outlines of embedded obstacles (``build["embedded_obstacles"]``) at height zc."""
+    from reachgrasp.errors import ReachgraspError
+    from reachgrasp.robots.geometry import shape_from_dict
+
+    recs = rmap.build.get("embedded_obstacles", [])
+    dicts = [d for rec in recs for d in rec.get("obstacles", [])]
+    if not dicts:
+        return
+    gx = np.linspace(xs[0] - dx / 2, xs[-1] + dx / 2, 4 * len(xs) + 1)
+    gy = np.linspace(ys[0] - dy / 2, ys[-1] + dy / 2, 4 * len(ys) + 1)
+    GX, GY = np.meshgrid(gx, gy, indexing="ij")
+    pts = np.stack([GX, GY, np.full_like(GX, zc)], axis=-1)
+    labelled = False
+    for d in dicts:
+        try:
+            sd = shape_from_dict(d).signed_distance(pts)
+        except ReachgraspError:  # e.g. a mesh file that is no longer there
+            continue
+        if sd.min() < 0 < sd.max():
+            axp.contour(gy, gx, sd, levels=[0.0], colors="0.25", linestyles="--",
+                        linewidths=1.5)
+            if not labelled:
+                axp.plot([], [], "--", color="0.25", label="embedded obstacle at this z")
+                labelled = True
 
 
 def plot_slice(rmap, z: float, out: str | Path, reduce: str = "max", roll: float = 0.0,
@@ -95,6 +123,7 @@ def plot_slice(rmap, z: float, out: str | Path, reduce: str = "max", roll: float
                 axp.quiver(Y[ok], X[ok], np.full(ok.sum(), u), np.full(ok.sum(), v),
                            color=col, angles="xy", scale_units="xy", scale=1.0,
                            width=0.0022, headwidth=4.0, headlength=4.5, alpha=0.95)
+    _draw_obstacles(axp, rmap, zc, xs, ys, dx, dy)
     axp.plot([0.0], [0.0], marker="*", ms=14, color="k", label=f"{spec.frame} origin")
     axp.set_xlabel("y (m)")
     axp.set_ylabel("x (m)")
