@@ -78,6 +78,30 @@ def _rss_mib(grid: str, method: str, ratio: float) -> float:
     return int(out.split()[-1]) / 1024.0
 
 
+def _bench_embed(repeats: int) -> None:
+    """Time embed_obstacles (two obstacles, SDF regeneration included) on fetch-paper."""
+    from reachgrasp.reachability.obstacles import embed_obstacles
+    from reachgrasp.reachability.storage import ReachabilityMap
+    from reachgrasp.robots.geometry import shape_from_dict
+
+    spec = preset("fetch-paper")
+    rmap = ReachabilityMap(spec, synthetic_map(spec)).with_sdf()
+    obstacles = [shape_from_dict({"type": "box", "size": [0.6, 1.2, 0.05], "xyz": [0.8, 0, 0.9]}),
+                 shape_from_dict({"type": "cylinder", "radius": 0.05, "length": 0.3,
+                                  "xyz": [0.5, 0.3, 1.05]})]
+    # a 6-sphere parallel-gripper-like hand along the approach (x) axis, link frame
+    hand = (np.array([[0.0, 0, 0], [0.08, 0, 0], [0.14, 0.04, 0], [0.14, -0.04, 0],
+                      [0.18, 0.04, 0], [0.18, -0.04, 0]]),
+            np.array([0.06, 0.05, 0.02, 0.02, 0.015, 0.015]))
+    embed_obstacles(rmap, obstacles)  # warm-up
+    for label, kw in (("cells (paper rule)", {}), ("cells + hand spheres", {"hand": hand})):
+        t, _, new = _measure(lambda kw=kw: embed_obstacles(rmap, obstacles, margin=0.02, **kw),
+                             repeats)
+        print(f"embed 2 obstacles on fetch-paper, {label}: {t:.3f} s "
+              f"({new.build['embedded_obstacles'][0]['cells_removed']:,} cells removed, "
+              f"SDF {new.sdf_info['seconds']:.3f} s)", flush=True)
+
+
 def main(argv=None):
     if argv is None and len(sys.argv) > 1 and sys.argv[1] == "--child":
         _child(sys.argv[2], sys.argv[3], float(sys.argv[4]))
@@ -90,6 +114,7 @@ def main(argv=None):
     ap.add_argument("--ratio", type=float, default=1.0)
     ap.add_argument("--no-fmm", action="store_true", help="skip scikit-fmm")
     ap.add_argument("--no-rss", action="store_true", help="skip the child-process RSS runs")
+    ap.add_argument("--no-embed", action="store_true", help="skip the obstacle-embedding timing")
     args = ap.parse_args(argv)
 
     import numba
@@ -133,6 +158,9 @@ def main(argv=None):
                   flush=True)
             row += [t_f, m_f, rss_f, agree, diff, mean_diff]
         rows.append(row)
+
+    if not args.map and "fetch-paper" in args.grids and not args.no_embed:
+        _bench_embed(args.repeats)
 
     print()
     hdr = (f"{'grid':<16}{'cells':>12}{'edt s':>9}{'edt MiB':>9}{'edt RSS':>9}"
