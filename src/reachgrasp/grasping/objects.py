@@ -110,29 +110,49 @@ def _revolved_mesh(profile: np.ndarray, sections: int = 64):
     return trimesh.creation.revolve(P, sections=sections)
 
 
-def _mesh_sdf_fn(mesh, spacing: float):
-    """Approximate signed distance of a closed mesh from dense oriented surface samples."""
+def _mesh_grid(mesh, lo, hi, pitch: float) -> SDFGrid:
+    """Signed-distance grid of a closed mesh: distances from dense oriented surface samples
+    (KD-tree), sign from a flood fill of the far-from-surface nodes connected to the lattice
+    boundary (outside) and, next to the surface, from the nearest sample's normal."""
     import trimesh
+    from scipy import ndimage
     from scipy.spatial import cKDTree
 
+    from reachgrasp.grasping.sdf import _unit_gradient, lattice
+
+    spacing = 0.5 * pitch
     count = int(np.clip(mesh.area / spacing**2, 5000, 400000))
     pts, fidx = trimesh.sample.sample_surface(mesh, count, seed=0)
-    nrm = mesh.face_normals[fidx]
+    nrm = np.vstack([mesh.face_normals[fidx], mesh.face_normals])
     pts = np.vstack([pts, mesh.triangles_center])
-    nrm = np.vstack([nrm, mesh.face_normals])
     tree = cKDTree(pts)
-
-    def fn(q):
-        d, idx = tree.query(q, k=8, workers=-1)
-        v = q[:, None, :] - pts[idx]
-        s = np.einsum("nkj,nkj->nk", v, nrm[idx])
-        sign = np.where(np.sum(np.sign(s) / (d + spacing), axis=1) >= 0, 1.0, -1.0)
-        dist = d[:, 0]
-        near = dist < 3 * spacing
-        dist = np.where(near, np.abs(s[:, 0]), dist)
-        return sign * dist
-
-    return fn
+    lo = np.asarray(lo, dtype=float)
+    q, shape = lattice(lo, hi, pitch)
+    # fine tree only near the surface (bounded queries are fast). A far node takes the
+    # closest surface sample of its nearest near-band node (Euclidean distance transform).
+    bound = 4.0 * pitch
+    d, idx = tree.query(q, k=1, distance_upper_bound=bound, workers=-1)
+    far_q = ~np.isfinite(d)
+    idx = np.where(far_q, 0, idx)
+    if far_q.any():
+        if far_q.all():
+            raise MeshError("mesh is too small for the SDF grid pitch")
+        _, nearest = ndimage.distance_transform_edt(far_q.reshape(shape), return_indices=True)
+        flat = np.ravel_multi_index(tuple(nearest.reshape(3, -1)), shape)
+        cp = pts[idx[flat]]
+        d = np.where(far_q, np.linalg.norm(q - cp, axis=1), d)
+    s = np.einsum("nj,nj->n", q - pts[idx], nrm[idx])
+    near = d < 1.5 * pitch
+    far = ~near.reshape(shape)
+    lab, _ = ndimage.label(far)
+    border = np.unique(np.concatenate([lab[0].ravel(), lab[-1].ravel(), lab[:, 0].ravel(),
+                                       lab[:, -1].ravel(), lab[:, :, 0].ravel(),
+                                       lab[:, :, -1].ravel()]))
+    outside = np.isin(lab, border[border > 0]).ravel()
+    sign = np.where(near, np.where(s >= 0, 1.0, -1.0), np.where(outside, 1.0, -1.0))
+    dist = np.where(d < 3 * spacing, np.abs(s), d)
+    vals = np.ascontiguousarray((sign * dist).reshape(shape))
+    return SDFGrid(lo, float(pitch), vals, np.ascontiguousarray(_unit_gradient(vals, pitch)))
 
 
 def _repair(mesh, name: str):
@@ -154,7 +174,10 @@ def _repair(mesh, name: str):
 
 def _finish(name, spec, mesh, fn, pitch, pad, material, com=None) -> GraspObject:
     lo, hi = mesh.bounds
-    grid = grid_from_function(fn, lo - pad, hi + pad, pitch)
+    if fn is None:
+        grid = _mesh_grid(mesh, lo - pad, hi + pad, pitch)
+    else:
+        grid = grid_from_function(fn, lo - pad, hi + pad, pitch)
     if com is None:
         com = np.asarray(mesh.center_mass if mesh.is_watertight and mesh.volume > 0
                          else mesh.centroid, dtype=float)
@@ -309,4 +332,4 @@ def _mesh_object(path: Path, name: str, spec: str, pitch: float, pad: float,
     if not np.all(np.isfinite(mesh.vertices)):
         raise MeshError(f"mesh {path} has non-finite vertices")
     mesh = _repair(mesh, name)
-    return _finish(name, spec, mesh, _mesh_sdf_fn(mesh, 0.5 * pitch), pitch, pad, material)
+    return _finish(name, spec, mesh, None, pitch, pad, material)

@@ -1,0 +1,77 @@
+"""The paper's reachability-aware energy (Algorithm 3, SA-Ours).
+
+The hand root pose in the object frame becomes the reachability link's pose in the robot
+base frame, ``T_robot_link = T_robot_object @ T_object_hand @ T_hand_link`` (the object pose
+is the planning context's ``object_pose_world``; ``T_hand_link`` comes from the robot model),
+whose interpolated SDF value is ``R`` (grid-cell units, positive = reachable). With the
+potential quality energy ``P`` and the contact energy ``C`` (GraspIt units)::
+
+    R > 0 and P < 0:   E = P + a1 * R      (a1 = -0.1)
+    R > 0 and P >= 0:  E = C + a2 * R      (a2 = -10)
+    R <= 0:            E = C + a3 * R      (a3 = -10)
+
+``R`` is left in ``state.terms["reachability"]``; ``P`` is computed only where ``R > 0``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from reachgrasp.errors import InputError
+from reachgrasp.grasping.energies.base import Energy, register_energy
+from reachgrasp.grasping.energies.contact import contact_energy
+from reachgrasp.grasping.energies.potential import potential_energy
+from reachgrasp.reachability.field import ReachabilityField, _query
+from reachgrasp.transforms import matrix_to_rpy
+
+__all__ = ["ReachabilityEnergy"]
+
+
+@register_energy("reachability", "sa_ours")
+class ReachabilityEnergy(Energy):
+    """SA-Ours: contacts + potential quality, biased by the reachability SDF.
+
+    Parameters
+    ----------
+    field: reachability SDF of the robot (plain or obstacle-embedded).
+    hand_to_link: 4x4 pose of the reachability link in the hand root frame (m).
+    a1, a2, a3: the paper's weights.
+    """
+
+    uses_potential = True
+
+    def __init__(self, field: ReachabilityField | None = None,
+                 hand_to_link: np.ndarray | None = None, a1: float = -0.1, a2: float = -10.0,
+                 a3: float = -10.0) -> None:
+        if field is None:
+            raise InputError("the reachability energy needs a reachability field (a scene)")
+        self.field = field
+        self.hand_to_link = np.eye(4) if hand_to_link is None else np.asarray(hand_to_link,
+                                                                              float)
+        self.a1, self.a2, self.a3 = float(a1), float(a2), float(a3)
+        self._P = np.empty((1, 6))
+        self._v = np.empty(1)
+        self._g = np.empty((0, 6))
+
+    def link_pose(self, state) -> np.ndarray:
+        """Reachability link pose in the robot base frame (4x4, m) for ``state``."""
+        return state.pose_world @ self.hand_to_link
+
+    def reachability(self, T_link: np.ndarray) -> float:
+        """Interpolated SDF value (grid-cell units) at a link pose (4x4, robot frame)."""
+        f = self.field
+        P = self._P
+        P[0, :3] = T_link[:3, 3]
+        P[0, 3:] = matrix_to_rpy(T_link[:3, :3])
+        _query(P, 0, 1, f._flat, f._shape, f._strides, f._mins, f._steps, f._periodic,
+               float(f.outside_cap), False, self._v, self._g)
+        return float(self._v[0])
+
+    def evaluate(self, state) -> float:
+        R = state.term("reachability", lambda s: self.reachability(self.link_pose(s)))
+        if R > 0:
+            P = potential_energy(state)
+            if P < 0:
+                return P + self.a1 * R
+            return contact_energy(state) + self.a2 * R
+        return contact_energy(state) + self.a3 * R

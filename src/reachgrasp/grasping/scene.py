@@ -1,0 +1,146 @@
+"""Planning scenes: robot, reachability map, hand, target object pose, table and obstacles.
+
+A scene file is YAML (all poses in the robot's base frame, metres, ZYX rpy in radians)::
+
+    name: fetch/demo
+    robot: fetch                      # bundled robot name (its fixtures come with it)
+    reachability: fetch-paper         # a grid preset (cached build) or a .reach path
+    hand: fetch_gripper               # optional: the robot's default hand
+    object: {spec: "cylinder:0.0375:0.25", xyz: [0.7, 0.0, 0.72], rpy: [0, 0, 0]}
+    table: {type: box, size: [0.8, 1.2, 0.72], xyz: [0.8, 0, 0.36]}     # optional
+    obstacles:                        # runtime obstacles (not in the offline map)
+      - {type: box, name: box1, size: [0.1, 0.1, 0.3], xyz: [0.6, 0.25, 0.87]}
+
+The object frame is the mesh frame of ``object.spec`` (for the primitives, the centre of the
+base, z up). Relative paths are resolved against the scene file's folder. Bundled scenes are
+named ``ROBOT/NAME`` (see :func:`bundled_scenes`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from reachgrasp.errors import InputError
+from reachgrasp.robots.geometry import Shape, shape_from_dict
+from reachgrasp.transforms import check_finite, pose_from_xyz_rpy
+
+__all__ = ["Scene", "load_scene", "bundled_scenes", "HAND_MOUNTS"]
+
+#: For each bundled robot: its default hand and the robot link that coincides with the
+#: hand description's root frame (so the hand-to-reachability-link transform comes from the
+#: robot model, not from a constant).
+HAND_MOUNTS = {
+    "fetch": ("fetch_gripper", "gripper_link"),
+    "staubli_barrett": ("barrett", "bh_palm_face"),
+}
+
+
+@dataclass
+class Scene:
+    """A grasping scene; ``object_pose`` and all shapes are in the robot base frame."""
+
+    name: str
+    robot: str
+    reachability: str
+    hand: str
+    hand_link: str
+    object_spec: str
+    object_pose: np.ndarray
+    table: Shape | None = None
+    obstacles: list[Shape] = field(default_factory=list)
+    source: Path | None = None
+
+    def world_shapes(self) -> list[Shape]:
+        """Table (if any) and runtime obstacles, robot base frame."""
+        return ([self.table] if self.table is not None else []) + list(self.obstacles)
+
+
+def _pose(d: dict, what: str) -> np.ndarray:
+    xyz = check_finite(f"{what} xyz", d.get("xyz", [0, 0, 0]))
+    rpy = check_finite(f"{what} rpy", d.get("rpy", [0, 0, 0]))
+    if xyz.shape != (3,) or rpy.shape != (3,):
+        raise InputError(f"{what}: xyz and rpy need 3 numbers each")
+    return pose_from_xyz_rpy(xyz, rpy)
+
+
+def scene_from_dict(d: dict, base_dir: Path | None = None, name: str = "") -> Scene:
+    """Build a :class:`Scene` from a parsed scene mapping (see module docstring)."""
+    from reachgrasp.robots.registry import BUNDLED
+
+    if not isinstance(d, dict):
+        raise InputError("a scene must be a mapping")
+    robot = str(d.get("robot", ""))
+    if robot not in BUNDLED:
+        raise InputError(f"scene robot '{robot}' is not a bundled robot "
+                         f"({', '.join(BUNDLED)})")
+    hand_default, link_default = HAND_MOUNTS[robot]
+    obj = d.get("object")
+    if not isinstance(obj, dict) or "spec" not in obj:
+        raise InputError("scene needs 'object' with a 'spec' (e.g. ycb:006_mustard_bottle)")
+    spec = str(obj["spec"])
+    if base_dir is not None and ":" not in spec and not Path(spec).is_absolute():
+        spec = str(base_dir / spec)
+    reach = str(d.get("reachability", ""))
+    if not reach:
+        raise InputError("scene needs 'reachability' (a grid preset or a .reach file)")
+    if reach.endswith(".reach") and base_dir is not None and not Path(reach).is_absolute():
+        reach = str(base_dir / reach)
+    table = shape_from_dict(d["table"], base_dir) if d.get("table") else None
+    obstacles = [shape_from_dict(o, base_dir) for o in d.get("obstacles") or []]
+    for i, o in enumerate(obstacles):
+        if not o.name:
+            o.name = f"obstacle{i}"
+    if table is not None and not table.name:
+        table.name = "table"
+    scene = Scene(name=str(d.get("name", name)), robot=robot, reachability=reach,
+                  hand=str(d.get("hand", hand_default)),
+                  hand_link=str(d.get("hand_link", link_default)), object_spec=spec,
+                  object_pose=_pose(obj, "object"), table=table, obstacles=obstacles,
+                  source=base_dir)
+    _check_object_clear(scene)
+    return scene
+
+
+def _check_object_clear(scene: Scene) -> None:
+    """The object's origin and centre must not lie inside the table or an obstacle."""
+    p = scene.object_pose[:3, 3]
+    for s in scene.obstacles:
+        if float(s.signed_distance(p[None])[0]) < 0:
+            raise InputError(f"scene '{scene.name}': the object is inside obstacle "
+                             f"'{s.name}'")
+    if scene.table is not None and float(scene.table.signed_distance(p[None])[0]) < -0.01:
+        raise InputError(f"scene '{scene.name}': the object is inside the table")
+
+
+def load_scene(name_or_path: str) -> Scene:
+    """Load a scene file, or a bundled scene by name (``fetch/crowded``)."""
+    import yaml
+
+    p = Path(name_or_path)
+    if not p.is_file():
+        bundled = bundled_scenes()
+        if name_or_path in bundled:
+            p = bundled[name_or_path]
+        else:
+            raise InputError(f"scene '{name_or_path}' is neither a file nor a bundled scene "
+                             "(see 'reachgrasp scenes')")
+    try:
+        data = yaml.safe_load(p.read_text())
+    except yaml.YAMLError as exc:
+        raise InputError(f"cannot parse scene {p}: {str(exc).splitlines()[0]}") from None
+    default = f"{p.parent.name}/{p.stem}"
+    return scene_from_dict(data, p.parent, name=default)
+
+
+def bundled_scenes() -> dict[str, Path]:
+    """Bundled scene names (``robot/name``) to their files."""
+    root = Path(str(resources.files("reachgrasp.evaluation") / "scenes"))
+    out = {}
+    if root.is_dir():
+        for f in sorted(root.glob("*/*.yaml")):
+            out[f"{f.parent.name}/{f.stem}"] = f
+    return out

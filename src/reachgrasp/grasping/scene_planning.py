@@ -1,0 +1,175 @@
+"""Reachability-aware planning in a scene, and the truth check of every grasp by real IK.
+
+:func:`prepare` turns a :class:`~reachgrasp.grasping.scene.Scene` into everything planning
+needs: the robot, its reachability map (plain and with the scene's table and obstacles
+embedded), the hand-to-reachability-link transform taken from the robot model, and a
+collision checker of the full scene (robot fixtures, table, obstacles, and the target object;
+the hand's own links are not checked against the object they grasp).
+
+:func:`verify` runs the collision-aware IK for the reachability link of each grasp, seeded
+from the stored joint solution of the nearest map cell; this, never the map, decides
+``ik_reachable``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from reachgrasp.errors import FileFormatError, InputError
+from reachgrasp.grasping.scene import Scene
+from reachgrasp.reachability.field import ReachabilityField
+from reachgrasp.reachability.storage import ReachabilityMap
+from reachgrasp.robots.collision import CollisionModel
+from reachgrasp.robots.geometry import Mesh, Shape
+from reachgrasp.robots.ik import IKResult, IKSolver
+from reachgrasp.robots.registry import Robot, load_robot
+from reachgrasp.transforms import invert, pose_to_xyz_rpy
+
+__all__ = ["PreparedScene", "prepare", "verify", "plan_scene", "hand_to_link"]
+
+
+@dataclass
+class PreparedScene:
+    """A scene ready for planning (frames: robot base frame unless stated)."""
+
+    scene: Scene
+    robot: Robot
+    rmap: ReachabilityMap  # as built offline
+    rmap_embedded: ReachabilityMap  # table + obstacles embedded
+    hand_to_link: np.ndarray  # reachability link pose in the hand root frame
+    collision: CollisionModel  # full scene checker for the truth IK
+    obj: object  # GraspObject
+    embed_seconds: float
+
+    def field(self, embed: bool = True) -> ReachabilityField:
+        return (self.rmap_embedded if embed else self.rmap).field()
+
+
+def hand_to_link(robot: Robot, hand_link: str) -> np.ndarray:
+    """Pose of the reachability link (the model tip) in the frame of ``hand_link`` (4x4)."""
+    m = robot.model
+    k_h, off_h = m.frame_of(hand_link)
+    k_t = m.n_frames - 1
+    if k_h != k_t:
+        raise InputError(f"hand link '{hand_link}' does not move rigidly with the "
+                         f"reachability link '{m.tip}'")
+    return invert(off_h) @ m.tip_offset
+
+
+def _load_map(scene: Scene, robot: Robot) -> ReachabilityMap:
+    from reachgrasp.reachability.cache import cached_map
+    from reachgrasp.reachability.storage import load
+
+    if scene.reachability.endswith(".reach"):
+        rmap = load(scene.reachability)
+    else:
+        rmap = cached_map(scene.robot, scene.reachability)
+    if rmap.robot != robot.name or rmap.model_hash != robot.model.model_hash:
+        raise FileFormatError(f"reachability file {scene.reachability} was built for robot "
+                              f"'{rmap.robot}' (model {rmap.model_hash[:12]}), not for the "
+                              f"scene's '{robot.name}' (model {robot.model.model_hash[:12]})")
+    if rmap.spec.link != robot.model.tip:
+        raise FileFormatError(f"reachability file is for link '{rmap.spec.link}', the robot's "
+                              f"reachability link is '{robot.model.tip}'")
+    return rmap
+
+
+def _object_shape(scene: Scene, obj) -> Shape:
+    shape = Mesh.from_trimesh(obj.mesh, pose=scene.object_pose, name="object")
+    return shape
+
+
+def prepare(scene: Scene, rmap: ReachabilityMap | None = None, margin: float = 0.0
+            ) -> PreparedScene:
+    """Load robot, map and object of ``scene``; embed its table and obstacles."""
+    from reachgrasp.grasping.objects import load_object
+    from reachgrasp.reachability.obstacles import embed_obstacles
+
+    robot = load_robot(scene.robot)
+    if rmap is None:
+        rmap = _load_map(scene, robot)
+    H = hand_to_link(robot, scene.hand_link)
+    obj = load_object(scene.object_spec)
+    shapes = scene.world_shapes()
+    t = time.perf_counter()
+    if shapes:
+        last = robot.model.n_frames - 1
+        hand_links = [g.link for g in robot.model.link_geometry if g.frame == last]
+        frames, centres, radii = robot.collision.spheres_of(hand_links)
+        # spheres are stored in the last chain frame = the reachability link frame when the
+        # tip offset is identity; express them in the link frame in general
+        Tinv = invert(robot.model.tip_offset)
+        c_link = centres @ Tinv[:3, :3].T + Tinv[:3, 3]
+        embedded = embed_obstacles(rmap, shapes, margin=margin,
+                                   hand=(c_link, radii - robot.collision.margin))
+    else:
+        embedded = rmap
+    embed_s = time.perf_counter() - t
+    obj_shape = _object_shape(scene, obj)
+    last = robot.model.n_frames - 1
+    ignore = {frozenset((g.link, "fixture:object")) for g in robot.model.link_geometry
+              if g.frame == last}
+    col = robot.collision.with_fixtures(shapes + [obj_shape], ignore=ignore)
+    return PreparedScene(scene, robot, rmap, embedded, H, col, obj, embed_s)
+
+
+def verify(ps: PreparedScene, link_poses: np.ndarray, seed: int = 0) -> IKResult:
+    """Collision-aware IK in the full scene for reachability-link poses ``(N, 4, 4)``."""
+    T = np.asarray(link_poses, float).reshape(-1, 4, 4)
+    spec = ps.rmap.spec
+    seeds = np.full((len(T), ps.robot.model.dof), np.nan)
+    if len(T):
+        idx = spec.nearest_index(pose_to_xyz_rpy(T))
+        for i, k in enumerate(np.atleast_1d(idx)):
+            q = ps.rmap.joint_solution(int(k))
+            if q is not None:
+                seeds[i] = q
+    solver = IKSolver(ps.robot.model, ps.collision)
+    return solver.solve(T, seeds=seeds, seed=seed)
+
+
+def plan_scene(ps: PreparedScene, energy: str = "reachability", embed: bool = True,
+               steps: int = 10000, seed: int = 0, config=None, energy_options: dict | None =
+               None):
+    """Plan grasps in the scene and attach the truth check to each grasp.
+
+    Returns the planner's :class:`~reachgrasp.grasping.results.PlanResult`; each grasp gets
+    ``terms["pose_robot"]`` (reachability link pose, robot frame), ``terms["sdf"]``,
+    ``terms["ik_reachable"]`` and ``terms["q"]``; the result's ``extras`` hold the timings.
+    """
+    from reachgrasp.grasping.energies import get_energy
+    from reachgrasp.grasping.energies.reachability import ReachabilityEnergy
+    from reachgrasp.grasping.planner import GraspPlanner, PlannerConfig
+
+    field = ps.field(embed)
+    opts = dict(energy_options or {})
+    if energy in ("reachability", "sa_ours"):
+        en = ReachabilityEnergy(field=field, hand_to_link=ps.hand_to_link, **opts)
+    else:
+        en = get_energy(energy, **opts)
+    Tinv = invert(ps.scene.object_pose)
+    obstacles = [dataclasses.replace(s, pose=Tinv @ s.pose) for s in ps.scene.world_shapes()]
+    cfg = config or PlannerConfig(steps=steps, seed=seed)
+    cfg = dataclasses.replace(cfg, steps=steps, seed=seed)
+    planner = GraspPlanner(ps.scene.hand, ps.obj, en, obstacles=obstacles,
+                           object_pose_world=ps.scene.object_pose, config=cfg)
+    res = planner.plan()
+    t = time.perf_counter()
+    link = np.array([g.pose_world @ ps.hand_to_link for g in res.grasps]).reshape(-1, 4, 4)
+    sdf_plain = field.value(link) if len(link) else np.zeros(0)
+    ik = verify(ps, link, seed=seed)
+    verify_s = time.perf_counter() - t
+    for i, g in enumerate(res.grasps):
+        g.terms["pose_robot"] = link[i]
+        g.terms["sdf"] = float(sdf_plain[i])
+        g.terms["ik_reachable"] = bool(ik.success[i])
+        g.terms["q"] = [float(v) for v in ik.q[i]] if ik.success[i] else None
+    res.extras.update(verify_seconds=verify_s, embed_seconds=ps.embed_seconds,
+                      joint_names=ps.robot.model.joint_names,
+                      reachable_fraction=float(np.mean(ik.success)) if len(link) else 0.0,
+                      scene=ps.scene.name, embedded=bool(embed))
+    return res
