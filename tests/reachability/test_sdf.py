@@ -117,7 +117,13 @@ def test_long_periodic_axis_is_exact(long_axis):
     # 20 cells on pitch (lower-envelope pass with wrap-around tiling, not brute force) or on
     # yaw (the first pass, straight from the map)
     steps = {4: (np.pi / 10, np.pi), 5: (np.pi, np.pi / 10)}[long_axis]
-    spec = GridSpec(0, 0.2, 0.1, 0, 0.2, 0.1, 0, 0.2, 0.1, -np.pi, np.pi, np.pi,
+    # nx = 2 and nx = 6: the per-axis passes and the slab-by-slab passes
+    for nx in (2, 6):
+        _check_long_axis(long_axis, steps, nx)
+
+
+def _check_long_axis(long_axis, steps, nx):
+    spec = GridSpec(0, 0.1 * nx, 0.1, 0, 0.2, 0.1, 0, 0.2, 0.1, -np.pi, np.pi, np.pi,
                     -np.pi, np.pi, steps[0], -np.pi, np.pi, steps[1])
     assert spec.shape[long_axis] == 20 and spec.periodic[long_axis]
     for seed, frac in ((0, 0.05), (1, 0.5), (2, 0.9)):

@@ -134,6 +134,31 @@ def _dt_ring_small(f, n, cost, out):
         out[p] = best
 
 
+@njit(cache=True, nogil=True)
+def _ring_cost(n, w, periodic, cost):
+    for d in range(n):
+        dd = (min(d, n - d) if periodic else d) * w
+        cost[d] = dd * dd
+
+
+@njit(cache=True, nogil=True)
+def _lines(D1, D2, start, n, B, w, periodic, lo, hi, f, out, pos, fv, z, cost):
+    """Pass over lines ``lo..hi`` of the ``(A, n, B)`` view of ``D1``/``D2`` at ``start``."""
+    for line in range(lo, hi):
+        a = line // B
+        b = line - a * B
+        base = start + a * n * B + b
+        for D in (D1, D2):
+            for i in range(n):
+                f[i] = D[base + i * B]
+            if periodic and n <= _RING_MAX:
+                _dt_ring_small(f, n, cost, out)
+            else:
+                _dt_line(f, n, w, periodic, out, pos, fv, z)
+            for i in range(n):
+                D[base + i * B] = out[i]
+
+
 @njit(cache=True, parallel=True)
 def _edt_pass(D1, D2, A, n, B, w, periodic, nchunks):
     """One axis pass in place on the flat arrays ``D1``, ``D2`` viewed as ``(A, n, B)``."""
@@ -147,24 +172,53 @@ def _edt_pass(D1, D2, A, n, B, w, periodic, nchunks):
         fv = np.empty(m + 1)
         z = np.empty(m + 2)
         cost = np.empty(n)
-        for d in range(n):
-            dd = min(d, n - d) * w
-            cost[d] = dd * dd
+        _ring_cost(n, w, periodic, cost)
         lo = c * per
         hi = min(L, lo + per)
-        for line in range(lo, hi):
-            a = line // B
-            b = line - a * B
-            base = a * n * B + b
-            for D in (D1, D2):
-                for i in range(n):
-                    f[i] = D[base + i * B]
-                if periodic and n <= _RING_MAX:
-                    _dt_ring_small(f, n, cost, out)
-                else:
-                    _dt_line(f, n, w, periodic, out, pos, fv, z)
-                for i in range(n):
-                    D[base + i * B] = out[i]
+        _lines(D1, D2, 0, n, B, w, periodic, lo, hi, f, out, pos, fv, z, cost)
+
+
+@njit(cache=True, parallel=True)
+def _slab_passes(reach, D1, D2, shape, spacing, periodic):
+    """All passes but the first axis's, slab by slab: each slab ``reach[i]`` (contiguous) gets
+    its last-axis pass straight from the map, then passes along axes 4, 3, 2, 1 -- one
+    parallel region instead of five, on cache-resident data."""
+    nslab = shape[0]
+    S = reach.size // nslab
+    nmax = 1
+    for k in range(6):
+        nmax = max(nmax, shape[k])
+    for s in prange(nslab):
+        base = s * S
+        m = 2 * nmax + 2
+        f = np.empty(nmax)
+        out = np.empty(nmax)
+        pos = np.empty(m + 1)
+        fv = np.empty(m + 1)
+        z = np.empty(m + 2)
+        cost = np.empty(nmax)
+        site = np.empty(nmax, dtype=np.bool_)
+        n5 = shape[5]
+        w5 = spacing[5]
+        for line in range(S // n5):
+            lb = base + line * n5
+            for i in range(n5):
+                site[i] = reach[lb + i]
+            _nearest_1d(site, False, n5, periodic[5], w5, out)
+            for i in range(n5):
+                D1[lb + i] = out[i]
+            _nearest_1d(site, True, n5, periodic[5], w5, out)
+            for i in range(n5):
+                D2[lb + i] = out[i]
+        for k in range(4, 0, -1):
+            n = shape[k]
+            B = 1
+            for j in range(k + 1, 6):
+                B *= shape[j]
+            A = S // (n * B)
+            _ring_cost(n, spacing[k], periodic[k], cost)
+            _lines(D1, D2, base, n, B, spacing[k], periodic[k], 0, A * B, f, out, pos, fv, z,
+                   cost)
 
 
 @njit(cache=True, nogil=True)
@@ -241,6 +295,13 @@ def _sq_edts(reach: np.ndarray, spacing: np.ndarray, periodic) -> tuple[np.ndarr
     nthreads = numba.get_num_threads()
     # many small chunks, handed out dynamically: robust when another process holds a core
     with numba.parallel_chunksize(1):
+        if shape[0] >= 2 * nthreads:
+            _slab_passes(flat, d_out, d_in, np.array(shape, dtype=np.int64),
+                         np.asarray(spacing, dtype=np.float64), np.array(periodic))
+            B = flat.size // shape[0]
+            _edt_pass(d_out, d_in, 1, shape[0], B, float(spacing[0]), bool(periodic[0]),
+                      max(1, min(B, 32 * nthreads)))
+            return d_out, d_in
         L = flat.size // shape[5]
         _first_pass(flat, d_out, d_in, shape[5], float(spacing[5]), bool(periodic[5]),
                     max(1, min(L, 32 * nthreads)))
