@@ -44,6 +44,7 @@ class PreparedScene:
     collision: CollisionModel  # full scene checker for the truth IK
     obj: object  # GraspObject
     embed_seconds: float
+    solver: IKSolver | None = None  # truth IK in the full scene, built on first use
 
     def field(self, embed: bool = True) -> ReachabilityField:
         return (self.rmap_embedded if embed else self.rmap).field()
@@ -128,8 +129,9 @@ def verify(ps: PreparedScene, link_poses: np.ndarray, seed: int = 0) -> IKResult
             q = ps.rmap.joint_solution(int(k))
             if q is not None:
                 seeds[i] = q
-    solver = IKSolver(ps.robot.model, ps.collision)
-    return solver.solve(T, seeds=seeds, seed=seed)
+    if ps.solver is None:
+        ps.solver = IKSolver(ps.robot.model, ps.collision)
+    return ps.solver.solve(T, seeds=seeds, seed=seed)
 
 
 def plan_scene(ps: PreparedScene, energy: str = "reachability", embed: bool = True,

@@ -196,9 +196,11 @@ class CollisionModel:
     """
 
     def __init__(self, model: RobotModel, fixtures: list[Shape] | None = None,
-                 margin: float = 0.01, disable_default: bool = True) -> None:
+                 margin: float = 0.01, disable_default: bool = True,
+                 ignore: set[frozenset[str]] | None = None) -> None:
         self.model = model
         self.fixtures = list(fixtures or [])
+        self.ignore = set(ignore or set())
         self.margin = float(margin)
         el_frame, el_kind, el_params, el_pose, el_owner = [], [], [], [], []
         sp_frame, sp_centre, sp_radius, sp_owner = [], [], [], []
@@ -267,6 +269,7 @@ class CollisionModel:
             for a in dict.fromkeys(links):
                 if frame[a] != 0:
                     pairs.append((a, fx))
+        pairs = [p for p in pairs if frozenset(p) not in self.ignore]
         return list(dict.fromkeys(pairs))
 
     def _build_pairs(self) -> None:
@@ -328,10 +331,16 @@ class CollisionModel:
                 hits.add(frozenset(self.link_pairs[self.pair_link[k]]))
         return hits
 
-    def with_fixtures(self, extra: list[Shape], margin: float | None = None) -> CollisionModel:
-        """A new checker with ``extra`` fixtures (e.g. runtime obstacles) added."""
+    def with_fixtures(self, extra: list[Shape], margin: float | None = None,
+                      ignore: set[frozenset[str]] | None = None) -> CollisionModel:
+        """A new checker with ``extra`` fixtures (e.g. runtime obstacles) added.
+
+        ``ignore`` adds (link, ``"fixture:NAME"``) pairs that are not checked, e.g. the hand's
+        links against the object it grasps.
+        """
         return CollisionModel(self.model, self.fixtures + list(extra),
-                              self.margin if margin is None else margin)
+                              self.margin if margin is None else margin,
+                              ignore=self.ignore | set(ignore or set()))
 
     def tip_static_pairs(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Checked pairs between spheres on the last chain frame and base-frame elements.

@@ -40,7 +40,7 @@ class IKSettings:
     rotation_tolerance: float = 1e-2
     max_iterations: int = 30
     restarts: int = 16
-    collision_restarts: int = 40  # total starts allowed once a pose converged in collision
+    collision_restarts: int = 100  # total starts allowed once a pose converged in collision
     rotation_weight: float = 0.3  # metres per radian in the LM residual
     check_collision: bool = True
     workspace_prefilter: bool = True

@@ -167,7 +167,7 @@
 
   <link name="r_gripper_finger_link">
     <collision name="r_pad">
-      <origin xyz="0 0.00715 0" rpy="0 0 0"/>
+      <origin xyz="0 -0.008275 0" rpy="0 0 0"/>
       <geometry><box size="0.060 0.0143 0.0264"/></geometry>
     </collision>
   </link>
@@ -179,7 +179,7 @@
   </joint>
   <link name="l_gripper_finger_link">
     <collision name="l_pad">
-      <origin xyz="0 -0.00715 0" rpy="0 0 0"/>
+      <origin xyz="0 0.008275 0" rpy="0 0 0"/>
       <geometry><box size="0.060 0.0143 0.0264"/></geometry>
     </collision>
   </link>

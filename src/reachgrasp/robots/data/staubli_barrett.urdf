@@ -117,7 +117,7 @@
   </link>
   <joint name="bh_finger_1_mount" type="fixed">
     <parent link="bh_palm_link"/><child link="bh_finger_1"/>
-    <origin xyz="0.025 -0.050 0.0754" rpy="0 0 0"/>
+    <origin xyz="0.025 0.050 0.0754" rpy="0 0 0"/>
   </joint>
   <link name="bh_finger_2">
     <collision name="bh_finger_2_body">
@@ -127,7 +127,7 @@
   </link>
   <joint name="bh_finger_2_mount" type="fixed">
     <parent link="bh_palm_link"/><child link="bh_finger_2"/>
-    <origin xyz="-0.025 -0.050 0.0754" rpy="0 0 0"/>
+    <origin xyz="-0.025 0.050 0.0754" rpy="0 0 0"/>
   </joint>
   <link name="bh_finger_3">
     <collision name="bh_finger_3_body">
@@ -137,7 +137,13 @@
   </link>
   <joint name="bh_finger_3_mount" type="fixed">
     <parent link="bh_palm_link"/><child link="bh_finger_3"/>
-    <origin xyz="0 0.050 0.0754" rpy="0 0 0"/>
+    <origin xyz="0 -0.050 0.0754" rpy="0 0 0"/>
+  </joint>
+  <!-- Palm contact face: the grasp planner's Barrett root frame (GraspIt palm frame). -->
+  <link name="bh_palm_face"/>
+  <joint name="bh_palm_face_joint" type="fixed">
+    <parent link="bh_palm_link"/><child link="bh_palm_face"/>
+    <origin xyz="0 0 0.080" rpy="0 0 0"/>
   </joint>
   <link name="bh_grasp_frame"/>
   <joint name="bh_grasp_joint" type="fixed">

@@ -1,0 +1,41 @@
+"""On-disk cache of reachability maps for bundled robots and grid presets.
+
+``cached_map("fetch", "fetch-paper")`` loads ``$REACHGRASP_CACHE`` (default
+``~/.cache/reachgrasp``) ``/fetch-fetch-paper-<model hash>.reach`` or builds it once (about a
+minute for fetch-paper on two cores) and saves it atomically. A map built for an older robot
+model is never reused: the model hash is part of the name and checked on load.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+from pathlib import Path
+
+from reachgrasp.reachability.build import build_map
+from reachgrasp.reachability.grid import preset
+from reachgrasp.reachability.storage import ReachabilityMap, load, save
+
+__all__ = ["cache_dir", "cached_map"]
+
+
+def cache_dir() -> Path:
+    d = Path(os.environ.get("REACHGRASP_CACHE", Path.home() / ".cache" / "reachgrasp"))
+    d.mkdir(parents=True, exist_ok=True)
+    return d
+
+
+def cached_map(robot_name: str, grid: str, progress: bool = True) -> ReachabilityMap:
+    """The reachability map of a bundled robot on a grid preset, built on first use."""
+    from reachgrasp.robots.registry import load_robot
+
+    spec = preset(grid)
+    robot = load_robot(robot_name, tip=spec.link)
+    path = cache_dir() / f"{robot_name}-{grid}-{robot.model.model_hash[:12]}.reach"
+    if path.exists():
+        return load(path, expect_model_hash=robot.model.model_hash, expect_robot=robot.name)
+    chunks = path.with_name(path.name + ".chunks")
+    rmap = build_map(robot, spec, chunk_dir=chunks, progress=progress)
+    save(rmap, path)
+    shutil.rmtree(chunks, ignore_errors=True)
+    return rmap
