@@ -1,0 +1,48 @@
+name: fetch/mug_1
+robot: fetch
+reachability: fetch-paper
+hand: fetch_gripper
+object:
+  spec: mug
+  xyz:
+  - 0.95
+  - 0.0
+  - 0.75
+  rpy:
+  - 0.0
+  - 0.0
+  - -0.2209
+table:
+  type: box
+  name: table
+  size:
+  - 0.57
+  - 1.0
+  - 0.75
+  xyz:
+  - 1.115
+  - 0.0
+  - 0.375
+obstacles:
+- type: box
+  name: box0
+  size:
+  - 0.07
+  - 0.07
+  - 0.1941
+  xyz:
+  - 1.1276
+  - 0.0146
+  - 0.847
+  rpy:
+  - 0.0
+  - 0.0
+  - 0.7008
+- type: cylinder
+  name: can1
+  radius: 0.035
+  length: 0.2019
+  xyz:
+  - 0.762
+  - 0.0064
+  - 0.8509

@@ -1,0 +1,48 @@
+name: fetch/mug_3
+robot: fetch
+reachability: fetch-paper
+hand: fetch_gripper
+object:
+  spec: mug
+  xyz:
+  - 0.85
+  - -0.45
+  - 0.75
+  rpy:
+  - 0.0
+  - 0.0
+  - -1.4515
+table:
+  type: box
+  name: table
+  size:
+  - 0.57
+  - 1.0
+  - 0.75
+  xyz:
+  - 1.015
+  - -0.45
+  - 0.375
+obstacles:
+- type: box
+  name: box0
+  size:
+  - 0.07
+  - 0.07
+  - 0.2161
+  xyz:
+  - 0.79
+  - -0.3163
+  - 0.8581
+  rpy:
+  - 0.0
+  - 0.0
+  - 0.956
+- type: cylinder
+  name: can1
+  radius: 0.035
+  length: 0.2193
+  xyz:
+  - 0.889
+  - -0.6043
+  - 0.8596

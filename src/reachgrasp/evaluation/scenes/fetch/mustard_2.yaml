@@ -1,0 +1,48 @@
+name: fetch/mustard_2
+robot: fetch
+reachability: fetch-paper
+hand: fetch_gripper
+object:
+  spec: ycb:006_mustard_bottle
+  xyz:
+  - 0.85
+  - 0.45
+  - 0.75
+  rpy:
+  - 0.0
+  - 0.0
+  - 2.7496
+table:
+  type: box
+  name: table
+  size:
+  - 0.57
+  - 1.0
+  - 0.75
+  xyz:
+  - 1.015
+  - 0.45
+  - 0.375
+obstacles:
+- type: box
+  name: box0
+  size:
+  - 0.07
+  - 0.07
+  - 0.1994
+  xyz:
+  - 0.9533
+  - 0.5975
+  - 0.8497
+  rpy:
+  - 0.0
+  - 0.0
+  - 0.6354
+- type: cylinder
+  name: can1
+  radius: 0.035
+  length: 0.2052
+  xyz:
+  - 0.8139
+  - 0.3015
+  - 0.8526

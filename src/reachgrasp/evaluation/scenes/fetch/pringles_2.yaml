@@ -1,0 +1,48 @@
+name: fetch/pringles_2
+robot: fetch
+reachability: fetch-paper
+hand: fetch_gripper
+object:
+  spec: cylinder:0.0375:0.25
+  xyz:
+  - 0.85
+  - 0.45
+  - 0.75
+  rpy:
+  - 0.0
+  - 0.0
+  - -1.1748
+table:
+  type: box
+  name: table
+  size:
+  - 0.57
+  - 1.0
+  - 0.75
+  xyz:
+  - 1.015
+  - 0.45
+  - 0.375
+obstacles:
+- type: box
+  name: box0
+  size:
+  - 0.07
+  - 0.07
+  - 0.201
+  xyz:
+  - 0.8251
+  - 0.6247
+  - 0.8505
+  rpy:
+  - 0.0
+  - 0.0
+  - 0.8795
+- type: cylinder
+  name: can1
+  radius: 0.035
+  length: 0.1427
+  xyz:
+  - 0.9497
+  - 0.2892
+  - 0.8213

@@ -1,0 +1,48 @@
+name: fetch/pringles_3
+robot: fetch
+reachability: fetch-paper
+hand: fetch_gripper
+object:
+  spec: cylinder:0.0375:0.25
+  xyz:
+  - 0.85
+  - -0.45
+  - 0.75
+  rpy:
+  - 0.0
+  - 0.0
+  - 0.4196
+table:
+  type: box
+  name: table
+  size:
+  - 0.57
+  - 1.0
+  - 0.75
+  xyz:
+  - 1.015
+  - -0.45
+  - 0.375
+obstacles:
+- type: box
+  name: box0
+  size:
+  - 0.07
+  - 0.07
+  - 0.1839
+  xyz:
+  - 0.9693
+  - -0.3266
+  - 0.842
+  rpy:
+  - 0.0
+  - 0.0
+  - 0.4726
+- type: cylinder
+  name: can1
+  radius: 0.035
+  length: 0.2108
+  xyz:
+  - 0.839
+  - -0.6339
+  - 0.8554

@@ -1,0 +1,94 @@
+"""Ranking an existing grasp list by reachability and quality (the paper's contribution 3).
+
+Input grasps are hand root poses in the object frame (4x4, m) with optional DOFs and grasp
+quality (epsilon). Each pose becomes the reachability link pose in the robot frame through
+the scene's object pose and the hand-to-link transform; its SDF value ``R`` (grid-cell units)
+is read from the (obstacle-embedded) field in one batched query.
+
+* fast mode: keep grasps with ``R > threshold``; order them by
+  ``score = max(epsilon, 0) + reach_weight * min(R, reach_cap)``; the rest follow, by ``R``.
+* verified mode: additionally run the collision-aware IK in the full scene for every kept
+  grasp; grasps the IK cannot reach move behind the reachable ones.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from reachgrasp.errors import InputError
+
+__all__ = ["RankedGrasp", "rank_grasps", "grasps_from_json"]
+
+
+@dataclass
+class RankedGrasp:
+    index: int  # position in the input list
+    pose_object: np.ndarray
+    pose_robot: np.ndarray  # reachability link, robot base frame
+    sdf: float
+    epsilon: float
+    score: float
+    kept: bool
+    ik_reachable: bool | None = None
+    q: list[float] | None = None
+    source: dict | None = None
+
+
+def grasps_from_json(data) -> list[dict]:
+    """Grasp entries of a reachgrasp grasps.json, or of a plain list of hand poses.
+
+    A plain list holds mappings with ``pose_object`` (4x4) and optional ``dofs``/``epsilon``,
+    or bare 4x4 matrices.
+    """
+    items = data.get("grasps") if isinstance(data, dict) else data
+    if not isinstance(items, list):
+        raise InputError("grasp file must hold a list of grasps or a mapping with 'grasps'")
+    out = []
+    for i, g in enumerate(items):
+        d = g if isinstance(g, dict) else {"pose_object": g}
+        T = np.asarray(d.get("pose_object"), dtype=float)
+        if T.shape != (4, 4) or not np.all(np.isfinite(T)):
+            raise InputError(f"grasp {i}: 'pose_object' must be a finite 4x4 matrix")
+        out.append(dict(d, pose_object=T))
+    return out
+
+
+def rank_grasps(ps, grasps: list[dict], verify: bool = False, embed: bool = True,
+                threshold: float = 0.0, reach_weight: float = 0.05, reach_cap: float = 3.0,
+                seed: int = 0) -> tuple[list[RankedGrasp], dict]:
+    """Rank ``grasps`` in the prepared scene ``ps``; returns (ranked list, timings)."""
+    from reachgrasp.grasping.scene_planning import verify as verify_ik
+
+    t0 = time.perf_counter()
+    n = len(grasps)
+    P = np.array([g["pose_object"] for g in grasps], dtype=float).reshape(n, 4, 4)
+    link = ps.scene.object_pose @ P @ ps.hand_to_link
+    R = ps.field(embed).value(link) if n else np.zeros(0)
+    eps = np.array([float(g.get("epsilon", 0.0) or 0.0) for g in grasps])
+    score = np.maximum(eps, 0.0) + reach_weight * np.minimum(R, reach_cap)
+    kept = R > threshold
+    t_fast = time.perf_counter() - t0
+    ik_ok = np.zeros(n, dtype=bool)
+    qs: list = [None] * n
+    t_verify = 0.0
+    if verify and kept.any():
+        t1 = time.perf_counter()
+        idx = np.nonzero(kept)[0]
+        res = verify_ik(ps, link[idx], seed=seed)
+        ik_ok[idx] = res.success
+        for j, i in enumerate(idx):
+            if res.success[j]:
+                qs[i] = [float(v) for v in res.q[j]]
+        t_verify = time.perf_counter() - t1
+    if verify:
+        order = np.lexsort((-R, -score, ~kept, ~ik_ok))
+    else:
+        order = np.lexsort((-R, -np.where(kept, score, -np.inf), ~kept))
+    ranked = [RankedGrasp(int(i), P[i], link[i], float(R[i]), float(eps[i]), float(score[i]),
+                          bool(kept[i]), bool(ik_ok[i]) if verify else None, qs[i], grasps[i])
+              for i in order]
+    return ranked, {"fast_seconds": t_fast, "verify_seconds": t_verify, "n": n,
+                    "kept": int(kept.sum())}
