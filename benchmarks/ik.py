@@ -104,6 +104,10 @@ def run_tracik(model, col, urdf_text, T, tries, rng):
                  f'<parent link="{root}"/><child link="{_root_link(model)}"/></joint>'
                  + urdf_text[i:])
     s = pytracik.TRAC_IK(model.base, model.tip, urdf_text, 0.005, 1e-5, pytracik.SolveType.Speed)
+    # KDL reads some URDFs' limits as [0, 0] (the Panda's): give TRAC-IK the model's limits.
+    big = 3.0e38
+    pytracik.set_joint_limits(s, list(np.where(model.continuous, -big, model.lower)),
+                              list(np.where(model.continuous, big, model.upper)))
     q = np.full((len(T), model.dof), np.nan)
     t = time.perf_counter()
     for i in range(len(T)):

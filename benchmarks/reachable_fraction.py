@@ -1,0 +1,110 @@
+"""The paper's Fig. 4: fraction of returned grasps that the arm can really reach.
+
+For each robot (Fetch; Staubli-Barrett cell) and each of the 36 bundled scenes (4 objects x 9
+hard poses, 2 runtime obstacles each): SA-C&P (contacts and potential, no reachability),
+SA-Ours with the plain reachability field, and SA-Ours with the scene's table and obstacles
+embedded, at 2,500 ... 40,000 annealing steps, 20 grasps per run. Every returned grasp is
+checked by collision-aware IK in the full scene (never by the map). Prints the mean reachable
+fraction and planning time per method and step count, and draws a plot like Fig. 4.
+
+    python benchmarks/reachable_fraction.py            # full study
+    python benchmarks/reachable_fraction.py --quick    # small subset, a few minutes
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from reachgrasp.grasping.scene import bundled_scenes, load_scene
+from reachgrasp.grasping.scene_planning import plan_scene, prepare
+
+METHODS = [("SA-C&P", "contact_potential", True), ("SA-Ours", "reachability", False),
+           ("SA-Ours+obstacles", "reachability", True)]
+PAPER = {"fetch": {"SA-C&P": 0.482, "SA-Ours": 0.843, "SA-Ours+obstacles": 0.957},
+         "staubli_barrett": {"SA-C&P": 0.188, "SA-Ours": 0.502, "SA-Ours+obstacles": 0.861}}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--robots", nargs="+", default=["fetch", "staubli_barrett"])
+    ap.add_argument("--steps", type=int, nargs="+", default=[2500, 5000, 10000, 20000, 40000])
+    ap.add_argument("--scenes", type=int, default=36, help="scenes per robot")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--quick", action="store_true", help="4 scenes per robot, 10,000 steps")
+    ap.add_argument("--out", default="reachable_fraction")
+    args = ap.parse_args()
+    if args.quick:
+        args.scenes, args.steps = 4, [10000]
+    names = [n for n in bundled_scenes() if not n.endswith("/crowded")]
+    rows = []
+    for robot in args.robots:
+        mine = [n for n in names if n.startswith(robot + "/")]
+        # spread the subset over objects and poses
+        pick = mine if args.scenes >= len(mine) else [mine[i] for i in np.linspace(
+            0, len(mine) - 1, args.scenes).round().astype(int)]
+        for si, name in enumerate(pick):
+            ps = prepare(load_scene(name))
+            for label, energy, embed in METHODS:
+                for steps in args.steps:
+                    t = time.perf_counter()
+                    res = plan_scene(ps, energy=energy, embed=embed, steps=steps,
+                                     seed=args.seed + si)
+                    rows.append(dict(robot=robot, scene=name, method=label, steps=steps,
+                                     reachable=res.extras["reachable_fraction"],
+                                     n=len(res.grasps),
+                                     force_closure=float(np.mean([g.force_closure
+                                                                  for g in res.grasps]))
+                                     if res.grasps else 0.0,
+                                     plan_seconds=res.seconds,
+                                     total_seconds=time.perf_counter() - t))
+                    r = rows[-1]
+                    print(f"{name:28} {label:18} {steps:6d} reachable {r['reachable']:.2f} "
+                          f"fc {r['force_closure']:.2f} plan {r['plan_seconds']:.2f} s",
+                          flush=True)
+    out = Path(args.out)
+    out.with_suffix(".json").write_text(json.dumps(rows, indent=1))
+    print(f"\n{'robot':16} {'method':18} {'steps':>6} {'scenes':>6} {'reachable':>9} "
+          f"{'paper@10K':>9} {'force cl.':>9} {'plan s (median)':>15}")
+    for robot in args.robots:
+        for label, _, _ in METHODS:
+            for steps in args.steps:
+                sel = [r for r in rows if r["robot"] == robot and r["method"] == label
+                       and r["steps"] == steps]
+                if not sel:
+                    continue
+                paper = PAPER[robot][label] if steps == 10000 else float("nan")
+                print(f"{robot:16} {label:18} {steps:6d} {len(sel):6d} "
+                      f"{np.mean([r['reachable'] for r in sel]):9.3f} {paper:9.3f} "
+                      f"{np.mean([r['force_closure'] for r in sel]):9.3f} "
+                      f"{np.median([r['plan_seconds'] for r in sel]):15.2f}")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(args.robots), figsize=(6 * len(args.robots), 4),
+                             squeeze=False)
+    for ax, robot in zip(axes[0], args.robots, strict=True):
+        for label, _, _ in METHODS:
+            ys = [np.mean([r["reachable"] for r in rows if r["robot"] == robot
+                           and r["method"] == label and r["steps"] == s]) for s in args.steps]
+            ax.plot(args.steps, ys, "o-", label=label)
+        ax.set_xscale("log")
+        ax.set_ylim(0, 1.02)
+        ax.set_xlabel("annealing steps")
+        ax.set_ylabel("fraction of returned grasps reachable (true IK)")
+        ax.set_title(robot)
+        ax.grid(alpha=0.3)
+        ax.legend()
+    fig.tight_layout()
+    fig.savefig(out.with_suffix(".png"), dpi=110)
+    print(f"plot -> {out.with_suffix('.png')}, rows -> {out.with_suffix('.json')}")
+
+
+if __name__ == "__main__":
+    main()
