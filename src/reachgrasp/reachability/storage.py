@@ -44,7 +44,7 @@ from reachgrasp.reachability.field import ReachabilityField
 from reachgrasp.reachability.grid import GridSpec
 from reachgrasp.reachability.sdf import compute_sdf
 
-__all__ = ["ReachabilityMap", "save", "load", "FORMAT_NAME", "FORMAT_VERSION"]
+__all__ = ["ReachabilityMap", "save", "load", "read_header", "FORMAT_NAME", "FORMAT_VERSION"]
 
 FORMAT_NAME = "reachgrasp-reachability"
 FORMAT_VERSION = 1
