@@ -15,6 +15,7 @@ potential quality energy ``P`` and the contact energy ``C`` (GraspIt units)::
 
 from __future__ import annotations
 
+import numba as nb
 import numpy as np
 
 from reachgrasp.errors import InputError
@@ -22,9 +23,22 @@ from reachgrasp.grasping.energies.base import Energy, register_energy
 from reachgrasp.grasping.energies.contact import contact_energy
 from reachgrasp.grasping.energies.potential import potential_energy
 from reachgrasp.reachability.field import ReachabilityField, _query
-from reachgrasp.transforms import matrix_to_rpy
 
 __all__ = ["ReachabilityEnergy"]
+
+
+@nb.njit(cache=True)
+def _link_sdf(Tw, H, P, flat, shape, strides, mins, steps, periodic, cap, v, g):
+    """SDF at the link pose ``Tw @ H``: ZYX rpy of the product, then the 6-D query."""
+    M = Tw @ H
+    P[0, 0] = M[0, 3]
+    P[0, 1] = M[1, 3]
+    P[0, 2] = M[2, 3]
+    P[0, 3] = np.arctan2(M[2, 1], M[2, 2])
+    P[0, 4] = np.arctan2(-M[2, 0], np.sqrt(M[0, 0] * M[0, 0] + M[1, 0] * M[1, 0]))
+    P[0, 5] = np.arctan2(M[1, 0], M[0, 0])
+    _query(P, 0, 1, flat, shape, strides, mins, steps, periodic, cap, False, v, g)
+    return v[0]
 
 
 @register_energy("reachability", "sa_ours")
@@ -49,6 +63,7 @@ class ReachabilityEnergy(Energy):
         self.hand_to_link = np.eye(4) if hand_to_link is None else np.asarray(hand_to_link,
                                                                               float)
         self.a1, self.a2, self.a3 = float(a1), float(a2), float(a3)
+        self._H = np.ascontiguousarray(self.hand_to_link)
         self._P = np.empty((1, 6))
         self._v = np.empty(1)
         self._g = np.empty((0, 6))
@@ -59,16 +74,17 @@ class ReachabilityEnergy(Energy):
 
     def reachability(self, T_link: np.ndarray) -> float:
         """Interpolated SDF value (grid-cell units) at a link pose (4x4, robot frame)."""
+        return self._sdf(np.ascontiguousarray(T_link, float), np.eye(4))
+
+    def _sdf(self, T_world_hand: np.ndarray, H: np.ndarray) -> float:
         f = self.field
-        P = self._P
-        P[0, :3] = T_link[:3, 3]
-        P[0, 3:] = matrix_to_rpy(T_link[:3, :3])
-        _query(P, 0, 1, f._flat, f._shape, f._strides, f._mins, f._steps, f._periodic,
-               float(f.outside_cap), False, self._v, self._g)
-        return float(self._v[0])
+        return float(_link_sdf(T_world_hand, H, self._P, f._flat, f._shape, f._strides,
+                               f._mins, f._steps, f._periodic, float(f.outside_cap), self._v,
+                               self._g))
 
     def evaluate(self, state) -> float:
-        R = state.term("reachability", lambda s: self.reachability(self.link_pose(s)))
+        R = state.term("reachability",
+                       lambda s: self._sdf(np.ascontiguousarray(s.pose_world), self._H))
         if R > 0:
             P = potential_energy(state)
             if P < 0:
