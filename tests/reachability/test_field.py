@@ -4,7 +4,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from reachgrasp.errors import InputError
-from reachgrasp.reachability.field import ReachabilityField
+from reachgrasp.reachability.field import ReachabilityField, query_kernel
 from reachgrasp.reachability.grid import preset
 from reachgrasp.reachability.sdf import compute_sdf
 from reachgrasp.transforms import matrix_to_quat, pose_from_xyz_rpy
@@ -134,3 +134,12 @@ def test_bad_inputs():
         FIELD.value(np.zeros((3, 5)))
     with pytest.raises(InputError, match="shape"):
         ReachabilityField(SPEC, np.zeros((2, 2)))
+
+
+def test_public_kernel_matches_batched_queries():
+    P = np.array([interior_pose(u) for u in RNG.random((30, 6))])
+    v_ref, g_ref = FIELD.value_and_gradient(P)
+    vals, grads = np.empty(30), np.empty((30, 6))
+    query_kernel(P, 0, 30, *FIELD.kernel_args(), True, vals, grads)
+    np.testing.assert_array_equal(vals, v_ref)
+    np.testing.assert_array_equal(grads, g_ref)

@@ -29,7 +29,7 @@ from reachgrasp.errors import InputError
 from reachgrasp.reachability.grid import GridSpec
 from reachgrasp.transforms import matrix_to_rpy, quat_to_matrix
 
-__all__ = ["ReachabilityField", "as_xyzrpy"]
+__all__ = ["ReachabilityField", "as_xyzrpy", "query_kernel"]
 
 
 def as_xyzrpy(poses) -> tuple[np.ndarray, bool]:
@@ -156,6 +156,13 @@ def _query(P, lo, hi, sdf, shape, strides, mins, steps, periodic, cap, want_grad
         vals[q] = v
 
 
+#: Public name of the compiled per-pose kernel, for numba code that queries the field inline:
+#: ``query_kernel(P, lo, hi, *field.kernel_args(), want_grad, vals, grads)`` fills
+#: ``vals[lo:hi]`` (and ``grads[lo:hi]`` when ``want_grad``) for rows of the (N, 6) xyz+rpy
+#: array ``P``. This signature is kept stable.
+query_kernel = _query
+
+
 @njit(cache=True, parallel=True)
 def _query_par(P, sdf, shape, strides, mins, steps, periodic, cap, want_grad, vals, grads,
                nchunks):
@@ -196,6 +203,12 @@ class ReachabilityField:
         self._mins = self.spec.mins
         self._steps = self.spec.steps
         self._periodic = np.array(self.spec.periodic, dtype=np.bool_)
+
+    def kernel_args(self) -> tuple:
+        """``(flat_sdf, shape, strides, mins, steps, periodic, outside_cap)`` for
+        :data:`query_kernel`."""
+        return (self._flat, self._shape, self._strides, self._mins, self._steps,
+                self._periodic, float(self.outside_cap))
 
     def _run(self, poses, want_grad: bool):
         P, single = as_xyzrpy(poses)
