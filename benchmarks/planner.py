@@ -59,7 +59,8 @@ def run(args) -> dict:
             load_s = time.perf_counter() - t
         for hname in args.hands:
             planner = GraspPlanner(hands[hname], obj,
-                                   config=PlannerConfig(candidates=args.candidates))
+                                   config=PlannerConfig(candidates=args.candidates,
+                                                        restarts=args.restarts))
             planner.plan(steps=200, seed=999)  # warm-up (JIT caches, allocations)
             for steps in args.steps:
                 for seed in range(args.seeds):
@@ -77,6 +78,7 @@ def run(args) -> dict:
                         "mean_eps_fc": float(eps[fc].mean()) if fc.any() else 0.0,
                         "mean_eps_all": float(np.where(fc, eps, 0.0).mean()) if len(eps) else 0.0,
                         "best_energy": float(res.grasps[0].energy) if res.grasps else np.nan,
+                        "restarts_used": res.extras["restarts_used"],
                     })
                     r = rows[-1]
                     print(f"{hname:14s} {oname:28s} {steps:6d} seed {seed}: "
@@ -115,7 +117,7 @@ def summarise(rows: list[dict]) -> list[dict]:
 def markdown(summary: list[dict], args) -> str:
     lines = [
         f"# Planner benchmark ({args.seeds} seeds, one chain, one core, "
-        f"candidates={args.candidates})",
+        f"candidates={args.candidates}, restarts={args.restarts})",
         "",
         "| hand | object | steps | anneal wall s (mean / max) | anneal CPU s | total s "
         "| steps/s (CPU) | evals/step "
@@ -151,7 +153,8 @@ def main(argv=None) -> int:
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--steps", type=int, nargs="+", default=[10000, 40000])
     ap.add_argument("--hands", nargs="+", default=HANDS)
-    ap.add_argument("--candidates", type=int, default=40)
+    ap.add_argument("--candidates", type=int, default=80)
+    ap.add_argument("--restarts", type=int, default=1)
     ap.add_argument("--box", action="store_true", help="also GraspIt's 250x100x100 mm box")
     ap.add_argument("--out", default="out/bench_planner")
     args = ap.parse_args(argv)

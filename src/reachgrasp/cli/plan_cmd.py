@@ -33,10 +33,17 @@ def _positive_int(text: str) -> int:
 
 def add_plan_arguments(p: argparse.ArgumentParser) -> None:
     """All ``plan`` options (one place to extend)."""
-    p.add_argument("--hand", default="barrett",
-                   help="hand name (barrett, fetch_gripper, panda_gripper) or YAML path")
-    p.add_argument("--object", required=True,
+    p.add_argument("--hand", default=None,
+                   help="hand name (barrett, fetch_gripper, panda_gripper) or YAML path "
+                        "(default barrett; with --scene, the scene's hand)")
+    p.add_argument("--object", default=None,
                    help="mesh path, ycb:NAME, cylinder:R:H, box:X:Y:Z, sphere:R, bottle, mug")
+    p.add_argument("--scene", default=None,
+                   help="scene file or bundled scene (see 'reachgrasp scenes'): plan "
+                        "reachable grasps for that robot, object pose and obstacles")
+    p.add_argument("--no-embed", action="store_true",
+                   help="with --scene: use the plain reachability field (obstacles not "
+                        "embedded)")
     p.add_argument("--material", default="plastic", help="object material (default plastic)")
     p.add_argument("--steps", type=_positive_int, default=10000,
                    help="annealing steps per chain (default 10000)")
@@ -47,12 +54,17 @@ def add_plan_arguments(p: argparse.ArgumentParser) -> None:
                    help="worker processes for the chains (default: min(chains, cpus))")
     p.add_argument("--schedule", choices=["default", "strict", "online"], default="default",
                    help="GraspIt annealing parameter set (default ANNEAL_DEFAULT)")
-    p.add_argument("--energy", default="contact_potential",
-                   help="registered energy name (default contact_potential = SA-C&P)")
+    p.add_argument("--energy", default=None,
+                   help="registered energy name: contact_potential (SA-C&P, the default "
+                        "without a scene) or reachability (SA-Ours, the default with one)")
     p.add_argument("--best", type=_positive_int, default=20, help="grasps returned (default 20)")
-    p.add_argument("--candidates", type=_positive_int, default=40,
-                   help="annealed states autograsped before picking --best (default 40; "
-                        "equal to --best for GraspIt's plain rule)")
+    p.add_argument("--candidates", type=_positive_int, default=80,
+                   help="annealed states kept and autograsped (in energy order, until --best "
+                        "are in force closure) before picking --best (default 80; equal to "
+                        "--best for GraspIt's plain rule)")
+    p.add_argument("--restarts", type=int, default=1,
+                   help="extra chains run while fewer than --best force-closure grasps "
+                        "were found (default 1; 0 = one chain like GraspIt)")
     p.add_argument("--table", action="store_true",
                    help="add a table top at the object's lowest point")
     p.add_argument("-o", "--output", default="grasps.json",
@@ -80,7 +92,8 @@ def build_planner(args: argparse.Namespace):
     obj = load_object(args.object, material=args.material)
     cfg = PlannerConfig(steps=args.steps, seed=args.seed, schedule=SCHEDULES[args.schedule],
                         chains=args.chains, processes=args.processes, best_size=args.best,
-                        candidates=max(args.candidates, args.best))
+                        candidates=max(args.candidates, args.best),
+                        restarts=max(0, args.restarts))
     return GraspPlanner(hand, obj, args.energy, table=args.table, config=cfg)
 
 
@@ -113,6 +126,20 @@ def plot_energy_trace(traces: dict, path: str | Path, title: str = "") -> Path:
 
 
 def run(args: argparse.Namespace) -> int:
+    args.hand_given = args.hand is not None
+    args.energy_given = args.energy is not None
+    args.hand = args.hand or "barrett"
+    args.energy = args.energy or "contact_potential"
+    if args.scene is not None:
+        if args.object is not None:
+            raise InputError("give either --scene or --object, not both")
+        from reachgrasp.cli.scene_cmd import run_plan_scene
+
+        return run_plan_scene(args)
+    if args.object is None:
+        raise InputError("plan needs --object (or --scene)")
+    if args.no_embed:
+        raise InputError("--no-embed only applies with --scene")
     t0 = time.perf_counter()
     if args.output and Path(args.output).is_dir():
         raise InputError(f"output {args.output} is a directory")

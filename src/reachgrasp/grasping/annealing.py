@@ -24,6 +24,7 @@ from reachgrasp.grasping.contacts import (
     VirtualContactGeometry,
     fk_links,
     hand_collides,
+    hand_mu,
     vc_geometry,
 )
 from reachgrasp.grasping.search_state import (
@@ -242,7 +243,7 @@ def run_chain(context: PlanningContext, energy, space: SearchSpace, steps: int,
     nd = hand.n_dofs
     nl = len(hand.links)
     nc = len(hand.vc_link)
-    mu = context.mu
+    mu = context.mu if context.mu is not None else hand_mu(hand, obj)
     energy.bind(context)
     seed_numba(int(seed) % (2**32))
 

@@ -44,9 +44,13 @@ class PlannerConfig:
     schedule: AnnealingSchedule = field(default_factory=lambda: ANNEAL_DEFAULT)
     max_tries: int = 11
     best_size: int = 20
-    #: states kept by annealing and autograsped; the ``best_size`` returned grasps are the
-    #: force-closure ones first, then by energy. ``candidates == best_size`` is GraspIt's rule.
-    candidates: int = 40
+    #: states kept by annealing; they are autograsped in energy order until ``best_size``
+    #: force-closure grasps are found, and the returned grasps are the force-closure ones
+    #: first, then by energy. ``candidates == best_size`` is GraspIt's rule.
+    candidates: int = 80
+    #: extra chains (seeds ``seed + 1000 i``) run one after the other while fewer than
+    #: ``best_size`` force-closure grasps were found (0 = never; GraspIt runs one chain).
+    restarts: int = 1
     chains: int = 1
     processes: int | None = None
     autograsp: bool = True
@@ -94,14 +98,23 @@ class GraspPlanner:
         if cfg.chains < 1:
             raise InputError("chains must be at least 1")
         t0 = time.perf_counter()
-        seeds = [seed + i for i in range(cfg.chains)]
-        chains = self._run_chains(steps, seeds)
-        anneal_s = max(c.seconds for c in chains)
-        merged = BestList(max(cfg.candidates, cfg.best_size), self.obj.max_radius)
-        for c in chains:
-            merged.merge(c.best)
-        cands = [self.finalize(e.energy, e.state) for e in merged.entries]
-        plain = cands[: cfg.best_size]  # GraspIt: the lowest-energy states
+        chains: list[ChainResult] = []
+        finalized: dict[int, Grasp] = {}  # id(state) -> grasp, reused across restarts
+        plain: list[Grasp] = []
+        anneal_s = 0.0
+        for r in range(cfg.restarts + 1):
+            base = seed + 1000 * r
+            new = self._run_chains(steps, [base + i for i in range(cfg.chains)])
+            chains += new
+            anneal_s += max(c.seconds for c in new)
+            merged = BestList(max(cfg.candidates, cfg.best_size), self.obj.max_radius)
+            for c in chains:
+                merged.merge(c.best)
+            cands = self._finalize_until(merged, finalized)
+            if r == 0:
+                plain = cands[: cfg.best_size]  # GraspIt: the lowest-energy states
+            if sum(g.force_closure for g in cands) >= cfg.best_size:
+                break
         fc_plain = float(np.mean([g.force_closure for g in plain])) if plain else 0.0
         grasps = sorted(cands, key=lambda g: (not g.force_closure, g.energy))[: cfg.best_size]
         seconds = time.perf_counter() - t0
@@ -114,11 +127,29 @@ class GraspPlanner:
             anneal_seconds=anneal_s, chains=len(chains), energy=self.energy.name,
             schedule=asdict(cfg.schedule), energy_trace=first.energy_trace,
             best_trace=first.best_trace,
-            extras={"steps_per_second": steps / max(anneal_s, 1e-9),
-                    "anneal_cpu_seconds": max(c.extras.get("cpu_seconds", c.seconds)
-                                              for c in chains),
+            extras={"steps_per_second": len(chains) * steps / max(anneal_s, 1e-9),
+                    "restarts_used": len(chains) // cfg.chains - 1,
+                    # CPU time per chain slot (exact for chains=1)
+                    "anneal_cpu_seconds": sum(c.extras.get("cpu_seconds", c.seconds)
+                                              for c in chains) / cfg.chains,
                     "candidates": len(cands),
                     "force_closure_fraction_lowest_energy": fc_plain})
+
+    def _finalize_until(self, merged: BestList, cache: dict) -> list[Grasp]:
+        """Autograsp candidates in energy order until ``best_size`` are in force closure
+        (at least ``best_size`` are always processed)."""
+        out: list[Grasp] = []
+        n_fc = 0
+        for e in merged.entries:
+            key = id(e.state)
+            g = cache.get(key)
+            if g is None:
+                g = cache[key] = self.finalize(e.energy, e.state)
+            out.append(g)
+            n_fc += g.force_closure
+            if n_fc >= self.config.best_size and len(out) >= self.config.best_size:
+                break
+        return out
 
     def run_chain(self, steps: int, seed: int) -> ChainResult:
         """One annealing chain in this process."""

@@ -82,8 +82,8 @@ def scene_from_dict(d: dict, base_dir: Path | None = None, name: str = "") -> Sc
     if not isinstance(obj, dict) or "spec" not in obj:
         raise InputError("scene needs 'object' with a 'spec' (e.g. ycb:006_mustard_bottle)")
     spec = str(obj["spec"])
-    if base_dir is not None and ":" not in spec and not Path(spec).is_absolute():
-        spec = str(base_dir / spec)
+    if base_dir is not None and ":" not in spec and (base_dir / spec).is_file():
+        spec = str(base_dir / spec)  # a mesh file next to the scene
     reach = str(d.get("reachability", ""))
     if not reach:
         raise InputError("scene needs 'reachability' (a grid preset or a .reach file)")

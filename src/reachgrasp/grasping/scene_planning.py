@@ -29,7 +29,7 @@ from reachgrasp.robots.ik import IKResult, IKSolver
 from reachgrasp.robots.registry import Robot, load_robot
 from reachgrasp.transforms import invert, pose_to_xyz_rpy
 
-__all__ = ["PreparedScene", "prepare", "verify", "plan_scene", "hand_to_link"]
+__all__ = ["PreparedScene", "prepare", "verify", "plan_scene", "hand_to_link", "result_dict"]
 
 
 @dataclass
@@ -139,9 +139,10 @@ def plan_scene(ps: PreparedScene, energy: str = "reachability", embed: bool = Tr
                None):
     """Plan grasps in the scene and attach the truth check to each grasp.
 
-    Returns the planner's :class:`~reachgrasp.grasping.results.PlanResult`; each grasp gets
-    ``terms["pose_robot"]`` (reachability link pose, robot frame), ``terms["sdf"]``,
-    ``terms["ik_reachable"]`` and ``terms["q"]``; the result's ``extras`` hold the timings.
+    Returns the planner's :class:`~reachgrasp.grasping.results.PlanResult`;
+    ``extras["truth"][i]`` holds grasp i's ``pose_robot`` (reachability link pose, robot
+    frame, nested lists), ``sdf`` (field value), ``ik_reachable`` and ``q`` (or None);
+    ``extras`` also hold the timings. :func:`result_dict` merges them into the JSON form.
     """
     from reachgrasp.grasping.energies import get_energy
     from reachgrasp.grasping.energies.reachability import ReachabilityEnergy
@@ -165,13 +166,30 @@ def plan_scene(ps: PreparedScene, energy: str = "reachability", embed: bool = Tr
     sdf_plain = field.value(link) if len(link) else np.zeros(0)
     ik = verify(ps, link, seed=seed)
     verify_s = time.perf_counter() - t
-    for i, g in enumerate(res.grasps):
-        g.terms["pose_robot"] = link[i]
-        g.terms["sdf"] = float(sdf_plain[i])
-        g.terms["ik_reachable"] = bool(ik.success[i])
-        g.terms["q"] = [float(v) for v in ik.q[i]] if ik.success[i] else None
+    truth = []
+    for i in range(len(res.grasps)):
+        truth.append({"pose_robot": link[i].tolist(), "sdf": float(sdf_plain[i]),
+                      "ik_reachable": bool(ik.success[i]),
+                      "q": [float(v) for v in ik.q[i]] if ik.success[i] else None})
+    res.extras["truth"] = truth
     res.extras.update(verify_seconds=verify_s, embed_seconds=ps.embed_seconds,
                       joint_names=ps.robot.model.joint_names,
                       reachable_fraction=float(np.mean(ik.success)) if len(link) else 0.0,
                       scene=ps.scene.name, embedded=bool(embed))
     return res
+
+
+def result_dict(res, ps: PreparedScene) -> dict:
+    """JSON form of a scene planning result: the planner's fields plus, per grasp,
+    ``pose_robot``, ``sdf``, ``ik_reachable``, ``q`` and ``joint_names``."""
+    d = res.to_dict()
+    truth = d.pop("truth", None) or res.extras.get("truth", [])
+    names = ps.robot.model.joint_names
+    for g, t in zip(d["grasps"], truth, strict=True):
+        g.update(t)
+        g["joint_names"] = names
+    d["scene"] = ps.scene.name
+    d["robot"] = ps.robot.name
+    d["reachability_link"] = ps.robot.model.tip
+    d["object_pose_robot"] = ps.scene.object_pose.tolist()
+    return d
