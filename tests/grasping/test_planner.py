@@ -39,10 +39,20 @@ def test_world_pose_and_table():
 
 def test_parallel_chains_merge():
     p = GraspPlanner("fetch_gripper", "sphere:0.04",
-                     config=PlannerConfig(steps=400, chains=2, processes=2, candidates=20))
+                     config=PlannerConfig(steps=400, chains=2, processes=2, candidates=20,
+                                          restarts=0))
     res = p.plan()
     assert res.chains == 2 and res.attempts >= 800
     assert 0 < len(res.grasps) <= 20
+
+
+def test_restart_runs_only_while_force_closure_is_short():
+    # a sphere too big for the Fetch gripper: never force closure, so the restart runs
+    big = GraspPlanner("fetch_gripper", "sphere:0.08",
+                       config=PlannerConfig(steps=300, candidates=20, restarts=1))
+    res = big.plan()
+    assert res.extras["restarts_used"] == 1 and res.chains == 2
+    assert res.force_closure_fraction == 0.0
 
 
 def test_cli_plan_writes_json(tmp_path):
