@@ -295,7 +295,7 @@ def _sq_edts(reach: np.ndarray, spacing: np.ndarray, periodic) -> tuple[np.ndarr
     nthreads = numba.get_num_threads()
     # many small chunks, handed out dynamically: robust when another process holds a core
     with numba.parallel_chunksize(1):
-        if shape[0] >= 2 * nthreads:
+        if shape[0] >= 2 * nthreads:  # keep in step with _warm_up's choice
             _slab_passes(flat, d_out, d_in, np.array(shape, dtype=np.int64),
                          np.asarray(spacing, dtype=np.float64), np.array(periodic))
             B = flat.size // shape[0]
@@ -314,6 +314,22 @@ def _sq_edts(reach: np.ndarray, spacing: np.ndarray, periodic) -> tuple[np.ndarr
     return d_out, d_in
 
 
+_WARM: set = set()
+
+
+def _warm_up(use_slabs: bool) -> None:
+    """Compile (or load from cache) the kernels of one code path on a tiny map, once."""
+    if use_slabs in _WARM:
+        return
+    nthreads = numba.get_num_threads()
+    r = np.zeros((2 * nthreads if use_slabs else 1, 2, 2, 2, 2, 2), dtype=bool)
+    r.flat[0] = True
+    d_out, d_in = _sq_edts(r, np.ones(6), (False, False, False, True, True, True))
+    _combine(r.ravel(), d_out, d_in, np.float32(0.5), np.float32(1.0),
+             np.empty(r.size, dtype=np.float32))
+    _WARM.add(use_slabs)
+
+
 def _fmm(reach: np.ndarray, spacing: np.ndarray, periodic) -> np.ndarray:
     try:
         import skfmm
@@ -330,7 +346,8 @@ def compute_sdf(reachable: np.ndarray, spec: GridSpec, ratio: float = 1.0, metho
 
     The info dict holds ``method``, ``ratio``, ``res_trans``, ``res_rot`` (None = grid step),
     ``spacing`` (per axis, SDF units), ``offset`` (the half-cell ``h``), ``saturation``
-    (the ``L`` used for degenerate maps) and ``seconds`` (wall time).
+    (the ``L`` used for degenerate maps) and ``seconds`` (wall time of the transform; the
+    one-off JIT compilation or cache load of the kernels happens before the clock starts).
     """
     if method not in METHODS:
         raise InputError(f"unknown SDF method '{method}' (expected one of {', '.join(METHODS)})")
@@ -342,6 +359,8 @@ def compute_sdf(reachable: np.ndarray, spec: GridSpec, ratio: float = 1.0, metho
     periodic = spec.periodic
     big = _diagonal(spec.shape, spacing, periodic)
     h = 0.5 * float(spacing.min())
+    if method == "edt":
+        _warm_up(spec.shape[0] >= 2 * numba.get_num_threads())
     t0 = time.perf_counter()
     n_in = int(np.count_nonzero(reach))
     if n_in == 0 or n_in == reach.size:
