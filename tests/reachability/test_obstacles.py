@@ -87,3 +87,26 @@ def test_bad_arguments(full_map):
         embed_obstacles(full_map, [_box([0, 0, 0], [1, 1, 1])], hand=(np.zeros((2, 3)), [0.1]))
     with pytest.raises(InputError, match="shapes"):
         embed_obstacles(full_map, ["box"])
+
+
+def test_several_spheres_and_obstacles_match_brute_force(spec, shell):
+    rmap = ReachabilityMap(spec, shell)
+    hand = (np.array([[0.0, 0.0, 0.0], [0.15, 0.05, 0.0], [0.3, -0.02, 0.04]]),
+            np.array([0.06, 0.03, 0.02]))
+    obstacles = [_box([0.7, 0.1, 0.5], [0.2, 0.3, 0.1]),
+                 Sphere(pose=pose_from_xyz_rpy(np.array([0.3, -0.3, 0.3]), np.zeros(3)),
+                        radius=0.07)]
+    margin = 0.03
+    b = blocked_cells(rmap, obstacles, margin=margin, hand=hand).reshape(-1, 32)
+    P = _positions(spec).reshape(-1, 3)
+    ax = spec.axes()
+    R = rpy_to_matrix(np.stack(np.meshgrid(*ax[3:], indexing="ij"), -1).reshape(-1, 3))
+    ref = np.zeros_like(b)
+    for o in obstacles:
+        ref |= (o.signed_distance(P) < margin)[:, None]
+        for c, r in zip(*hand, strict=True):
+            W = P[:, None, :] + (R @ c)[None]
+            ref |= o.signed_distance(W) < r + margin
+    reach = shell.reshape(b.shape)
+    assert ref[reach].sum() > 50  # the case is not trivial
+    assert np.array_equal(b[reach], ref[reach])

@@ -9,8 +9,9 @@ Obstacles are :mod:`reachgrasp.robots.geometry` shapes posed in the grid's robot
 * (b) ours, when ``hand`` spheres are given (centres ``(K, 3)`` in the reachability-link
   frame, radii ``(K,)``, metres): a (position, orientation) cell becomes unreachable when any
   hand sphere at that pose penetrates an obstacle (signed distance of the sphere centre <
-  radius + margin). Only cells whose position is within ``max_k(|c_k| + r_k) + margin`` of an
-  obstacle, and that are still reachable, are checked.
+  radius + margin). Only still-reachable cells are checked, sphere by sphere (farthest-reaching
+  first), and a sphere only at positions within ``|c_k| + r_k + margin`` of the obstacle and
+  for cells no earlier sphere has hit.
 
 Joint solutions of cells that become unreachable are dropped. The result is a new map (the
 input is untouched) with the SDF recomputed and the embedding recorded in
@@ -67,27 +68,34 @@ def blocked_cells(rmap: ReachabilityMap, obstacles: list[Shape], margin: float =
     blocked = np.repeat(pos_blocked[:, None], n_rot, axis=1)
     if hand is not None and obstacles:
         c, r = _check_hand(hand)
-        reach_h = float(np.max(np.linalg.norm(c, axis=1) + r))
-        near = np.any(sd < reach_h + margin, axis=0) & ~pos_blocked
-        live = rmap.reachable.reshape(n_pos, n_rot) & near[:, None]
-        pi, oi = np.nonzero(live)
-        if len(pi):
-            R = rpy_to_matrix(np.stack(np.meshgrid(*ax[3:], indexing="ij"), -1).reshape(-1, 3))
-            Rc = np.einsum("oij,kj->oki", R, c)  # (n_rot, K, 3) sphere offsets
-            K = len(r)
-            hit = np.zeros(len(pi), dtype=bool)
-            step = max(1, _CHUNK // K)
-            for s in range(0, len(pi), step):
-                sl = slice(s, s + step)
-                W = P[pi[sl], None, :] + Rc[oi[sl]]  # (m, K, 3)
-                h = np.zeros(W.shape[:2], dtype=bool)
-                for o, d_o in zip(obstacles, sd, strict=True):
-                    # skip obstacles too far from every pose in this chunk
-                    if np.min(d_o[pi[sl]]) >= reach_h + margin:
-                        continue
-                    h |= o.signed_distance(W) < r + margin
-                hit[sl] = h.any(axis=1)
-            blocked[pi[hit], oi[hit]] = True
+        reach_k = np.linalg.norm(c, axis=1) + r + margin  # per sphere: farthest it can hit
+        order = np.argsort(-reach_k)  # far-reaching spheres first: most hits, fewest left
+        live_pos = ~pos_blocked
+        R = None
+        reach2 = rmap.reachable.reshape(n_pos, n_rot)
+        hit = np.zeros((n_pos, n_rot), dtype=bool)
+        for o, d_o in zip(obstacles, sd, strict=True):
+            near = live_pos & (d_o < reach_k.max())
+            pi, oi = np.nonzero(reach2 & near[:, None] & ~hit)
+            if not len(pi):
+                continue
+            if R is None:
+                R = rpy_to_matrix(np.stack(np.meshgrid(*ax[3:], indexing="ij"), -1)
+                                  .reshape(-1, 3))
+            dp = d_o[pi]
+            todo = np.ones(len(pi), dtype=bool)
+            for k in order:
+                # pairs not hit yet whose position is within this sphere's reach
+                sel = np.flatnonzero(todo & (dp < reach_k[k]))
+                if not len(sel):
+                    continue
+                for s0 in range(0, len(sel), _CHUNK):
+                    ss = sel[s0:s0 + _CHUNK]
+                    W = P[pi[ss]] + R[oi[ss]] @ c[k]
+                    h = o.signed_distance(W) < r[k] + margin
+                    todo[ss[h]] = False
+            hit[pi[~todo], oi[~todo]] = True
+        blocked |= hit
     return blocked.reshape(shape)
 
 
