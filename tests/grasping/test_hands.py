@@ -20,6 +20,12 @@ def test_shipped_hands_load():
     assert p.n_dofs == 2 and np.allclose(p.dof_limits, [[0, 0.04], [0, 0.04]])
 
 
+def test_mount_frames():
+    f = load_hand("fetch_gripper")
+    assert np.allclose(f.mount[:3, 3], [-0.16645, 0, 0])
+    assert np.allclose(load_hand("barrett").mount[:3, 3], [0, 0, -0.08])
+
+
 def test_barrett_flexion_coupling():
     b = load_hand("barrett")
     d = np.array([0.3, 1.2, 0.6, 0.0])

@@ -21,7 +21,8 @@ from reachgrasp.robots.geometry import Box, Capsule, Cylinder, Mesh, Shape, Sphe
 from reachgrasp.transforms import invert
 
 __all__ = ["CollisionWorld", "Contact", "VirtualContactGeometry", "AutograspResult",
-           "virtual_contacts", "is_legal", "autograsp", "link_min_distance"]
+           "virtual_contacts", "is_legal", "autograsp", "link_min_distance", "table_plane",
+           "hand_mu"]
 
 COLLISION_TOL = 0.0005   # m of penetration tolerated (grid interpolation noise)
 CONTACT_TOL = 0.002      # m: a link sample this close to the object is touching

@@ -5,6 +5,7 @@ File format (units metres and radians; see ``grasping/hands/*.yaml``)::
     name: barrett
     root: palm                      # root link; "the hand pose" is this link's frame
     approach: {xyz: [...], direction: [...]}   # approach frame in the root frame
+    mount: {xyz: [...], rpy: [...]} # arm flange / wrist link in the root frame (optional)
     sample_spacing: 0.006           # collision sample spacing on link surfaces (m)
     links:   [{name, material, collision: [shape mappings as robots.geometry],
               sample_spacing?}]   # per-link override
@@ -86,6 +87,7 @@ class Hand:
     vc_point: np.ndarray
     vc_normal: np.ndarray
     approach: np.ndarray
+    mount: np.ndarray = field(default_factory=lambda: np.eye(4))
     source: str = ""
     arrays: dict = field(default_factory=dict, repr=False)
 
@@ -415,11 +417,14 @@ def _build_hand(data, src: str, base: Path) -> Hand:
     A = _frame_with_z(direction / np.linalg.norm(direction))
     A[:3, 3] = _vec(src, "approach xyz", ap.get("xyz", [0, 0, 0]), 3)
 
+    mt = data.get("mount", {}) or {}
+    mount = pose_from_xyz_rpy(_vec(src, "mount xyz", mt.get("xyz", [0, 0, 0]), 3),
+                              _vec(src, "mount rpy", mt.get("rpy", [0, 0, 0]), 3))
     hand = Hand(name=str(data["name"]), links=links, joints=joints, dof_names=dof_names,
                 dof_limits=dlim, dof_default=ddef, dof_closing=dclose, eigengrasps=E,
                 eg_origin=origin, eg_limits=elim, eg_max_jump=mj, eg_closing=closing,
                 vc_link=np.array(vl, dtype=np.int64), vc_point=np.array(vp),
-                vc_normal=np.array(vn), approach=A, source=src)
+                vc_normal=np.array(vn), approach=A, mount=mount, source=src)
     hand.arrays = _pack(hand)
     return hand
 

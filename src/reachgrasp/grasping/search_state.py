@@ -168,6 +168,11 @@ class SearchState:
         """Hand root pose in the world frame (4x4, m)."""
         return self.context.object_pose_world @ self.pose_object
 
+    @property
+    def mount_pose_world(self) -> np.ndarray:
+        """Arm flange / wrist link pose in the world (4x4, m): ``pose_world @ hand.mount``."""
+        return self.pose_world @ self.context.hand.mount
+
     def term(self, name: str, fn) -> float:
         """Memoised energy term: ``fn(self)`` computed once per state."""
         v = self.terms.get(name)

@@ -6,6 +6,7 @@
 name: barrett
 root: palm
 approach: {xyz: [0, 0, 0], direction: [0, 0, 1]}
+mount: {xyz: [0, 0, -0.080]}   # mounting face (arm flange), 80 mm behind the palm face
 sample_spacing: 0.006
 links:
   - name: palm

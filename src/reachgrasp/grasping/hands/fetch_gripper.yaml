@@ -4,6 +4,7 @@
 name: fetch_gripper
 root: gripper_link
 approach: {xyz: [-0.032, 0, 0], direction: [1, 0, 0]}
+mount: {xyz: [-0.16645, 0, 0]}   # wrist_roll_link (gripper_axis joint is 0.16645 m along x)
 sample_spacing: 0.005
 links:
   - name: gripper_link

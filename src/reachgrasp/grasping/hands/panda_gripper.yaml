@@ -3,6 +3,7 @@
 name: panda_gripper
 root: panda_hand
 approach: {xyz: [0, 0, 0.058], direction: [0, 0, 1]}
+mount: {rpy: [0, 0, 0.785398]}   # panda_link8 (the hand is mounted at -45 deg about z)
 sample_spacing: 0.005
 links:
   - name: panda_hand
