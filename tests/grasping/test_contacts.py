@@ -117,3 +117,22 @@ def test_barrett_wraps_a_cylinder_in_force_closure(barrett):
                    np.array([c.normal for c in ag.contacts]),
                    np.array([c.mu for c in ag.contacts]), cyl.center_of_mass, cyl.max_radius)
     assert q.epsilon > 0
+
+
+def test_numba_obstacle_distances_match_geometry_shapes():
+    from reachgrasp.grasping.contacts import _pack_obstacles, prim_sdf
+    from reachgrasp.robots.geometry import Box, Capsule, Cylinder
+    from reachgrasp.transforms import pose_from_xyz_rpy
+
+    rng = np.random.default_rng(5)
+    shapes = [Box(pose=pose_from_xyz_rpy([0.1, 0, 0.2], [0.3, -0.2, 1.0]),
+                  size=np.array([0.2, 0.1, 0.05])),
+              Sphere(pose=pose_from_xyz_rpy([0, 0.1, 0], [0, 0, 0]), radius=0.07),
+              Cylinder(pose=pose_from_xyz_rpy([0, 0, 0.1], [1.0, 0, 0]), radius=0.04, length=0.3),
+              Capsule(pose=pose_from_xyz_rpy([-0.1, 0, 0], [0, 0.5, 0]), radius=0.03, length=0.2)]
+    kind, inv, prm = _pack_obstacles(shapes)
+    P = rng.uniform(-0.3, 0.4, size=(200, 3))
+    for k, s in enumerate(shapes):
+        ref = s.signed_distance(P)
+        ours = np.array([prim_sdf(kind[k], inv[k], prm[k], *p) for p in P])
+        assert np.allclose(ours, ref, atol=1e-12)
