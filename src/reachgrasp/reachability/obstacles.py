@@ -9,9 +9,9 @@ Obstacles are :mod:`reachgrasp.robots.geometry` shapes posed in the grid's robot
 * (b) ours, when ``hand`` spheres are given (centres ``(K, 3)`` in the reachability-link
   frame, radii ``(K,)``, metres): a (position, orientation) cell becomes unreachable when any
   hand sphere at that pose penetrates an obstacle (signed distance of the sphere centre <
-  radius + margin). Only still-reachable cells are checked, sphere by sphere (farthest-reaching
-  first), and a sphere only at positions within ``|c_k| + r_k + margin`` of the obstacle and
-  for cells no earlier sphere has hit.
+  radius + margin). Only still-reachable cells are checked; a (cell, sphere) pair is tested
+  exactly only when the cell position is within ``|c_k| + r_k + margin`` of the obstacle and
+  the sphere centre within ``r_k + margin`` of the obstacle's bounding box (numba cull).
 
 Joint solutions of cells that become unreachable are dropped. The result is a new map (the
 input is untouched) with the SDF recomputed and the embedding recorded in
@@ -24,15 +24,46 @@ import dataclasses
 import time
 
 import numpy as np
+from numba import njit
 
 from reachgrasp.errors import InputError
 from reachgrasp.reachability.storage import ReachabilityMap
-from reachgrasp.robots.geometry import Shape, shape_to_dict
+from reachgrasp.robots.geometry import Box, Shape, shape_to_dict
 from reachgrasp.transforms import rpy_to_matrix
 
 __all__ = ["embed_obstacles", "blocked_cells"]
 
 _CHUNK = 1 << 18  # sphere centres per signed-distance call
+
+
+@njit(cache=True)
+def _aabb_candidates(P, pi, oi, Rc, reach_k, rk_m, dp, lo, hi):
+    """Mask (M, K): sphere k of pose pair m may touch the box [lo, hi] grown by r_k + margin.
+
+    ``P`` (n_pos, 3) positions, ``pi``/``oi`` pair position/orientation indices, ``Rc``
+    (n_rot, K, 3) rotated sphere offsets, ``reach_k`` (K,) = |c_k| + r_k + margin, ``rk_m``
+    (K,) = r_k + margin, ``dp`` (M,) signed distance of each pair's position to the obstacle.
+    """
+    M = pi.shape[0]
+    K = Rc.shape[1]
+    out = np.zeros((M, K), dtype=np.bool_)
+    for m in range(M):
+        p = pi[m]
+        o = oi[m]
+        for k in range(K):
+            if dp[m] >= reach_k[k]:
+                continue
+            d2 = 0.0
+            for j in range(3):
+                x = P[p, j] + Rc[o, k, j]
+                e = lo[j] - x
+                if x - hi[j] > e:
+                    e = x - hi[j]
+                if e > 0.0:
+                    d2 += e * e
+            if d2 < rk_m[k] * rk_m[k]:
+                out[m, k] = True
+    return out
 
 
 def _check_hand(hand):
@@ -68,10 +99,10 @@ def blocked_cells(rmap: ReachabilityMap, obstacles: list[Shape], margin: float =
     blocked = np.repeat(pos_blocked[:, None], n_rot, axis=1)
     if hand is not None and obstacles:
         c, r = _check_hand(hand)
-        reach_k = np.linalg.norm(c, axis=1) + r + margin  # per sphere: farthest it can hit
-        order = np.argsort(-reach_k)  # far-reaching spheres first: most hits, fewest left
+        rk_m = r + margin
+        reach_k = np.linalg.norm(c, axis=1) + rk_m  # per sphere: farthest it can hit
         live_pos = ~pos_blocked
-        R = None
+        Rc = None
         reach2 = rmap.reachable.reshape(n_pos, n_rot)
         hit = np.zeros((n_pos, n_rot), dtype=bool)
         for o, d_o in zip(obstacles, sd, strict=True):
@@ -79,22 +110,26 @@ def blocked_cells(rmap: ReachabilityMap, obstacles: list[Shape], margin: float =
             pi, oi = np.nonzero(reach2 & near[:, None] & ~hit)
             if not len(pi):
                 continue
-            if R is None:
+            if Rc is None:
                 R = rpy_to_matrix(np.stack(np.meshgrid(*ax[3:], indexing="ij"), -1)
                                   .reshape(-1, 3))
-            dp = d_o[pi]
-            todo = np.ones(len(pi), dtype=bool)
-            for k in order:
-                # pairs not hit yet whose position is within this sphere's reach
-                sel = np.flatnonzero(todo & (dp < reach_k[k]))
-                if not len(sel):
-                    continue
-                for s0 in range(0, len(sel), _CHUNK):
-                    ss = sel[s0:s0 + _CHUNK]
-                    W = P[pi[ss]] + R[oi[ss]] @ c[k]
-                    h = o.signed_distance(W) < r[k] + margin
-                    todo[ss[h]] = False
-            hit[pi[~todo], oi[~todo]] = True
+                Rc = np.ascontiguousarray(np.einsum("oij,kj->oki", R, c))  # (n_rot, K, 3)
+            lo, hi = o.bounds()
+            # cheap cull: sphere centre within r_k + margin of the obstacle's bounding box
+            cand = _aabb_candidates(P, pi, oi, Rc, reach_k, rk_m, d_o[pi], lo, hi)
+            if isinstance(o, Box) and np.allclose(o.pose[:3, :3], np.eye(3)):
+                # an axis-aligned box is its own bounding box: the cull is the exact test
+                hit_pair = cand.any(axis=1)
+                hit[pi[hit_pair], oi[hit_pair]] = True
+                continue
+            m_idx, k_idx = np.nonzero(cand)
+            hit_pair = np.zeros(len(pi), dtype=bool)
+            for s0 in range(0, len(m_idx), _CHUNK):
+                mm, kk = m_idx[s0:s0 + _CHUNK], k_idx[s0:s0 + _CHUNK]
+                W = P[pi[mm]] + Rc[oi[mm], kk]
+                h = o.signed_distance(W) < rk_m[kk]
+                hit_pair[mm[h]] = True
+            hit[pi[hit_pair], oi[hit_pair]] = True
         blocked |= hit
     return blocked.reshape(shape)
 
