@@ -3,7 +3,8 @@
 Usage::
 
     python benchmarks/sdf.py [--grids fetch-paper fetch-dense] [--repeats 3] [--map FILE.reach]
-                             [--fmm-repeats 1] [--ratio 1.0]
+                             [--fmm-repeats 1] [--ratio 1.0] [--hand SPHERES.npz]
+                             [--no-fmm] [--no-rss] [--no-embed]
 
 For each grid a synthetic but realistic map is built (see :func:`synthetic_map`) unless
 ``--map`` gives a stored reachability file. Reports median wall time, peak memory of the call
@@ -78,26 +79,31 @@ def _rss_mib(grid: str, method: str, ratio: float) -> float:
     return int(out.split()[-1]) / 1024.0
 
 
-def _bench_embed(repeats: int) -> None:
+def _bench_embed(repeats: int, map_path=None, hand=None) -> None:
     """Time embed_obstacles (two obstacles, SDF regeneration included) on fetch-paper."""
     from reachgrasp.reachability.obstacles import embed_obstacles
-    from reachgrasp.reachability.storage import ReachabilityMap
+    from reachgrasp.reachability.storage import ReachabilityMap, load
     from reachgrasp.robots.geometry import shape_from_dict
 
-    spec = preset("fetch-paper")
-    rmap = ReachabilityMap(spec, synthetic_map(spec)).with_sdf()
+    if map_path:
+        rmap = load(map_path)
+    else:
+        spec = preset("fetch-paper")
+        rmap = ReachabilityMap(spec, synthetic_map(spec)).with_sdf()
     obstacles = [shape_from_dict({"type": "box", "size": [0.6, 1.2, 0.05], "xyz": [0.8, 0, 0.9]}),
                  shape_from_dict({"type": "cylinder", "radius": 0.05, "length": 0.3,
                                   "xyz": [0.5, 0.3, 1.05]})]
-    # a 6-sphere parallel-gripper-like hand along the approach (x) axis, link frame
-    hand = (np.array([[0.0, 0, 0], [0.08, 0, 0], [0.14, 0.04, 0], [0.14, -0.04, 0],
-                      [0.18, 0.04, 0], [0.18, -0.04, 0]]),
-            np.array([0.06, 0.05, 0.02, 0.02, 0.015, 0.015]))
+    # default: a 6-sphere parallel-gripper-like hand along the approach (x) axis, link frame
+    if hand is None:
+        hand = (np.array([[0.0, 0, 0], [0.08, 0, 0], [0.14, 0.04, 0], [0.14, -0.04, 0],
+                          [0.18, 0.04, 0], [0.18, -0.04, 0]]),
+                np.array([0.06, 0.05, 0.02, 0.02, 0.015, 0.015]))
     embed_obstacles(rmap, obstacles)  # warm-up
     for label, kw in (("cells (paper rule)", {}), ("cells + hand spheres", {"hand": hand})):
         t, _, new = _measure(lambda kw=kw: embed_obstacles(rmap, obstacles, margin=0.02, **kw),
                              repeats)
-        print(f"embed 2 obstacles on fetch-paper, {label}: {t:.3f} s "
+        print(f"embed 2 obstacles, {label} ({len(hand[1]) if 'hand' in kw else 0} spheres): "
+              f"{t:.3f} s "
               f"({new.build['embedded_obstacles'][0]['cells_removed']:,} cells removed, "
               f"SDF {new.sdf_info['seconds']:.3f} s)", flush=True)
 
@@ -115,6 +121,8 @@ def main(argv=None):
     ap.add_argument("--no-fmm", action="store_true", help="skip scikit-fmm")
     ap.add_argument("--no-rss", action="store_true", help="skip the child-process RSS runs")
     ap.add_argument("--no-embed", action="store_true", help="skip the obstacle-embedding timing")
+    ap.add_argument("--hand", help=".npz with hand spheres 'centers' (K,3), 'radii' (K,) in the "
+                    "reachability-link frame for the embedding timing")
     args = ap.parse_args(argv)
 
     import numba
@@ -125,7 +133,9 @@ def main(argv=None):
         from reachgrasp.reachability.storage import load
 
         m = load(args.map)
-        cases.append((args.map, m.spec, m.reachable))
+        from pathlib import Path
+
+        cases.append((Path(args.map).name[:15], m.spec, m.reachable))
     else:
         for g in args.grids:
             spec = preset(g)
@@ -159,8 +169,12 @@ def main(argv=None):
             row += [t_f, m_f, rss_f, agree, diff, mean_diff]
         rows.append(row)
 
-    if not args.map and "fetch-paper" in args.grids and not args.no_embed:
-        _bench_embed(args.repeats)
+    if not args.no_embed and (args.map or "fetch-paper" in args.grids):
+        hand = None
+        if args.hand:
+            with np.load(args.hand) as d:
+                hand = (d["centers"], d["radii"])
+        _bench_embed(args.repeats, args.map, hand)
 
     print()
     hdr = (f"{'grid':<16}{'cells':>12}{'edt s':>9}{'edt MiB':>9}{'edt RSS':>9}"
