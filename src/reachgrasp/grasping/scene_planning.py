@@ -4,7 +4,8 @@
 needs: the robot, its reachability map (plain and with the scene's table and obstacles
 embedded), the hand-to-reachability-link transform taken from the robot model, and a
 collision checker of the full scene (robot fixtures, table, obstacles, and the target object;
-the hand's own links are not checked against the object they grasp).
+the hand's links are not checked against the scene shapes: the planner's legality test does
+that with the real finger posture).
 
 :func:`verify` runs the collision-aware IK for the reachability link of each grasp, seeded
 from the stored joint solution of the nearest map cell; this, never the map, decides
@@ -111,9 +112,13 @@ def prepare(scene: Scene, rmap: ReachabilityMap | None = None, margin: float = 0
         embedded = rmap
     embed_s = time.perf_counter() - t
     obj_shape = _object_shape(scene, obj)
+    # The hand's contact with the object, table and obstacles is the planner's legality test,
+    # done with the real finger posture; the truth IK checks everything else (arm links
+    # against the scene, self-collision, the robot's own fixtures).
     last = robot.model.n_frames - 1
-    ignore = {frozenset((g.link, "fixture:object")) for g in robot.model.link_geometry
-              if g.frame == last}
+    names = ["object"] + [s.name for s in shapes]
+    ignore = {frozenset((g.link, f"fixture:{n}")) for g in robot.model.link_geometry
+              if g.frame == last for n in names}
     col = robot.collision.with_fixtures(shapes + [obj_shape], ignore=ignore)
     return PreparedScene(scene, robot, rmap, embedded, H, col, obj, embed_s)
 
