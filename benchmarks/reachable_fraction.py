@@ -23,8 +23,10 @@ import numpy as np
 from reachgrasp.grasping.scene import bundled_scenes, load_scene
 from reachgrasp.grasping.scene_planning import plan_scene, prepare
 
-METHODS = [("SA-C&P", "contact_potential", True), ("SA-Ours", "reachability", False),
-           ("SA-Ours+obstacles", "reachability", True)]
+METHODS = [("SA-C&P", "contact_potential", True, "energy"),
+           ("SA-Ours", "reachability", False, "energy"),
+           ("SA-Ours+obstacles", "reachability", True, "energy"),
+           ("SA-Ours+obst+IK-select", "reachability", True, "verified")]
 PAPER = {"fetch": {"SA-C&P": 0.482, "SA-Ours": 0.843, "SA-Ours+obstacles": 0.957},
          "staubli_barrett": {"SA-C&P": 0.188, "SA-Ours": 0.502, "SA-Ours+obstacles": 0.861}}
 
@@ -49,11 +51,11 @@ def main():
             0, len(mine) - 1, args.scenes).round().astype(int)]
         for si, name in enumerate(pick):
             ps = prepare(load_scene(name))
-            for label, energy, embed in METHODS:
+            for label, energy, embed, select in METHODS:
                 for steps in args.steps:
                     t = time.perf_counter()
                     res = plan_scene(ps, energy=energy, embed=embed, steps=steps,
-                                     seed=args.seed + si)
+                                     seed=args.seed + si, select=select)
                     rows.append(dict(robot=robot, scene=name, method=label, steps=steps,
                                      reachable=res.extras["reachable_fraction"],
                                      n=len(res.grasps),
@@ -63,7 +65,7 @@ def main():
                                      plan_seconds=res.seconds,
                                      total_seconds=time.perf_counter() - t))
                     r = rows[-1]
-                    print(f"{name:28} {label:18} {steps:6d} reachable {r['reachable']:.2f} "
+                    print(f"{name:28} {label:22} {steps:6d} reachable {r['reachable']:.2f} "
                           f"fc {r['force_closure']:.2f} plan {r['plan_seconds']:.2f} s",
                           flush=True)
     out = Path(args.out)
@@ -71,14 +73,15 @@ def main():
     print(f"\n{'robot':16} {'method':18} {'steps':>6} {'scenes':>6} {'reachable':>9} "
           f"{'paper@10K':>9} {'force cl.':>9} {'plan s (median)':>15}")
     for robot in args.robots:
-        for label, _, _ in METHODS:
+        for label, *_ in METHODS:
             for steps in args.steps:
                 sel = [r for r in rows if r["robot"] == robot and r["method"] == label
                        and r["steps"] == steps]
                 if not sel:
                     continue
-                paper = PAPER[robot][label] if steps == 10000 else float("nan")
-                print(f"{robot:16} {label:18} {steps:6d} {len(sel):6d} "
+                paper = PAPER[robot].get(label, float("nan")) if steps == 10000 else \
+                    float("nan")
+                print(f"{robot:16} {label:22} {steps:6d} {len(sel):6d} "
                       f"{np.mean([r['reachable'] for r in sel]):9.3f} {paper:9.3f} "
                       f"{np.mean([r['force_closure'] for r in sel]):9.3f} "
                       f"{np.median([r['plan_seconds'] for r in sel]):15.2f}")
@@ -90,7 +93,7 @@ def main():
     fig, axes = plt.subplots(1, len(args.robots), figsize=(6 * len(args.robots), 4),
                              squeeze=False)
     for ax, robot in zip(axes[0], args.robots, strict=True):
-        for label, _, _ in METHODS:
+        for label, *_ in METHODS:
             ys = [np.mean([r["reachable"] for r in rows if r["robot"] == robot
                            and r["method"] == label and r["steps"] == s]) for s in args.steps]
             ax.plot(args.steps, ys, "o-", label=label)

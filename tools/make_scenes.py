@@ -17,8 +17,8 @@ OBJECTS = {"mustard": "ycb:006_mustard_bottle", "bleach": "ycb:021_bleach_cleans
            "pringles": "cylinder:0.0375:0.25", "mug": "mug"}
 
 # Fetch: (x, y, table height) of the object, base_link frame. Close, far, sides, low, high.
-FETCH_POSES = [(0.42, 0.00, 0.75), (0.95, 0.00, 0.75), (0.85, 0.45, 0.75), (0.85, -0.45, 0.75),
-               (0.50, 0.55, 0.55), (0.50, -0.55, 0.55), (0.70, 0.00, 1.05), (0.90, 0.30, 0.45),
+FETCH_POSES = [(0.42, 0.00, 0.75), (0.86, 0.00, 0.75), (0.76, 0.40, 0.75), (0.76, -0.40, 0.75),
+               (0.50, 0.55, 0.55), (0.50, -0.55, 0.55), (0.70, 0.00, 1.05), (0.80, 0.25, 0.50),
                (0.42, -0.30, 0.95)]
 # Staubli cell: (x, y) on the table top (z = 0 in base_link); walls at x -0.45 / 1.05, y +-0.65.
 STAUBLI_POSES = [(0.25, 0.25), (0.25, -0.30), (0.80, 0.00), (0.75, 0.40), (0.75, -0.40),

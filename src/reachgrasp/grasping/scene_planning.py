@@ -141,8 +141,13 @@ def verify(ps: PreparedScene, link_poses: np.ndarray, seed: int = 0) -> IKResult
 
 def plan_scene(ps: PreparedScene, energy: str = "reachability", embed: bool = True,
                steps: int = 10000, seed: int = 0, config=None, energy_options: dict | None =
-               None):
+               None, select: str = "energy"):
     """Plan grasps in the scene and attach the truth check to each grasp.
+
+    ``select="energy"`` returns the planner's grasps (force closure first, then energy), the
+    paper's method. ``select="verified"`` asks the planner for twice as many grasps, runs the
+    truth IK on all of them and returns the IK-reachable ones first (then force closure,
+    then energy): the same annealing, with the IK check moved before the selection.
 
     Returns the planner's :class:`~reachgrasp.grasping.results.PlanResult`;
     ``extras["truth"][i]`` holds grasp i's ``pose_robot`` (reachability link pose, robot
@@ -161,8 +166,14 @@ def plan_scene(ps: PreparedScene, energy: str = "reachability", embed: bool = Tr
         en = get_energy(energy, **opts)
     Tinv = invert(ps.scene.object_pose)
     obstacles = [dataclasses.replace(s, pose=Tinv @ s.pose) for s in ps.scene.world_shapes()]
+    if select not in ("energy", "verified"):
+        raise InputError(f"unknown selection '{select}' (energy or verified)")
     cfg = config or PlannerConfig(steps=steps, seed=seed)
     cfg = dataclasses.replace(cfg, steps=steps, seed=seed)
+    want = cfg.best_size
+    if select == "verified":
+        cfg = dataclasses.replace(cfg, best_size=2 * want,
+                                  candidates=max(cfg.candidates, 2 * want))
     planner = GraspPlanner(ps.scene.hand, ps.obj, en, obstacles=obstacles,
                            object_pose_world=ps.scene.object_pose, config=cfg)
     res = planner.plan()
@@ -170,6 +181,13 @@ def plan_scene(ps: PreparedScene, energy: str = "reachability", embed: bool = Tr
     link = np.array([g.pose_world @ ps.hand_to_link for g in res.grasps]).reshape(-1, 4, 4)
     sdf_plain = field.value(link) if len(link) else np.zeros(0)
     ik = verify(ps, link, seed=seed)
+    if select == "verified":
+        order = sorted(range(len(res.grasps)), key=lambda i: (
+            not ik.success[i], not res.grasps[i].force_closure, res.grasps[i].energy))[:want]
+        res.grasps = [res.grasps[i] for i in order]
+        link, sdf_plain = link[order], sdf_plain[order]
+        ik = IKResult(ik.success[order], ik.q[order], ik.position_error[order],
+                      ik.rotation_error[order], ik.attempts[order])
     verify_s = time.perf_counter() - t
     truth = []
     for i in range(len(res.grasps)):
@@ -180,7 +198,7 @@ def plan_scene(ps: PreparedScene, energy: str = "reachability", embed: bool = Tr
     res.extras.update(verify_seconds=verify_s, embed_seconds=ps.embed_seconds,
                       joint_names=ps.robot.model.joint_names,
                       reachable_fraction=float(np.mean(ik.success)) if len(link) else 0.0,
-                      scene=ps.scene.name, embedded=bool(embed))
+                      scene=ps.scene.name, embedded=bool(embed), selection=select)
     return res
 
 

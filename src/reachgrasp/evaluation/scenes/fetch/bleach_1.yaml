@@ -5,7 +5,7 @@ hand: fetch_gripper
 object:
   spec: ycb:021_bleach_cleanser
   xyz:
-  - 0.95
+  - 0.86
   - 0.0
   - 0.75
   rpy:
@@ -20,7 +20,7 @@ table:
   - 1.0
   - 0.75
   xyz:
-  - 1.115
+  - 1.025
   - 0.0
   - 0.375
 obstacles:
@@ -31,7 +31,7 @@ obstacles:
   - 0.07
   - 0.2544
   xyz:
-  - 0.8171
+  - 0.7271
   - -0.1201
   - 0.8772
   rpy:
@@ -43,6 +43,6 @@ obstacles:
   radius: 0.035
   length: 0.1431
   xyz:
-  - 1.0797
+  - 0.9897
   - 0.078
   - 0.8215

@@ -5,8 +5,8 @@ hand: fetch_gripper
 object:
   spec: ycb:021_bleach_cleanser
   xyz:
-  - 0.85
-  - 0.45
+  - 0.76
+  - 0.4
   - 0.75
   rpy:
   - 0.0
@@ -20,8 +20,8 @@ table:
   - 1.0
   - 0.75
   xyz:
-  - 1.015
-  - 0.45
+  - 0.925
+  - 0.4
   - 0.375
 obstacles:
 - type: box
@@ -31,8 +31,8 @@ obstacles:
   - 0.07
   - 0.1854
   xyz:
-  - 0.7517
-  - 0.3067
+  - 0.6617
+  - 0.2567
   - 0.8427
   rpy:
   - 0.0
@@ -43,6 +43,6 @@ obstacles:
   radius: 0.035
   length: 0.1552
   xyz:
-  - 0.9434
-  - 0.5571
+  - 0.8534
+  - 0.5071
   - 0.8276

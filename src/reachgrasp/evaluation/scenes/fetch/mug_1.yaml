@@ -5,7 +5,7 @@ hand: fetch_gripper
 object:
   spec: mug
   xyz:
-  - 0.95
+  - 0.86
   - 0.0
   - 0.75
   rpy:
@@ -20,7 +20,7 @@ table:
   - 1.0
   - 0.75
   xyz:
-  - 1.115
+  - 1.025
   - 0.0
   - 0.375
 obstacles:
@@ -31,7 +31,7 @@ obstacles:
   - 0.07
   - 0.1941
   xyz:
-  - 1.1276
+  - 1.0376
   - 0.0146
   - 0.847
   rpy:
@@ -43,6 +43,6 @@ obstacles:
   radius: 0.035
   length: 0.2019
   xyz:
-  - 0.762
+  - 0.672
   - 0.0064
   - 0.8509

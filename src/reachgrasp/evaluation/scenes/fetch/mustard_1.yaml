@@ -5,7 +5,7 @@ hand: fetch_gripper
 object:
   spec: ycb:006_mustard_bottle
   xyz:
-  - 0.95
+  - 0.86
   - 0.0
   - 0.75
   rpy:
@@ -20,7 +20,7 @@ table:
   - 1.0
   - 0.75
   xyz:
-  - 1.115
+  - 1.025
   - 0.0
   - 0.375
 obstacles:
@@ -31,7 +31,7 @@ obstacles:
   - 0.07
   - 0.1647
   xyz:
-  - 0.9713
+  - 0.8813
   - -0.1723
   - 0.8323
   rpy:
@@ -43,6 +43,6 @@ obstacles:
   radius: 0.035
   length: 0.2025
   xyz:
-  - 1.0011
+  - 0.9111
   - 0.138
   - 0.8513

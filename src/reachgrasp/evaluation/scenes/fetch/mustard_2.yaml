@@ -5,8 +5,8 @@ hand: fetch_gripper
 object:
   spec: ycb:006_mustard_bottle
   xyz:
-  - 0.85
-  - 0.45
+  - 0.76
+  - 0.4
   - 0.75
   rpy:
   - 0.0
@@ -20,8 +20,8 @@ table:
   - 1.0
   - 0.75
   xyz:
-  - 1.015
-  - 0.45
+  - 0.925
+  - 0.4
   - 0.375
 obstacles:
 - type: box
@@ -31,8 +31,8 @@ obstacles:
   - 0.07
   - 0.1994
   xyz:
-  - 0.9533
-  - 0.5975
+  - 0.8633
+  - 0.5475
   - 0.8497
   rpy:
   - 0.0
@@ -43,6 +43,6 @@ obstacles:
   radius: 0.035
   length: 0.2052
   xyz:
-  - 0.8139
-  - 0.3015
+  - 0.7239
+  - 0.2515
   - 0.8526

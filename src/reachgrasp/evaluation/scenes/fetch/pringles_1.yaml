@@ -5,7 +5,7 @@ hand: fetch_gripper
 object:
   spec: cylinder:0.0375:0.25
   xyz:
-  - 0.95
+  - 0.86
   - 0.0
   - 0.75
   rpy:
@@ -20,7 +20,7 @@ table:
   - 1.0
   - 0.75
   xyz:
-  - 1.115
+  - 1.025
   - 0.0
   - 0.375
 obstacles:
@@ -31,7 +31,7 @@ obstacles:
   - 0.07
   - 0.1758
   xyz:
-  - 0.9598
+  - 0.8698
   - -0.1566
   - 0.8379
   rpy:
@@ -43,6 +43,6 @@ obstacles:
   radius: 0.035
   length: 0.2062
   xyz:
-  - 0.9728
+  - 0.8828
   - 0.1562
   - 0.8531
