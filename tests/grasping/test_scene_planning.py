@@ -102,9 +102,11 @@ def _state(pose_world, P, C):
 @given(st.floats(0.1, 1.1), st.floats(-0.6, 0.6), st.floats(0.1, 1.0),
        st.floats(-1.5, 0.5), st.floats(10, 200))
 def test_energy_is_the_papers_piecewise_rule(prepared, x, y, z, P, C):
-    e = ReachabilityEnergy(prepared.field(), prepared.hand_to_link)
+    e = ReachabilityEnergy(prepared.field(), prepared.hand_to_link, offset=0.0)
     T = pose_from_xyz_rpy(np.array([x, y, z]), np.array([0.3, 0.2, -0.4]))
     R = float(prepared.field().value((T @ prepared.hand_to_link)[None])[0])
+    shifted = ReachabilityEnergy(prepared.field(), prepared.hand_to_link, offset=0.5)
+    assert shifted.reachability(T @ prepared.hand_to_link) == pytest.approx(R - 0.5)
     E = e.evaluate(_state(T, P, C))
     if R > 0 and P < 0:
         expected = P - 0.1 * R

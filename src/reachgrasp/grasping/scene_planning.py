@@ -85,9 +85,15 @@ def _object_shape(scene: Scene, obj) -> Shape:
     return shape
 
 
-def prepare(scene: Scene, rmap: ReachabilityMap | None = None, margin: float = 0.0
-            ) -> PreparedScene:
-    """Load robot, map and object of ``scene``; embed its table and obstacles."""
+def prepare(scene: Scene, rmap: ReachabilityMap | None = None, margin: float = 0.0,
+            hand_rule: bool = False) -> PreparedScene:
+    """Load robot, map and object of ``scene``; embed its table and obstacles.
+
+    The table and obstacles are embedded by position (the paper's rule: cells whose link
+    position lies inside them, grown by ``margin``); with ``hand_rule`` the obstacles also
+    block every pose where the hand's open geometry would hit them (stricter; on the coarse
+    paper grids it blocks good grasps too, so it is off by default).
+    """
     from reachgrasp.grasping.objects import load_object
     from reachgrasp.reachability.obstacles import embed_obstacles
 
@@ -98,18 +104,24 @@ def prepare(scene: Scene, rmap: ReachabilityMap | None = None, margin: float = 0
     obj = load_object(scene.object_spec)
     shapes = scene.world_shapes()
     t = time.perf_counter()
-    if shapes:
+    embedded = rmap
+    if scene.table is not None:
+        # The paper's rule for the table: positions inside it are unreachable. Hand-table
+        # contact is the planner's legality test (with the real finger posture).
+        embedded = embed_obstacles(embedded, [scene.table], margin=margin)
+    if scene.obstacles and not hand_rule:
+        embedded = embed_obstacles(embedded, scene.obstacles, margin=margin)
+    elif scene.obstacles:
+        # Our rule for runtime obstacles: also every (position, orientation) where the hand
+        # (the robot's own hand geometry, its covering spheres) would hit the obstacle.
         last = robot.model.n_frames - 1
         hand_links = [g.link for g in robot.model.link_geometry if g.frame == last]
         frames, centres, radii = robot.collision.spheres_of(hand_links)
-        # spheres are stored in the last chain frame = the reachability link frame when the
-        # tip offset is identity; express them in the link frame in general
+        # spheres live in the last chain frame; express them in the reachability link frame
         Tinv = invert(robot.model.tip_offset)
         c_link = centres @ Tinv[:3, :3].T + Tinv[:3, 3]
-        embedded = embed_obstacles(rmap, shapes, margin=margin,
+        embedded = embed_obstacles(embedded, scene.obstacles, margin=margin,
                                    hand=(c_link, radii - robot.collision.margin))
-    else:
-        embedded = rmap
     embed_s = time.perf_counter() - t
     obj_shape = _object_shape(scene, obj)
     # The hand's contact with the object, table and obstacles is the planner's legality test,

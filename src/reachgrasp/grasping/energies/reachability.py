@@ -3,7 +3,8 @@
 The hand root pose in the object frame becomes the reachability link's pose in the robot
 base frame, ``T_robot_link = T_robot_object @ T_object_hand @ T_hand_link`` (the object pose
 is the planning context's ``object_pose_world``; ``T_hand_link`` comes from the robot model),
-whose interpolated SDF value is ``R`` (grid-cell units, positive = reachable). With the
+whose interpolated SDF value minus ``offset`` is ``R`` (grid-cell units, positive =
+reachable; ``offset=0`` is the paper's energy). With the
 potential quality energy ``P`` and the contact energy ``C`` (GraspIt units)::
 
     R > 0 and P < 0:   E = P + a1 * R      (a1 = -0.1)
@@ -50,19 +51,24 @@ class ReachabilityEnergy(Energy):
     field: reachability SDF of the robot (plain or obstacle-embedded).
     hand_to_link: 4x4 pose of the reachability link in the hand root frame (m).
     a1, a2, a3: the paper's weights.
+    offset: SDF units subtracted from ``R`` before the rule (0 = the paper's energy). The
+        default 0.5 asks for poses half a cell inside the reachable region: on the paper's
+        10 cm / 45 deg grid the zero level set sits between nodes, and the margin raised the
+        truly-reachable fraction in our scenes (benchmarks/reachable_fraction.py).
     """
 
     uses_potential = True
 
     def __init__(self, field: ReachabilityField | None = None,
                  hand_to_link: np.ndarray | None = None, a1: float = -0.1, a2: float = -10.0,
-                 a3: float = -10.0) -> None:
+                 a3: float = -10.0, offset: float = 0.5) -> None:
         if field is None:
             raise InputError("the reachability energy needs a reachability field (a scene)")
         self.field = field
         self.hand_to_link = np.eye(4) if hand_to_link is None else np.asarray(hand_to_link,
                                                                               float)
         self.a1, self.a2, self.a3 = float(a1), float(a2), float(a3)
+        self.offset = float(offset)
         self._H = np.ascontiguousarray(self.hand_to_link)
         self._P = np.empty((1, 6))
         self._v = np.empty(1)
@@ -80,7 +86,7 @@ class ReachabilityEnergy(Energy):
         f = self.field
         return float(_link_sdf(T_world_hand, H, self._P, f._flat, f._shape, f._strides,
                                f._mins, f._steps, f._periodic, float(f.outside_cap), self._v,
-                               self._g))
+                               self._g)) - self.offset
 
     def evaluate(self, state) -> float:
         R = state.term("reachability",
