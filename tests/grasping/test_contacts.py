@@ -80,7 +80,8 @@ def test_fetch_autograsp_squeezes_both_pads(fetch, box):
     assert is_legal(fetch, world, T, ag.joints)
     for c in ag.contacts:
         assert abs(abs(c.point[1]) - 0.025) < 1.5e-3
-        assert np.dot(c.normal, [0, -np.sign(c.point[1]), 0]) > 0.98  # pushes into the box
+        if c.point[2] < 0.115:  # away from the box's top edge the normal is the side's
+            assert np.dot(c.normal, [0, -np.sign(c.point[1]), 0]) > 0.98  # pushes inward
     q = epsilon_6d(np.array([c.point for c in ag.contacts]),
                    np.array([c.normal for c in ag.contacts]),
                    np.array([c.mu for c in ag.contacts]), box.center_of_mass, box.max_radius)

@@ -100,3 +100,18 @@ def test_flat_point_sets_are_not_closure():
     P[:, 2] = 0
     assert hull_epsilon_3d(P) == -1.0
     assert epsilon_3d_forces(P) == -1.0
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 10**6), n=st.integers(2, 8), mu=st.floats(0.1, 1.0))
+def test_projection_shortcut_never_changes_epsilon(seed, n, mu):
+    from reachgrasp.grasping.quality import contact_wrenches
+
+    rng = np.random.default_rng(seed)
+    pts = rng.normal(size=(n, 3))
+    pts /= np.linalg.norm(pts, axis=1, keepdims=True)
+    nrm = -pts + 0.3 * rng.normal(size=(n, 3))
+    nrm /= np.linalg.norm(nrm, axis=1, keepdims=True)
+    fast = epsilon_6d(pts, nrm, mu, np.zeros(3), 1.0)
+    full = hull_epsilon_volume(contact_wrenches(pts, nrm, mu, np.zeros(3), 1.0))
+    assert fast.epsilon == pytest.approx(full.epsilon, rel=1e-9, abs=1e-12)

@@ -374,7 +374,7 @@ def autograsp(hand, world: CollisionWorld, T_hand: np.ndarray, dofs: np.ndarray,
     d = np.clip(np.asarray(dofs, dtype=float).copy(), hand.dof_limits[:, 0], hand.dof_limits[:, 1])
     q = hand.joint_values(d)
     span = hand.dof_limits[:, 1] - hand.dof_limits[:, 0]
-    dstep = span / 40.0 if step is None else np.full(hand.n_dofs, float(step))
+    dstep = span / 25.0 if step is None else np.full(hand.n_dofs, float(step))
     jdof = A["jdof"]
     moving = np.array([jdof[j] >= 0 and hand.dof_closing[jdof[j]] != 0 for j in range(len(q))])
     stopped = ~moving
@@ -404,7 +404,7 @@ def autograsp(hand, world: CollisionWorld, T_hand: np.ndarray, dofs: np.ndarray,
             continue
         # bisect the fraction of this step that stays collision-free
         lo_t, hi_t = 0.0, 1.0
-        for _ in range(10):
+        for _ in range(9):
             mid = 0.5 * (lo_t + hi_t)
             qm = np.where(stopped, q, coupled(d + mid * (d_new - d)))
             if penetrating(qm).any():

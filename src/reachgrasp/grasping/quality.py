@@ -108,12 +108,22 @@ def hull_epsilon_volume(points: np.ndarray, check_rank: bool = True) -> GraspQua
 
 def epsilon_6d(points: np.ndarray, normals: np.ndarray, mu: np.ndarray | float,
                center_of_mass: np.ndarray, max_radius: float, n_edges: int = 8,
-               tangents: tuple[np.ndarray, np.ndarray] | None = None) -> GraspQuality:
-    """6-D L1 epsilon/volume of frictional point contacts (points/normals in one frame)."""
+               tangents: tuple[np.ndarray, np.ndarray] | None = None,
+               volume_always: bool = False) -> GraspQuality:
+    """6-D L1 epsilon/volume of frictional point contacts (points/normals in one frame).
+
+    Grasps that are not in force closure report volume 0 unless ``volume_always`` (the
+    6-D hull is then skipped when a 3-D projection already excludes the origin)."""
     p = np.asarray(points, dtype=float).reshape(-1, 3)
     if p.shape[0] < 2:
         return GraspQuality(NOT_FORCE_CLOSURE, 0.0)
     w = contact_wrenches(p, normals, mu, center_of_mass, max_radius, n_edges, tangents)
+    # necessary conditions first (cheap): the origin must be inside the force-only and the
+    # torque-only projections of the wrench hull
+    if (hull_epsilon_3d(np.ascontiguousarray(w[:, :3])) <= 0
+            or hull_epsilon_3d(np.ascontiguousarray(w[:, 3:])) <= 0):
+        vol = hull_epsilon_volume(w).volume if volume_always else 0.0
+        return GraspQuality(NOT_FORCE_CLOSURE, vol)
     return hull_epsilon_volume(w)
 
 
