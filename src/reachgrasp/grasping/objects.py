@@ -102,14 +102,6 @@ def revolved_sdf(profile: np.ndarray):
     return fn
 
 
-def _revolved_mesh(profile: np.ndarray, sections: int = 64):
-    import trimesh
-
-    P = np.asarray(profile, dtype=float)
-    # trimesh revolves an open (r, z) polyline; drop points on the axis except the ends.
-    return trimesh.creation.revolve(P, sections=sections)
-
-
 def _mesh_grid(mesh, lo, hi, pitch: float) -> SDFGrid:
     """Signed-distance grid of a closed mesh: distances from dense oriented surface samples
     (KD-tree), sign from a flood fill of the far-from-surface nodes connected to the lattice
