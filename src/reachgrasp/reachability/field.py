@@ -32,6 +32,18 @@ from reachgrasp.transforms import matrix_to_rpy, quat_to_matrix
 __all__ = ["ReachabilityField", "as_xyzrpy", "query_kernel"]
 
 
+@njit(cache=True, nogil=True)
+def _matrices_to_xyzrpy(T, out):
+    """(N, 4, 4) poses to x, y, z, roll, pitch, yaw rows (as transforms.matrix_to_rpy)."""
+    for i in range(T.shape[0]):
+        out[i, 0] = T[i, 0, 3]
+        out[i, 1] = T[i, 1, 3]
+        out[i, 2] = T[i, 2, 3]
+        out[i, 3] = np.arctan2(T[i, 2, 1], T[i, 2, 2])
+        out[i, 4] = np.arctan2(-T[i, 2, 0], np.hypot(T[i, 0, 0], T[i, 1, 0]))
+        out[i, 5] = np.arctan2(T[i, 1, 0], T[i, 0, 0])
+
+
 def as_xyzrpy(poses) -> tuple[np.ndarray, bool]:
     """Poses in any supported layout to a C-contiguous ``(N, 6)`` float64 array.
 
@@ -46,8 +58,7 @@ def as_xyzrpy(poses) -> tuple[np.ndarray, bool]:
         raise InputError("poses contain NaN or infinite values")
     if p.ndim == 3 and p.shape[1:] == (4, 4):
         out = np.empty((p.shape[0], 6))
-        out[:, :3] = p[:, :3, 3]
-        out[:, 3:] = matrix_to_rpy(p[:, :3, :3])
+        _matrices_to_xyzrpy(np.ascontiguousarray(p), out)
     elif p.ndim == 2 and p.shape[1] == 6:
         out = np.ascontiguousarray(p)
     elif p.ndim == 2 and p.shape[1] == 7:
