@@ -111,8 +111,9 @@ class PlanResult:
             "grasps": [g.to_dict() for g in self.grasps],
         }
         d.update({k: v for k, v in self.extras.items() if isinstance(v, (int, float, str, list))})
-        if traces:
-            d["energy_trace"] = [float(x) for x in self.energy_trace]
+        if traces:  # JSON has no infinity: steps before the first legal state become null
+            d["energy_trace"] = [float(x) if np.isfinite(x) else None for x in self.energy_trace]
+            d["best_trace"] = [float(x) if np.isfinite(x) else None for x in self.best_trace]
         return d
 
     def write_json(self, path: str | Path, traces: bool = False) -> Path:
@@ -126,7 +127,7 @@ def write_json_atomic(path: str | Path, data: dict) -> Path:
     fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
     try:
         with os.fdopen(fd, "w") as fh:
-            json.dump(data, fh, indent=1)
+            json.dump(data, fh, indent=1, allow_nan=False)
             fh.write("\n")
         os.replace(tmp, p)
     except BaseException:
