@@ -92,6 +92,29 @@ def run(args) -> dict:
     return {"rows": rows, "traces": traces}
 
 
+def timing_only(args) -> int:
+    """Annealing loop alone (no autograsp), one chain per run: wall and CPU seconds."""
+    print("| hand | object | steps | wall s min / median | CPU s min / median |")
+    print("|---|---|---|---|---|")
+    objects = dict(OBJECTS)
+    if args.box:
+        objects.update(BOX)
+    for oname, spec in objects.items():
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            obj = load_object(spec)
+        for hname in args.hands:
+            planner = GraspPlanner(hname, obj)
+            planner.run_chain(300, 999)  # warm-up
+            for steps in args.steps:
+                runs = [planner.run_chain(steps, s) for s in range(args.seeds)]
+                w = [r.seconds for r in runs]
+                c = [r.extras["cpu_seconds"] for r in runs]
+                print(f"| {hname} | {oname} | {steps} | {min(w):.3f} / {np.median(w):.3f} | "
+                      f"{min(c):.3f} / {np.median(c):.3f} |", flush=True)
+    return 0
+
+
 def summarise(rows: list[dict]) -> list[dict]:
     keys = sorted({(r["hand"], r["object"], r["steps"]) for r in rows},
                   key=lambda k: (k[0], k[1], k[2]))
@@ -157,7 +180,11 @@ def main(argv=None) -> int:
     ap.add_argument("--restarts", type=int, default=1)
     ap.add_argument("--box", action="store_true", help="also GraspIt's 250x100x100 mm box")
     ap.add_argument("--out", default="out/bench_planner")
+    ap.add_argument("--timing-only", action="store_true",
+                    help="time the annealing loop alone (no autograsp, no files)")
     args = ap.parse_args(argv)
+    if args.timing_only:
+        return timing_only(args)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     data = run(args)

@@ -13,6 +13,7 @@
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 
@@ -270,7 +271,6 @@ def run_chain(context: PlanningContext, energy, space: SearchSpace, steps: int,
     best = BestList(best_size, obj.max_radius)
     e_trace = np.empty(steps)
     b_trace = np.empty(steps)
-    k = schedule.k0
     done = attempts = failed = evals = 0
     limit = 3 * steps + 100 if max_attempts is None else int(max_attempts)
     best_e = np.inf
@@ -278,10 +278,17 @@ def run_chain(context: PlanningContext, energy, space: SearchSpace, steps: int,
     t0 = time.perf_counter()
     c0 = time.process_time()
     rand = np.random.default_rng(seed).random
+    # temperatures of every k this chain can reach (k advances only on successful steps)
+    ks = schedule.k0 + np.arange(steps + 1, dtype=float)
+    t_nbrs = (schedule.t0 * np.exp(-schedule.yc * ks ** (1.0 / schedule.ydims))
+              * schedule.nbr_adj).tolist()
+    t_accs = (schedule.t0 * np.exp(-schedule.hc * ks ** (1.0 / schedule.hdims))).tolist()
+    err_adj = float(schedule.err_adj)
+    exp = math.exp
     while done < steps and attempts < limit:
         attempts += 1
-        t_nbr = schedule.neighbour_temperature(k)
-        t_acc = schedule.acceptance_temperature(k)
+        t_nbr = t_nbrs[done]
+        t_acc = t_accs[done]
         if kept:
             buf = fresh()
             kept = False
@@ -295,7 +302,8 @@ def run_chain(context: PlanningContext, energy, space: SearchSpace, steps: int,
         if e_new < cur_e:
             accept = True
         else:
-            accept = np.exp((cur_e - e_new) * schedule.err_adj / t_acc) > rand()
+            x = (cur_e - e_new) * err_adj / t_acc
+            accept = (exp(x) if x > -745.0 else 0.0) > rand()
         if accept:
             cur_v, cur_e, cur_state = buf[0], e_new, state
             kept = True
@@ -303,8 +311,7 @@ def run_chain(context: PlanningContext, energy, space: SearchSpace, steps: int,
                 best_e = e_new
         e_trace[done] = cur_e
         b_trace[done] = best_e
-        done += 1
-        k += 1
+        done += 1  # k = K0 + done advances only here
     seconds = time.perf_counter() - t0
     cpu = time.process_time() - c0
     return ChainResult(best, e_trace[:done], b_trace[:done], done, attempts, failed, evals,

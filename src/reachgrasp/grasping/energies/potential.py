@@ -21,13 +21,15 @@ M_TO_MM = 1000.0
 
 
 @nb.njit(cache=True, fastmath=True)
-def scaled_forces(d_mm, cos, normals, mu, n_edges):
-    """Scaled cone-edge forces ``(m, 3)`` of contacts with s > 0 and the active count.
+def scaled_forces(dist, cos, normals, mu, n_edges, to_mm):
+    """Scaled cone-edge forces ``(m, 3)`` of contacts with s > 0 and the active count;
+    ``dist * to_mm`` are the distances in mm.
 
     Also returns False as third value when a cheap separating direction proves the origin
     is not inside the force hull (so qhull can be skipped).
     """
-    nc = d_mm.shape[0]
+    nc = dist.shape[0]
+    d_mm = dist * to_mm
     s = np.zeros(nc)
     active = 0
     used = 0
@@ -110,8 +112,8 @@ def scaled_forces(d_mm, cos, normals, mu, n_edges):
 def potential_quality(state, n_edges: int = 8) -> float:
     """GraspIt's ``gq`` for the virtual contacts of ``state`` (-1 when not closure)."""
     vc = state.vc
-    F, active, possible = scaled_forces(vc.distance * M_TO_MM, vc.cos, vc.normals, vc.mu,
-                                        n_edges)
+    F, active, possible = scaled_forces(vc.distance, vc.cos, vc.normals, vc.mu, n_edges,
+                                        M_TO_MM)
     if active < 3 or not possible:
         return -1.0
     return epsilon_3d_forces(F)
