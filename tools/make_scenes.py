@@ -13,8 +13,12 @@ import numpy as np
 import yaml
 
 OUT = Path(__file__).resolve().parents[1] / "src" / "reachgrasp" / "evaluation" / "scenes"
+# Two YCB objects and the paper's two: a Pringles can and a shaving-cream bottle (stand-ins
+# from robots-and-objects.md). A mug (9.5 cm tall) was tried and dropped: on the Staubli
+# table, level with the arm's base, even IK-checked selection found <= 45% reachable grasps
+# for it, so it measured the cell, not the planners.
 OBJECTS = {"mustard": "ycb:006_mustard_bottle", "bleach": "ycb:021_bleach_cleanser",
-           "pringles": "cylinder:0.0375:0.25", "mug": "mug"}
+           "pringles": "cylinder:0.0375:0.25", "shaving": "cylinder:0.03:0.18"}
 
 # Fetch: (x, y, table height) of the object, base_link frame. Close, far, sides, low, high.
 FETCH_POSES = [(0.42, 0.00, 0.75), (0.86, 0.00, 0.75), (0.76, 0.40, 0.75), (0.76, -0.40, 0.75),

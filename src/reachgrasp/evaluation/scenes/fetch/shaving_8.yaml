@@ -1,48 +1,48 @@
-name: fetch/mug_1
+name: fetch/shaving_8
 robot: fetch
 reachability: fetch-paper
 hand: fetch_gripper
 object:
-  spec: mug
+  spec: cylinder:0.03:0.18
   xyz:
-  - 0.86
-  - 0.0
-  - 0.75
+  - 0.42
+  - -0.3
+  - 0.95
   rpy:
   - 0.0
   - 0.0
-  - -0.2209
+  - 2.0877
 table:
   type: box
   name: table
   size:
   - 0.57
   - 1.0
-  - 0.75
+  - 0.95
   xyz:
-  - 1.025
-  - 0.0
-  - 0.375
+  - 0.585
+  - -0.3
+  - 0.475
 obstacles:
 - type: box
   name: box0
   size:
   - 0.07
   - 0.07
-  - 0.1941
+  - 0.1808
   xyz:
-  - 1.0376
-  - 0.0146
-  - 0.847
+  - 0.2639
+  - -0.4015
+  - 1.0404
   rpy:
   - 0.0
   - 0.0
-  - 0.7008
+  - 0.0779
 - type: cylinder
   name: can1
   radius: 0.035
-  length: 0.2019
+  length: 0.1568
   xyz:
-  - 0.672
-  - 0.0064
-  - 0.8509
+  - 0.5357
+  - -0.1982
+  - 1.0284

@@ -1,37 +1,37 @@
-name: staubli_barrett/mug_3
+name: staubli_barrett/shaving_4
 robot: staubli_barrett
 reachability: staubli-barrett-paper
 hand: barrett
 object:
-  spec: mug
+  spec: cylinder:0.03:0.18
   xyz:
   - 0.75
-  - 0.4
+  - -0.4
   - 0.0
   rpy:
   - 0.0
   - 0.0
-  - -2.1364
+  - 1.2822
 obstacles:
 - type: box
   name: box0
   size:
   - 0.07
   - 0.07
-  - 0.1626
+  - 0.2088
   xyz:
-  - 0.6112
-  - 0.344
-  - 0.0813
+  - 0.8874
+  - -0.4412
+  - 0.1044
   rpy:
   - 0.0
   - 0.0
-  - 0.8541
+  - 1.1396
 - type: cylinder
   name: can1
   radius: 0.035
-  length: 0.1722
+  length: 0.1351
   xyz:
-  - 0.8911
-  - 0.3832
-  - 0.0861
+  - 0.579
+  - -0.406
+  - 0.0676

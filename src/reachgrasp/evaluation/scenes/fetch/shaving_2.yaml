@@ -1,48 +1,48 @@
-name: fetch/mug_6
+name: fetch/shaving_2
 robot: fetch
 reachability: fetch-paper
 hand: fetch_gripper
 object:
-  spec: mug
+  spec: cylinder:0.03:0.18
   xyz:
-  - 0.7
-  - 0.0
-  - 1.05
+  - 0.76
+  - 0.4
+  - 0.75
   rpy:
   - 0.0
   - 0.0
-  - 1.746
+  - 0.2227
 table:
   type: box
   name: table
   size:
   - 0.57
   - 1.0
-  - 1.05
+  - 0.75
   xyz:
-  - 0.865
-  - 0.0
-  - 0.525
+  - 0.925
+  - 0.4
+  - 0.375
 obstacles:
 - type: box
   name: box0
   size:
   - 0.07
   - 0.07
-  - 0.2301
+  - 0.2598
   xyz:
-  - 0.8152
-  - 0.1063
-  - 1.1651
+  - 0.8976
+  - 0.4556
+  - 0.8799
   rpy:
   - 0.0
   - 0.0
-  - 0.5464
+  - 0.5496
 - type: cylinder
   name: can1
   radius: 0.035
-  length: 0.1405
+  length: 0.1656
   xyz:
-  - 0.6373
-  - -0.1351
-  - 1.1202
+  - 0.5934
+  - 0.3479
+  - 0.8328

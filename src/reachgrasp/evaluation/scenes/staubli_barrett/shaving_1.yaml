@@ -1,37 +1,37 @@
-name: staubli_barrett/mug_0
+name: staubli_barrett/shaving_1
 robot: staubli_barrett
 reachability: staubli-barrett-paper
 hand: barrett
 object:
-  spec: mug
+  spec: cylinder:0.03:0.18
   xyz:
   - 0.25
-  - 0.25
+  - -0.3
   - 0.0
   rpy:
   - 0.0
   - 0.0
-  - -0.9649
+  - -2.8096
 obstacles:
 - type: box
   name: box0
   size:
   - 0.07
   - 0.07
-  - 0.2388
+  - 0.212
   xyz:
-  - 0.0797
-  - 0.291
-  - 0.1194
+  - 0.3684
+  - -0.3969
+  - 0.106
   rpy:
   - 0.0
   - 0.0
-  - 0.6037
+  - 0.51
 - type: cylinder
   name: can1
   radius: 0.035
-  length: 0.1311
+  length: 0.1392
   xyz:
-  - 0.4283
-  - 0.2014
-  - 0.0655
+  - 0.0887
+  - -0.2308
+  - 0.0696

@@ -1,48 +1,48 @@
-name: fetch/mug_4
+name: fetch/shaving_1
 robot: fetch
 reachability: fetch-paper
 hand: fetch_gripper
 object:
-  spec: mug
+  spec: cylinder:0.03:0.18
   xyz:
-  - 0.5
-  - 0.55
-  - 0.55
+  - 0.86
+  - 0.0
+  - 0.75
   rpy:
   - 0.0
   - 0.0
-  - -0.5081
+  - -0.2209
 table:
   type: box
   name: table
   size:
   - 0.57
   - 1.0
-  - 0.55
+  - 0.75
   xyz:
-  - 0.665
-  - 0.55
-  - 0.275
+  - 1.025
+  - 0.0
+  - 0.375
 obstacles:
 - type: box
   name: box0
   size:
   - 0.07
   - 0.07
-  - 0.1856
+  - 0.1941
   xyz:
-  - 0.6206
-  - 0.6656
-  - 0.6428
+  - 1.0376
+  - 0.0146
+  - 0.847
   rpy:
   - 0.0
   - 0.0
-  - 0.8577
+  - 0.7008
 - type: cylinder
   name: can1
   radius: 0.035
-  length: 0.1986
+  length: 0.2019
   xyz:
-  - 0.3218
-  - 0.5054
-  - 0.6493
+  - 0.672
+  - 0.0064
+  - 0.8509

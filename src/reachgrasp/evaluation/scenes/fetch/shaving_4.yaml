@@ -1,17 +1,17 @@
-name: fetch/mug_5
+name: fetch/shaving_4
 robot: fetch
 reachability: fetch-paper
 hand: fetch_gripper
 object:
-  spec: mug
+  spec: cylinder:0.03:0.18
   xyz:
   - 0.5
-  - -0.55
+  - 0.55
   - 0.55
   rpy:
   - 0.0
   - 0.0
-  - -1.1421
+  - -0.5081
 table:
   type: box
   name: table
@@ -21,7 +21,7 @@ table:
   - 0.55
   xyz:
   - 0.665
-  - -0.55
+  - 0.55
   - 0.275
 obstacles:
 - type: box
@@ -29,20 +29,20 @@ obstacles:
   size:
   - 0.07
   - 0.07
-  - 0.2797
+  - 0.1856
   xyz:
-  - 0.5389
-  - -0.4097
-  - 0.6898
+  - 0.6206
+  - 0.6656
+  - 0.6428
   rpy:
   - 0.0
   - 0.0
-  - 0.7768
+  - 0.8577
 - type: cylinder
   name: can1
   radius: 0.035
-  length: 0.1948
+  length: 0.1986
   xyz:
-  - 0.4363
-  - -0.7254
-  - 0.6474
+  - 0.3218
+  - 0.5054
+  - 0.6493

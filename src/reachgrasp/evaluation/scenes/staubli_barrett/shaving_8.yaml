@@ -1,9 +1,9 @@
-name: staubli_barrett/mug_8
+name: staubli_barrett/shaving_8
 robot: staubli_barrett
 reachability: staubli-barrett-paper
 hand: barrett
 object:
-  spec: mug
+  spec: cylinder:0.03:0.18
   xyz:
   - 0.62
   - 0.28

@@ -1,48 +1,48 @@
-name: fetch/mug_8
+name: fetch/shaving_0
 robot: fetch
 reachability: fetch-paper
 hand: fetch_gripper
 object:
-  spec: mug
+  spec: cylinder:0.03:0.18
   xyz:
   - 0.42
-  - -0.3
-  - 0.95
+  - 0.0
+  - 0.75
   rpy:
   - 0.0
   - 0.0
-  - 2.0877
+  - -1.7359
 table:
   type: box
   name: table
   size:
   - 0.57
   - 1.0
-  - 0.95
+  - 0.75
   xyz:
   - 0.585
-  - -0.3
-  - 0.475
+  - 0.0
+  - 0.375
 obstacles:
 - type: box
   name: box0
   size:
   - 0.07
   - 0.07
-  - 0.1808
+  - 0.2072
   xyz:
-  - 0.2639
-  - -0.4015
-  - 1.0404
+  - 0.3372
+  - -0.1219
+  - 0.8536
   rpy:
   - 0.0
   - 0.0
-  - 0.0779
+  - 0.0867
 - type: cylinder
   name: can1
   radius: 0.035
-  length: 0.1568
+  length: 0.1314
   xyz:
-  - 0.5357
-  - -0.1982
-  - 1.0284
+  - 0.475
+  - 0.1491
+  - 0.8157

@@ -1,48 +1,48 @@
-name: fetch/mug_2
+name: fetch/shaving_5
 robot: fetch
 reachability: fetch-paper
 hand: fetch_gripper
 object:
-  spec: mug
+  spec: cylinder:0.03:0.18
   xyz:
-  - 0.76
-  - 0.4
-  - 0.75
+  - 0.5
+  - -0.55
+  - 0.55
   rpy:
   - 0.0
   - 0.0
-  - 0.2227
+  - -1.1421
 table:
   type: box
   name: table
   size:
   - 0.57
   - 1.0
-  - 0.75
+  - 0.55
   xyz:
-  - 0.925
-  - 0.4
-  - 0.375
+  - 0.665
+  - -0.55
+  - 0.275
 obstacles:
 - type: box
   name: box0
   size:
   - 0.07
   - 0.07
-  - 0.2598
+  - 0.2797
   xyz:
-  - 0.8976
-  - 0.4556
-  - 0.8799
+  - 0.5389
+  - -0.4097
+  - 0.6898
   rpy:
   - 0.0
   - 0.0
-  - 0.5496
+  - 0.7768
 - type: cylinder
   name: can1
   radius: 0.035
-  length: 0.1656
+  length: 0.1948
   xyz:
-  - 0.5934
-  - 0.3479
-  - 0.8328
+  - 0.4363
+  - -0.7254
+  - 0.6474

@@ -1,37 +1,37 @@
-name: staubli_barrett/mug_2
+name: staubli_barrett/shaving_0
 robot: staubli_barrett
 reachability: staubli-barrett-paper
 hand: barrett
 object:
-  spec: mug
+  spec: cylinder:0.03:0.18
   xyz:
-  - 0.8
-  - 0.0
+  - 0.25
+  - 0.25
   - 0.0
   rpy:
   - 0.0
   - 0.0
-  - 2.8707
+  - -0.9649
 obstacles:
 - type: box
   name: box0
   size:
   - 0.07
   - 0.07
-  - 0.2564
+  - 0.2388
   xyz:
-  - 0.7893
-  - -0.1683
-  - 0.1282
+  - 0.0797
+  - 0.291
+  - 0.1194
   rpy:
   - 0.0
   - 0.0
-  - 0.9038
+  - 0.6037
 - type: cylinder
   name: can1
   radius: 0.035
-  length: 0.197
+  length: 0.1311
   xyz:
-  - 0.7668
-  - 0.1562
-  - 0.0985
+  - 0.4283
+  - 0.2014
+  - 0.0655

@@ -1,37 +1,37 @@
-name: staubli_barrett/mug_4
+name: staubli_barrett/shaving_7
 robot: staubli_barrett
 reachability: staubli-barrett-paper
 hand: barrett
 object:
-  spec: mug
+  spec: cylinder:0.03:0.18
   xyz:
-  - 0.75
-  - -0.4
+  - 0.35
+  - 0.0
   - 0.0
   rpy:
   - 0.0
   - 0.0
-  - 1.2822
+  - -2.9209
 obstacles:
 - type: box
   name: box0
   size:
   - 0.07
   - 0.07
-  - 0.2088
+  - 0.275
   xyz:
-  - 0.8874
-  - -0.4412
-  - 0.1044
+  - 0.1697
+  - -0.0296
+  - 0.1375
   rpy:
   - 0.0
   - 0.0
-  - 1.1396
+  - 0.6512
 - type: cylinder
   name: can1
   radius: 0.035
-  length: 0.1351
+  length: 0.1415
   xyz:
-  - 0.579
-  - -0.406
-  - 0.0676
+  - 0.4964
+  - -0.0309
+  - 0.0708

@@ -1,37 +1,37 @@
-name: staubli_barrett/mug_1
+name: staubli_barrett/shaving_2
 robot: staubli_barrett
 reachability: staubli-barrett-paper
 hand: barrett
 object:
-  spec: mug
+  spec: cylinder:0.03:0.18
   xyz:
-  - 0.25
-  - -0.3
+  - 0.8
+  - 0.0
   - 0.0
   rpy:
   - 0.0
   - 0.0
-  - -2.8096
+  - 2.8707
 obstacles:
 - type: box
   name: box0
   size:
   - 0.07
   - 0.07
-  - 0.212
+  - 0.2564
   xyz:
-  - 0.3684
-  - -0.3969
-  - 0.106
+  - 0.7893
+  - -0.1683
+  - 0.1282
   rpy:
   - 0.0
   - 0.0
-  - 0.51
+  - 0.9038
 - type: cylinder
   name: can1
   radius: 0.035
-  length: 0.1392
+  length: 0.197
   xyz:
-  - 0.0887
-  - -0.2308
-  - 0.0696
+  - 0.7668
+  - 0.1562
+  - 0.0985
