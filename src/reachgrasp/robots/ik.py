@@ -4,8 +4,8 @@ For each target pose of the model's tip (4x4, base frame, metres) the solver run
 least-squares / Levenberg-Marquardt iteration with adaptive damping, joint limits (clamped;
 continuous joints wrapped to [-pi, pi]) and random restarts. A converged configuration is
 accepted only if it passes the collision check (self-collision and fixtures); otherwise the
-solver restarts. Targets whose position lies outside the sampled positional workspace of the
-tip are reported unreachable at once.
+solver restarts. Targets outside the tip's sampled workspace (position, and direction of the
+last joint's axis at that position) are reported unreachable at once.
 
 Results are deterministic for a given ``seed`` whatever the number of threads: target ``i``
 draws its restarts from a generator seeded with ``(seed, i)``.
@@ -26,7 +26,13 @@ import numpy as np
 
 from reachgrasp.errors import InputError
 from reachgrasp.robots.collision import CollisionModel, _collides_one, _prim_sdf
-from reachgrasp.robots.kinematics import chain_arrays, forward_kinematics, tip_jacobian, tip_pose
+from reachgrasp.robots.kinematics import (
+    chain_arrays,
+    forward_kinematics,
+    jacobian,
+    tip_jacobian,
+    tip_pose,
+)
 from reachgrasp.robots.model import RobotModel
 
 __all__ = ["IKSettings", "IKResult", "IKSolver"]
@@ -128,6 +134,32 @@ def _tip_static_collides(Ft, s_centre, s_radius, e_kind, e_params, e_inv, ts_s, 
     return False
 
 
+@nb.njit(cache=True, inline="always")
+def _chol_solve6(A, b, x):
+    """Solve ``A x = b`` for a 6x6 symmetric positive definite ``A`` (overwritten)."""
+    for j in range(6):
+        d = A[j, j]
+        for k in range(j):
+            d -= A[j, k] * A[j, k]
+        d = np.sqrt(max(d, 1e-300))
+        A[j, j] = d
+        for i in range(j + 1, 6):
+            v = A[i, j]
+            for k in range(j):
+                v -= A[i, k] * A[j, k]
+            A[i, j] = v / d
+    for i in range(6):
+        v = b[i]
+        for k in range(i):
+            v -= A[i, k] * x[k]
+        x[i] = v / A[i, i]
+    for i in range(5, -1, -1):
+        v = x[i]
+        for k in range(i + 1, 6):
+            v -= A[k, i] * x[k]
+        x[i] = v / A[i, i]
+
+
 @nb.njit(cache=True)
 def _solve_one(Tt, seed_q, has_seed, rng_state, origins, axes, kinds, var, mult, offset,
                tip_offset, lower, upper, cont, tol_p, tol_r, max_iter, restarts, col_restarts, w,
@@ -147,6 +179,7 @@ def _solve_one(Tt, seed_q, has_seed, rng_state, origins, axes, kinds, var, mult,
     q = np.empty(n)
     qc = np.empty(n)
     A = np.empty((6, 6))
+    y = np.empty(6)
     world_c = np.empty((s_frame.shape[0], 3))
     inv_e = np.empty((e_frame.shape[0], 4, 4))
     state = rng_state
@@ -154,6 +187,8 @@ def _solve_one(Tt, seed_q, has_seed, rng_state, origins, axes, kinds, var, mult,
     best_r = 1e9
     check_it = 8
     check_cost = 0.05 ** 2  # still ~5 cm off after 8 iterations: abandon this start
+    early_it = 4
+    early_cost = 0.2 ** 2  # or still ~20 cm off after 4 and not converging fast
     budget = restarts + 1
     attempt = -1
     while attempt + 1 < budget:
@@ -168,6 +203,7 @@ def _solve_one(Tt, seed_q, has_seed, rng_state, origins, axes, kinds, var, mult,
         tip_pose(q, origins, axes, kinds, var, mult, offset, tip_offset, frames, pre, T)
         dp, dr = _pose_error(Tt, T, e, w)
         cost = dp * dp + (w * dr) * (w * dr)
+        cost0 = cost
         lam = 1e-3
         stall = 0
         for _it in range(max_iter):
@@ -190,7 +226,7 @@ def _solve_one(Tt, seed_q, has_seed, rng_state, origins, axes, kinds, var, mult,
                         A[c, r] = s
                 for r in range(6):
                     A[r, r] += lam * (A[r, r] + 1.0)
-                y = np.linalg.solve(A, e)
+                _chol_solve6(A, e, y)
                 blocked = False
                 for k in range(n):
                     s = 0.0
@@ -226,7 +262,8 @@ def _solve_one(Tt, seed_q, has_seed, rng_state, origins, axes, kinds, var, mult,
             else:
                 lam = min(lam * 5.0, 1e4)
                 stall += 1
-            if stall > 6 or (_it == check_it and cost > check_cost):
+            if stall > 6 or (_it == check_it and cost > check_cost) or \
+                    (_it == early_it and cost > early_cost and cost > 0.5 * cost0):
                 break
         if dp + w * dr < best_p + w * best_r:
             best_p = dp
@@ -320,32 +357,42 @@ class IKSolver:
             self._build_workspace(workspace_samples)
 
     def _build_workspace(self, n: int) -> None:
-        """Voxel mask of tip positions seen in ``n`` random configurations, dilated by one."""
-        rng = np.random.default_rng(12345)
-        pts = forward_kinematics(self.model, self.model.random_configurations(n, rng))[:, :3, 3]
-        v = self._voxel
-        lo = pts.min(axis=0) - 3 * v
-        idx = np.floor((pts - lo) / v).astype(np.int64)
-        shape = idx.max(axis=0) + 4
-        occ = np.zeros(shape, dtype=bool)
-        occ[idx[:, 0], idx[:, 1], idx[:, 2]] = True
-        dil = occ.copy()
-        for dx in (-1, 0, 1):
-            for dy in (-1, 0, 1):
-                for dz in (-1, 0, 1):
-                    dil |= np.roll(np.roll(np.roll(occ, dx, 0), dy, 1), dz, 2)
-        self._ws = (lo, dil)
+        """Workspace masks from the tip poses of ``n`` random configurations (cached per model).
 
-    def maybe_reachable(self, positions: np.ndarray) -> np.ndarray:
-        """Cheap necessary condition: position inside the (dilated) sampled workspace."""
+        Two necessary conditions, both dilated by one bin in every direction: the tip position
+        lies in a seen voxel (``workspace_voxel``), and the direction of the last joint's axis
+        (rotation about it is free, so it is ignored) lies in a direction bin seen in that
+        coarser position voxel (0.1 m; 8 polar bands, equal area, x 16 azimuth sectors).
+        """
+        key = (self.model.model_hash, n, self._voxel)
+        hit = _WS_CACHE.get(key)
+        if hit is not None:
+            self._ws, self._dws = hit
+            return
+        rng = np.random.default_rng(12345)
+        Q = self.model.random_configurations(n, rng)
+        F = forward_kinematics(self.model, Q)
+        pts = F[:, :3, 3]
+        self._ws = _dilated_mask(pts, self._voxel, None)
+        self._dws = None
+        w = jacobian(self.model, Q[0])[3:, -1]
+        if np.linalg.norm(w) > 0.5:  # last joint revolute: its axis in the tip frame
+            axis = F[0, :3, :3].T @ w
+            d = F[:, :3, :3] @ axis
+            self._dws = (axis, _dilated_mask(pts, _DIR_VOXEL, _direction_bins(d)))
+        _WS_CACHE[key] = (self._ws, self._dws)
+
+    def maybe_reachable(self, targets: np.ndarray) -> np.ndarray:
+        """Cheap necessary condition for ``targets`` ``(N, 4, 4)`` (or positions ``(N, 3)``):
+        inside the dilated sampled workspace, in position and in tool-axis direction."""
+        T = np.asarray(targets, float)
+        pos = T[:, :3, 3] if T.ndim == 3 else T
         if self._ws is None:
-            return np.ones(len(positions), dtype=bool)
-        lo, occ = self._ws
-        idx = np.floor((positions - lo) / self._voxel).astype(np.int64)
-        inside = np.all((idx >= 0) & (idx < np.array(occ.shape)), axis=1)
-        out = np.zeros(len(positions), dtype=bool)
-        ii = idx[inside]
-        out[inside] = occ[ii[:, 0], ii[:, 1], ii[:, 2]]
+            return np.ones(len(pos), dtype=bool)
+        out = _mask_lookup(self._ws, pos, None)
+        if T.ndim == 3 and self._dws is not None:
+            axis, mask = self._dws
+            out &= _mask_lookup(mask, pos, _direction_bins(T[:, :3, :3] @ axis))
         return out
 
     def solve(self, targets: np.ndarray, seeds: np.ndarray | None = None, seed: int = 0,
@@ -370,7 +417,7 @@ class IKSolver:
             S = np.asarray(seeds, dtype=np.float64).reshape(N, dof)
             has = np.all(np.isfinite(S), axis=1)
             S = np.where(np.isfinite(S), S, 0.0)
-        skip = ~self.maybe_reachable(Ts[:, :3, 3]) if s.workspace_prefilter else \
+        skip = ~self.maybe_reachable(Ts) if s.workspace_prefilter else \
             np.zeros(N, dtype=bool)
         col = self.collision
         check = bool(s.check_collision and col is not None and len(col.pair_s) > 0)
@@ -395,6 +442,62 @@ class IKSolver:
                      s.rotation_weight, check, *cargs, tip_inv, e_inv, ts_s, ts_e, q, ok, pe,
                      re, att)
         return IKResult(ok, q, pe, re, att)
+
+
+_WS_CACHE: dict = {}
+_DIR_VOXEL = 0.1  # m, position voxel of the direction mask
+_N_POLAR, _N_AZIM = 8, 16
+
+
+def _direction_bins(d: np.ndarray) -> np.ndarray:
+    """(polar band, azimuth sector) of unit vectors ``d (N, 3)``; bands equal in area."""
+    pb = np.clip(np.floor((1.0 - d[:, 2]) * 0.5 * _N_POLAR), 0, _N_POLAR - 1).astype(np.int64)
+    az = np.floor((np.arctan2(d[:, 1], d[:, 0]) + np.pi) / (2 * np.pi) * _N_AZIM)
+    return np.stack([pb, az.astype(np.int64) % _N_AZIM], axis=1)
+
+
+def _dilated_mask(pts: np.ndarray, v: float, dirs: np.ndarray | None) -> tuple:
+    """Occupancy of position voxels (and direction bins), dilated by one bin each way.
+
+    Returns ``(lo, v, mask)``; ``mask`` is (X, Y, Z) or (X, Y, Z, polar, azimuth). The polar
+    caps (first and last band) are made azimuth-free: near a pole the sectors are narrow.
+    """
+    lo = pts.min(axis=0) - 3 * v
+    idx = np.floor((pts - lo) / v).astype(np.int64)
+    shape = tuple(idx.max(axis=0) + 4)
+    if dirs is None:
+        occ = np.zeros(shape, dtype=bool)
+        occ[idx[:, 0], idx[:, 1], idx[:, 2]] = True
+    else:
+        occ = np.zeros(shape + (_N_POLAR, _N_AZIM), dtype=bool)
+        occ[idx[:, 0], idx[:, 1], idx[:, 2], dirs[:, 0], dirs[:, 1]] = True
+        occ[..., 0, :] = occ[..., 0, :].any(axis=-1, keepdims=True)
+        occ[..., -1, :] = occ[..., -1, :].any(axis=-1, keepdims=True)
+    dil = occ.copy()
+    for ax in range(3):  # positions (separable dilation = the 3x3x3 neighbourhood)
+        cur = dil.copy()
+        dil |= np.roll(cur, 1, ax) | np.roll(cur, -1, ax)
+    if dirs is not None:
+        cur = dil.copy()
+        dil[..., 1:, :] |= cur[..., :-1, :]
+        dil[..., :-1, :] |= cur[..., 1:, :]
+        cur = dil.copy()
+        dil |= np.roll(cur, 1, 4) | np.roll(cur, -1, 4)
+    return lo, v, dil
+
+
+def _mask_lookup(ws: tuple, pos: np.ndarray, dirs: np.ndarray | None) -> np.ndarray:
+    lo, v, mask = ws
+    idx = np.floor((pos - lo) / v).astype(np.int64)
+    inside = np.all((idx >= 0) & (idx < np.array(mask.shape[:3])), axis=1)
+    out = np.zeros(len(pos), dtype=bool)
+    ii = idx[inside]
+    if dirs is None:
+        out[inside] = mask[ii[:, 0], ii[:, 1], ii[:, 2]]
+    else:
+        dd = dirs[inside]
+        out[inside] = mask[ii[:, 0], ii[:, 1], ii[:, 2], dd[:, 0], dd[:, 1]]
+    return out
 
 
 def _empty_collision() -> tuple:

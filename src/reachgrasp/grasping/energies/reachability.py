@@ -23,7 +23,7 @@ from reachgrasp.errors import InputError
 from reachgrasp.grasping.energies.base import Energy, register_energy
 from reachgrasp.grasping.energies.contact import contact_energy
 from reachgrasp.grasping.energies.potential import potential_energy
-from reachgrasp.reachability.field import ReachabilityField, _query
+from reachgrasp.reachability.field import ReachabilityField, query_kernel
 
 __all__ = ["ReachabilityEnergy"]
 
@@ -38,7 +38,7 @@ def _link_sdf(Tw, H, P, flat, shape, strides, mins, steps, periodic, cap, v, g):
     P[0, 3] = np.arctan2(M[2, 1], M[2, 2])
     P[0, 4] = np.arctan2(-M[2, 0], np.sqrt(M[0, 0] * M[0, 0] + M[1, 0] * M[1, 0]))
     P[0, 5] = np.arctan2(M[1, 0], M[0, 0])
-    _query(P, 0, 1, flat, shape, strides, mins, steps, periodic, cap, False, v, g)
+    query_kernel(P, 0, 1, flat, shape, strides, mins, steps, periodic, cap, False, v, g)
     return v[0]
 
 
@@ -73,6 +73,7 @@ class ReachabilityEnergy(Energy):
         self._P = np.empty((1, 6))
         self._v = np.empty(1)
         self._g = np.empty((0, 6))
+        self._kargs = field.kernel_args()
 
     def link_pose(self, state) -> np.ndarray:
         """Reachability link pose in the robot base frame (4x4, m) for ``state``."""
@@ -83,9 +84,7 @@ class ReachabilityEnergy(Energy):
         return self._sdf(np.ascontiguousarray(T_link, float), np.eye(4))
 
     def _sdf(self, T_world_hand: np.ndarray, H: np.ndarray) -> float:
-        f = self.field
-        return float(_link_sdf(T_world_hand, H, self._P, f._flat, f._shape, f._strides,
-                               f._mins, f._steps, f._periodic, float(f.outside_cap), self._v,
+        return float(_link_sdf(T_world_hand, H, self._P, *self._kargs, self._v,
                                self._g)) - self.offset
 
     def evaluate(self, state) -> float:
