@@ -137,3 +137,38 @@ def test_numba_obstacle_distances_match_geometry_shapes():
         ref = s.signed_distance(P)
         ours = np.array([prim_sdf(kind[k], inv[k], prm[k], *p) for p in P])
         assert np.allclose(ours, ref, atol=1e-12)
+
+
+def test_link_min_distance_matches_brute_force_within_cutoff(barrett):
+    """Culled per-link minimum: exact where <= cutoff, a lower bound above it elsewhere."""
+    from reachgrasp.grasping.contacts import _poses, link_min_distance, prim_sdf
+    from reachgrasp.grasping.sdf import sdf_point
+    from reachgrasp.robots.geometry import Box
+    from reachgrasp.transforms import pose_from_xyz_rpy
+
+    obj = load_object("cylinder:0.04:0.2")
+    wall = Box(pose=pose_from_xyz_rpy(np.array([0.0, 0.09, 0.0]), np.zeros(3)),
+               size=np.array([0.3, 0.02, 0.3]))
+    world = CollisionWorld(obj, [wall])
+    g = obj.sdf
+    rng = np.random.default_rng(3)
+    cutoff = 0.01
+    checked = 0
+    for _ in range(40):
+        T = pose_from_xyz_rpy(rng.uniform(-0.12, 0.12, 3), rng.uniform(-np.pi, np.pi, 3))
+        q = barrett.joint_values(rng.uniform(barrett.dof_limits[:, 0], barrett.dof_limits[:, 1]))
+        poses = _poses(barrett, T, q)
+        got = link_min_distance(barrett, world, poses, cutoff=cutoff)
+        for li, lk in enumerate(barrett.links):
+            if not len(lk.points):
+                continue
+            P = lk.points @ poses[li, :3, :3].T + poses[li, :3, 3]
+            d_obj = min(sdf_point(*p, g.lo, g.pitch, g.values, g.grad)[0] for p in P)
+            ot, oi, op = world.prims
+            true = min(d_obj, min(prim_sdf(ot[0], oi[0], op[0], *p) for p in P))
+            if true <= cutoff:
+                assert got[li] == pytest.approx(true, abs=1e-9)
+                checked += 1
+            else:
+                assert cutoff < got[li] <= true + 1e-9
+    assert checked > 10

@@ -178,39 +178,72 @@ def _tf(T, p, i):
 
 
 @nb.njit(cache=True, fastmath=True)
-def link_min_sdf(poses, pts, pts_start, bs_center, bs_radius, lo, pitch, vals, grad,
-                 otype, oinv, oprm, cutoff, out):
-    """Per-link minimum signed distance (object and obstacles) of the link samples.
+def link_min_sdf(poses, pts, link_cl, cl_start, cl_center, cl_radius, bs_center, bs_radius,
+                 lo, pitch, vals, grad, otype, oinv, oprm, cutoff, out):
+    """Per-link minimum signed distance (m; object and obstacles) of the link samples.
 
-    Links whose bounding sphere is farther than ``cutoff`` get a lower bound instead.
+    Exact where it is at most ``cutoff``; beyond it a lower bound may be returned instead:
+    links, then sample clusters, whose bounding sphere lies farther than ``cutoff`` (with a
+    3 mm slack for the interpolated grid) are not sampled point by point.
     """
     nl = poses.shape[0]
+    no = otype.shape[0]
+    margin = 0.003
     for li in range(nl):
+        if link_cl[li + 1] == link_cl[li]:
+            out[li] = 1e9
+            continue
         T = poses[li]
         cx, cy, cz = _tf(T, bs_center, li)
         r = bs_radius[li]
         best = 1e9
-        dobj = sdf_point(cx, cy, cz, lo, pitch, vals, grad)[0] - r
-        check_obj = dobj <= cutoff
-        if not check_obj:
-            best = dobj
-        for k in range(otype.shape[0]):
+        d_link_obj = sdf_dist(cx, cy, cz, lo, pitch, vals) - r - margin
+        if d_link_obj > cutoff:
+            best = d_link_obj
+        link_obs = False
+        for k in range(no):
             dk = prim_sdf(otype[k], oinv[k], oprm[k], cx, cy, cz) - r
-            if dk > cutoff and dk < best:
-                best = dk
-        if pts_start[li + 1] > pts_start[li]:
-            for i in range(pts_start[li], pts_start[li + 1]):
+            if dk > cutoff:
+                if dk < best:
+                    best = dk
+            else:
+                link_obs = True
+        if d_link_obj > cutoff and not link_obs:
+            out[li] = best
+            continue
+        for c in range(link_cl[li], link_cl[li + 1]):
+            x, y, z = _tf(T, cl_center, c)
+            rc = cl_radius[c]
+            c_obj = False
+            if d_link_obj <= cutoff:
+                dc = sdf_dist(x, y, z, lo, pitch, vals) - rc - margin
+                if dc > cutoff:
+                    if dc < best:
+                        best = dc
+                else:
+                    c_obj = True
+            c_obs = False
+            if link_obs:
+                for k in range(no):
+                    dk = prim_sdf(otype[k], oinv[k], oprm[k], x, y, z) - rc
+                    if dk > cutoff:
+                        if dk < best:
+                            best = dk
+                    else:
+                        c_obs = True
+            if not c_obj and not c_obs:
+                continue
+            for i in range(cl_start[c], cl_start[c + 1]):
                 x, y, z = _tf(T, pts, i)
-                if check_obj:
+                if c_obj:
                     d = sdf_point(x, y, z, lo, pitch, vals, grad)[0]
                     if d < best:
                         best = d
-                for k in range(otype.shape[0]):
-                    d = prim_sdf(otype[k], oinv[k], oprm[k], x, y, z)
-                    if d < best:
-                        best = d
-        else:
-            best = 1e9
+                if c_obs:
+                    for k in range(no):
+                        d = prim_sdf(otype[k], oinv[k], oprm[k], x, y, z)
+                        if d < best:
+                            best = d
         out[li] = best
 
 
@@ -337,8 +370,8 @@ def link_min_distance(hand, world: CollisionWorld, poses: np.ndarray,
     """Per-link minimum signed distance (m) to object/obstacles (lower bound beyond cutoff)."""
     A = hand.arrays
     out = np.empty(len(hand.links))
-    link_min_sdf(poses, A["pts"], A["pts_start"], A["bs_center"], A["bs_radius"],
-                 *world.grid_args, *world.prims, cutoff, out)
+    link_min_sdf(poses, A["pts"], A["link_cl"], A["cl_start"], A["cl_center"], A["cl_radius"],
+                 A["bs_center"], A["bs_radius"], *world.grid_args, *world.prims, cutoff, out)
     return out
 
 
