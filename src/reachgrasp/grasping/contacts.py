@@ -137,10 +137,25 @@ def prim_sdf(kind, inv, prm, x, y, z):
 
 
 @nb.njit(cache=True, fastmath=True)
+def mul4(A, B, out):
+    """``out = A @ B`` for 4x4 homogeneous transforms (last row 0 0 0 1), no allocation."""
+    for i in range(3):
+        a0, a1, a2, a3 = A[i, 0], A[i, 1], A[i, 2], A[i, 3]
+        for j in range(4):
+            out[i, j] = a0 * B[0, j] + a1 * B[1, j] + a2 * B[2, j]
+        out[i, 3] += a3
+    out[3, 0] = 0.0
+    out[3, 1] = 0.0
+    out[3, 2] = 0.0
+    out[3, 3] = 1.0
+
+
+@nb.njit(cache=True, fastmath=True)
 def fk_links(T_root, q, jtype, jparent, jchild, jorigin, jaxis, out):
     """Link frames ``out (nl, 4, 4)`` from the root pose and joint values (topological joints)."""
     out[0] = T_root
     M = np.empty((4, 4))
+    P = np.empty((4, 4))
     for j in range(q.shape[0]):
         M[:, :] = 0.0
         M[3, 3] = 1.0
@@ -166,7 +181,8 @@ def fk_links(T_root, q, jtype, jparent, jchild, jorigin, jaxis, out):
                 M[0, 3] = jaxis[j, 0] * q[j]
                 M[1, 3] = jaxis[j, 1] * q[j]
                 M[2, 3] = jaxis[j, 2] * q[j]
-        out[jchild[j]] = out[jparent[j]] @ jorigin[j] @ M
+        mul4(out[jparent[j]], jorigin[j], P)
+        mul4(P, M, out[jchild[j]])
 
 
 @nb.njit(cache=True, fastmath=True)
@@ -273,11 +289,19 @@ def hand_collides(poses, pts, link_cl, cl_start, cl_center, cl_radius, bs_center
         for c in range(link_cl[li], link_cl[li + 1]):
             x, y, z = _tf(T, cl_center, c)
             rc = cl_radius[c]
-            c_obj = near_obj and sdf_dist(x, y, z, lo, pitch, vals) - rc < margin
+            c_obj = False
+            if near_obj:
+                dc = sdf_dist(x, y, z, lo, pitch, vals)
+                if dc + rc + margin < -tol:
+                    return True  # the whole cluster lies deeper than tol inside the object
+                c_obj = dc - rc < margin
             c_obs = False
             if near_obs:
                 for k in range(no):
-                    if prim_sdf(otype[k], oinv[k], oprm[k], x, y, z) - rc < 0.0:
+                    dk = prim_sdf(otype[k], oinv[k], oprm[k], x, y, z)
+                    if dk + rc < -tol:
+                        return True  # the whole cluster lies inside the obstacle
+                    if dk - rc < 0.0:
                         c_obs = True
             if not c_obj and not c_obs:
                 continue
