@@ -152,6 +152,16 @@ def _state_distances(t, R, T, rho):
     return out
 
 
+@nb.njit(cache=True)
+def _better_duplicate(t, R, E, T, rho, thr, energy):
+    """True if an entry within state distance ``thr`` of pose ``T`` has energy <= ``energy``."""
+    d = _state_distances(t, R, T, rho)
+    for i in range(d.shape[0]):
+        if d[i] < thr and E[i] <= energy:
+            return True
+    return False
+
+
 @dataclass
 class BestEntry:
     energy: float
@@ -170,6 +180,7 @@ class BestList:
         self.entries: list[BestEntry] = []
         self._t = np.zeros((0, 3))
         self._R = np.zeros((0, 3, 3))
+        self._E = np.zeros(0)
 
     def distances(self, T: np.ndarray) -> np.ndarray:
         """GraspIt's state distance ``max(d_t, d_r)`` from pose ``T`` to every entry."""
@@ -185,11 +196,13 @@ class BestList:
         full = len(self.entries) >= self.size
         if (not full and energy >= self.max_energy) or (full and energy >= self.worst()):
             return False
-        T = state.pose_object
-        dup = np.flatnonzero(self.distances(T) < self.dup)
-        if dup.size and min(self.entries[i].energy for i in dup) <= energy:
+        T = np.ascontiguousarray(state.pose_object, dtype=float)
+        if self.entries and _better_duplicate(self._t, self._R, self._E, T, self.rho,
+                                              self.dup, float(energy)):
             return False
-        keep = [e for i, e in enumerate(self.entries) if i not in set(dup.tolist())]
+        dup = set(np.flatnonzero(self.distances(T) < self.dup).tolist()) if self.entries \
+            else set()
+        keep = [e for i, e in enumerate(self.entries) if i not in dup]
         keep.append(BestEntry(float(energy), state))
         keep.sort(key=lambda e: e.energy)
         self.entries = keep[: self.size]
@@ -197,6 +210,7 @@ class BestList:
             np.array([e.state.pose_object[:3, 3] for e in self.entries]).reshape(-1, 3))
         self._R = np.ascontiguousarray(
             np.array([e.state.pose_object[:3, :3] for e in self.entries]).reshape(-1, 3, 3))
+        self._E = np.array([e.energy for e in self.entries])
         return True
 
     def merge(self, other: BestList) -> None:
