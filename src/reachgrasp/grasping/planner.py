@@ -55,6 +55,10 @@ class PlannerConfig:
     processes: int | None = None
     autograsp: bool = True
     n_edges: int = 8
+    #: contact points reported per touching link after autograsp (spread over its contact
+    #: patch). Two per link resist torsion at a pad and keep the 6-D hull small (qhull's
+    #: cost grows steeply with the number of wrenches); more points give a larger epsilon.
+    contact_points: int = 2
 
 
 class GraspPlanner:
@@ -178,7 +182,8 @@ class GraspPlanner:
         """Autograsp an annealed state and score its real contacts."""
         T = state.pose_object.copy()
         if self.config.autograsp:
-            ag = autograsp(self.hand, self.world, T, state.dofs)
+            ag = autograsp(self.hand, self.world, T, state.dofs,
+                           max_points_per_link=self.config.contact_points)
             dofs, joints, contacts = ag.dofs, ag.joints, ag.contacts
         else:
             dofs, joints, contacts = state.dofs.copy(), state.joints.copy(), []
