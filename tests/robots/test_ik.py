@@ -72,6 +72,30 @@ def test_far_pose_is_unreachable_quickly(fetch):
     assert dt < 0.05  # 100 far targets well under a millisecond each
 
 
+def test_tip_inside_own_base_is_rejected_before_solving(fetch):
+    """Gripper inside the Fetch's base link: in the positional workspace, kinematically
+    solvable, and rejected by the tip-vs-base precheck with no IK start spent."""
+    T = pose_from_xyz_rpy(np.array([[0.15, 0.0, 0.3], [0.2, 0.05, 0.25]]), np.zeros((2, 3)))
+    solver = IKSolver(fetch.model, fetch.collision)
+    assert solver.maybe_reachable(T).all()
+    free = IKSolver(fetch.model, None, IKSettings(check_collision=False)).solve(T)
+    assert free.success.all()
+    res = solver.solve(T)
+    assert not res.success.any()
+    assert (res.attempts == 0).all()
+
+
+def test_prechecks_never_reject_a_collision_free_pose(fetch, staubli):
+    """Poses of collision-free configurations pass the tip-static precheck (exactly: its
+    pairs are a subset of the full check) and, up to sampling, the workspace filter."""
+    for r in (fetch, staubli):
+        solver = IKSolver(r.model, r.collision)
+        T = _known_targets(r.model, r.collision, 2000, 11)
+        res = solver.solve(T)
+        assert solver.maybe_reachable(T).all()
+        assert (res.attempts >= 1).all()
+
+
 def test_collision_is_enforced(staubli):
     """A pose inside the table is kinematically reachable but never returned."""
     T = pose_from_xyz_rpy(np.array([[0.5, 0.0, -0.02]]), np.array([[0.0, np.pi, 0.0]]))

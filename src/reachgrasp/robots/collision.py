@@ -342,19 +342,25 @@ class CollisionModel:
                               self.margin if margin is None else margin,
                               ignore=self.ignore | set(ignore or set()))
 
-    def tip_static_pairs(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Checked pairs between spheres on the last chain frame and base-frame elements.
+    def tip_static_pairs(self) -> tuple[np.ndarray, ...]:
+        """Checked pairs between the last chain frame and the base frame (fixtures and the
+        robot's own base-fixed links).
 
         Their outcome depends only on the tip pose, not on the joint values, so IK can
-        reject a target before solving. Returns (sphere idx, element idx, element inverse
-        poses (E, 4, 4) in the base frame).
+        reject a target before solving. Returns ``(sphere idx, element idx)`` for spheres on
+        the last frame against base-frame elements, the same for base-frame spheres against
+        elements on the last frame, and the inverse of every element's pose in its own frame
+        ``(E, 4, 4)``.
         """
         last = self.model.n_frames - 1
-        m = (self.s_frame[self.pair_s] == last) & (self.e.frame[self.pair_e] == 0)
+        sf, ef = self.s_frame[self.pair_s], self.e.frame[self.pair_e]
+        fwd = (sf == last) & (ef == 0)
+        rev = (sf == 0) & (ef == last)
         from reachgrasp.transforms import invert
 
         inv = invert(self.e.pose) if len(self.e.pose) else np.zeros((0, 4, 4))
-        return self.pair_s[m], self.pair_e[m], np.ascontiguousarray(inv)
+        return (self.pair_s[fwd], self.pair_e[fwd], self.pair_s[rev], self.pair_e[rev],
+                np.ascontiguousarray(inv))
 
     def spheres_of(self, links: list[str]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(frame indices, centres in frame, radii) of the covering spheres of ``links``."""

@@ -116,8 +116,24 @@ def _pose_error(Tt, T, e, w):
 
 
 @nb.njit(cache=True)
-def _tip_static_collides(Ft, s_centre, s_radius, e_kind, e_params, e_inv, ts_s, ts_e):
-    """Spheres carried by the last chain frame (pose ``Ft``) against base-frame elements."""
+def _tip_static_collides(Ft, s_centre, s_radius, e_kind, e_params, e_inv, ts_s, ts_e, rs_s,
+                         rs_e):
+    """Spheres carried by the last chain frame (pose ``Ft``) against base-frame elements,
+    and base-frame spheres against elements carried by the last frame."""
+    for k in range(rs_s.shape[0]):
+        i = rs_s[k]
+        e = rs_e[k]
+        c = s_centre[i]
+        d0, d1, d2 = c[0] - Ft[0, 3], c[1] - Ft[1, 3], c[2] - Ft[2, 3]
+        w0 = Ft[0, 0] * d0 + Ft[1, 0] * d1 + Ft[2, 0] * d2  # centre in the last frame
+        w1 = Ft[0, 1] * d0 + Ft[1, 1] * d1 + Ft[2, 1] * d2
+        w2 = Ft[0, 2] * d0 + Ft[1, 2] * d1 + Ft[2, 2] * d2
+        M = e_inv[e]
+        x = M[0, 0] * w0 + M[0, 1] * w1 + M[0, 2] * w2 + M[0, 3]
+        y = M[1, 0] * w0 + M[1, 1] * w1 + M[1, 2] * w2 + M[1, 3]
+        z = M[2, 0] * w0 + M[2, 1] * w1 + M[2, 2] * w2 + M[2, 3]
+        if _prim_sdf(e_kind[e], e_params[e], x, y, z) < s_radius[i]:
+            return True
     for k in range(ts_s.shape[0]):
         i = ts_s[k]
         e = ts_e[k]
@@ -283,9 +299,10 @@ def _solve_one(Tt, seed_q, has_seed, rng_state, origins, axes, kinds, var, mult,
 def _solve_batch(Ts, seeds, has_seed, base_seed, skip, origins, axes, kinds, var, mult, offset,
                  tip_offset, lower, upper, cont, tol_p, tol_r, max_iter, restarts, col_restarts, w,
                  check_col, s_frame, s_centre, s_radius, e_frame, e_kind, e_params, e_pose,
-                 pair_s, pair_e, tip_inv, e_inv, ts_s, ts_e, q_out, ok, perr, rerr, att):
+                 pair_s, pair_e, tip_inv, e_inv, ts_s, ts_e, rs_s, rs_e, q_out, ok, perr, rerr,
+                 att):
     for i in nb.prange(Ts.shape[0]):
-        if check_col and not skip[i] and ts_s.shape[0] > 0:
+        if check_col and not skip[i] and ts_s.shape[0] + rs_s.shape[0] > 0:
             Ft = np.empty((4, 4))
             Tt = Ts[i]
             for a in range(3):
@@ -297,7 +314,8 @@ def _solve_batch(Ts, seeds, has_seed, base_seed, skip, origins, axes, kinds, var
             Ft[3, 1] = 0.0
             Ft[3, 2] = 0.0
             Ft[3, 3] = 1.0
-            if _tip_static_collides(Ft, s_centre, s_radius, e_kind, e_params, e_inv, ts_s, ts_e):
+            if _tip_static_collides(Ft, s_centre, s_radius, e_kind, e_params, e_inv, ts_s, ts_e,
+                                    rs_s, rs_e):
                 ok[i] = False
                 perr[i] = np.inf
                 rerr[i] = np.inf
@@ -423,9 +441,10 @@ class IKSolver:
         check = bool(s.check_collision and col is not None and len(col.pair_s) > 0)
         cargs = col.kernel_args() if col is not None else _empty_collision()
         if col is not None:
-            ts_s, ts_e, e_inv = col.tip_static_pairs()
+            ts_s, ts_e, rs_s, rs_e, e_inv = col.tip_static_pairs()
         else:
-            ts_s, ts_e, e_inv = np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros((0, 4, 4))
+            ts_s = ts_e = rs_s = rs_e = np.zeros(0, np.int64)
+            e_inv = np.zeros((0, 4, 4))
         from reachgrasp.transforms import invert
 
         tip_inv = np.ascontiguousarray(invert(self.model.tip_offset))
@@ -439,8 +458,8 @@ class IKSolver:
                      int(seed) & 0xFFFFFFFF, skip, o, a, k, v, m, of, to, self.model.lower,
                      self.model.upper, self.model.continuous, s.position_tolerance,
                      s.rotation_tolerance, s.max_iterations, s.restarts, s.collision_restarts,
-                     s.rotation_weight, check, *cargs, tip_inv, e_inv, ts_s, ts_e, q, ok, pe,
-                     re, att)
+                     s.rotation_weight, check, *cargs, tip_inv, e_inv, ts_s, ts_e, rs_s, rs_e, q,
+                     ok, pe, re, att)
         return IKResult(ok, q, pe, re, att)
 
 
