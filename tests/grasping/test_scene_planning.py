@@ -173,6 +173,9 @@ def test_plan_and_rank_cli(tmp_path, coarse_reach, capsys):
                  "-o", str(out), "--quiet"]) == 0
     d = json.loads(out.read_text())
     assert d["energy"] == "reachability" and d["scene"] == "test/one"
+    assert d["selection"] == "verified"
+    flags = [g["ik_reachable"] for g in d["grasps"]]
+    assert flags == sorted(flags, reverse=True)  # reachable grasps first
     g = d["grasps"][0]
     for key in ("pose_robot", "sdf", "ik_reachable", "q", "joint_names", "pose_object"):
         assert key in g
@@ -181,5 +184,9 @@ def test_plan_and_rank_cli(tmp_path, coarse_reach, capsys):
                  "--quiet"]) == 0
     r = json.loads(ranked.read_text())
     assert r["mode"] == "verified" and len(r["grasps"]) == len(d["grasps"])
+    plain = tmp_path / "plain.json"
+    assert main(["plan", "--scene", str(scene), "--steps", "1500", "--select", "energy",
+                 "-o", str(plain), "--quiet"]) == 0
+    assert json.loads(plain.read_text())["selection"] == "energy"
     assert main(["plan", "--scene", str(scene), "--object", "mug"]) == 2
     assert "either --scene or --object" in capsys.readouterr().err

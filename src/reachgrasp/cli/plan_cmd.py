@@ -65,6 +65,10 @@ def add_plan_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--restarts", type=int, default=1,
                    help="extra chains run while fewer than --best force-closure grasps "
                         "were found (default 1; 0 = one chain like GraspIt)")
+    p.add_argument("--select", choices=["verified", "energy"], default="verified",
+                   help="with --scene: 'verified' (default) checks twice --best grasps by "
+                        "collision-aware IK and returns the reachable ones first; 'energy' "
+                        "returns the planner's order (the paper's method)")
     p.add_argument("--table", action="store_true",
                    help="add a table top at the object's lowest point")
     p.add_argument("-o", "--output", default="grasps.json",

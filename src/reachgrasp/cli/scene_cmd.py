@@ -75,7 +75,7 @@ def run_plan_scene(args) -> int:
                         chains=args.chains, processes=args.processes, best_size=args.best,
                         candidates=max(args.candidates, args.best))
     res = plan_scene(ps, energy=energy, embed=not args.no_embed, steps=args.steps,
-                     seed=args.seed, config=cfg)
+                     seed=args.seed, config=cfg, select=args.select)
     d = result_dict(res, ps)
     write_json_atomic(args.output, d)
     if args.plot_energy:

@@ -224,6 +224,7 @@ def result_dict(res, ps: PreparedScene) -> dict:
         g.update(t)
         g["joint_names"] = names
     d["scene"] = ps.scene.name
+    d["selection"] = res.extras.get("selection", "energy")
     d["robot"] = ps.robot.name
     d["reachability_link"] = ps.robot.model.tip
     d["object_pose_robot"] = ps.scene.object_pose.tolist()
