@@ -193,6 +193,21 @@ def _tf(T, p, i):
     return x, y, z
 
 
+@nb.njit(cache=True, fastmath=True, inline="always")
+def _obstacle_bound(otype, oinv, oprm, x, y, z, r, cutoff, best):
+    """Sphere ``(x, y, z), r`` against the obstacles: ``best`` lowered by the bounds of those
+    farther than ``cutoff``, and whether any is nearer (then its points need checking)."""
+    near = False
+    for k in range(otype.shape[0]):
+        dk = prim_sdf(otype[k], oinv[k], oprm[k], x, y, z) - r
+        if dk > cutoff:
+            if dk < best:
+                best = dk
+        else:
+            near = True
+    return best, near
+
+
 @nb.njit(cache=True, fastmath=True)
 def link_min_sdf(poses, pts, link_cl, cl_start, cl_center, cl_radius, bs_center, bs_radius,
                  lo, pitch, vals, grad, otype, oinv, oprm, cutoff, out):
@@ -216,14 +231,7 @@ def link_min_sdf(poses, pts, link_cl, cl_start, cl_center, cl_radius, bs_center,
         d_link_obj = sdf_dist(cx, cy, cz, lo, pitch, vals) - r - margin
         if d_link_obj > cutoff:
             best = d_link_obj
-        link_obs = False
-        for k in range(no):
-            dk = prim_sdf(otype[k], oinv[k], oprm[k], cx, cy, cz) - r
-            if dk > cutoff:
-                if dk < best:
-                    best = dk
-            else:
-                link_obs = True
+        best, link_obs = _obstacle_bound(otype, oinv, oprm, cx, cy, cz, r, cutoff, best)
         if d_link_obj > cutoff and not link_obs:
             out[li] = best
             continue
@@ -240,13 +248,7 @@ def link_min_sdf(poses, pts, link_cl, cl_start, cl_center, cl_radius, bs_center,
                     c_obj = True
             c_obs = False
             if link_obs:
-                for k in range(no):
-                    dk = prim_sdf(otype[k], oinv[k], oprm[k], x, y, z) - rc
-                    if dk > cutoff:
-                        if dk < best:
-                            best = dk
-                    else:
-                        c_obs = True
+                best, c_obs = _obstacle_bound(otype, oinv, oprm, x, y, z, rc, cutoff, best)
             if not c_obj and not c_obs:
                 continue
             for i in range(cl_start[c], cl_start[c + 1]):

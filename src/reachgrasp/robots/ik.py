@@ -115,37 +115,37 @@ def _pose_error(Tt, T, e, w):
     return np.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]), ang
 
 
+@nb.njit(cache=True, inline="always")
+def _sphere_hits(M, w0, w1, w2, kind, params, radius):
+    """Sphere of ``radius`` at ``(w0, w1, w2)`` against a primitive whose inverse pose is ``M``."""
+    x = M[0, 0] * w0 + M[0, 1] * w1 + M[0, 2] * w2 + M[0, 3]
+    y = M[1, 0] * w0 + M[1, 1] * w1 + M[1, 2] * w2 + M[1, 3]
+    z = M[2, 0] * w0 + M[2, 1] * w1 + M[2, 2] * w2 + M[2, 3]
+    return _prim_sdf(kind, params, x, y, z) < radius
+
+
 @nb.njit(cache=True)
 def _tip_static_collides(Ft, s_centre, s_radius, e_kind, e_params, e_inv, ts_s, ts_e, rs_s,
                          rs_e):
     """Spheres carried by the last chain frame (pose ``Ft``) against base-frame elements,
     and base-frame spheres against elements carried by the last frame."""
     for k in range(rs_s.shape[0]):
-        i = rs_s[k]
-        e = rs_e[k]
+        i, e = rs_s[k], rs_e[k]
         c = s_centre[i]
         d0, d1, d2 = c[0] - Ft[0, 3], c[1] - Ft[1, 3], c[2] - Ft[2, 3]
-        w0 = Ft[0, 0] * d0 + Ft[1, 0] * d1 + Ft[2, 0] * d2  # centre in the last frame
-        w1 = Ft[0, 1] * d0 + Ft[1, 1] * d1 + Ft[2, 1] * d2
-        w2 = Ft[0, 2] * d0 + Ft[1, 2] * d1 + Ft[2, 2] * d2
-        M = e_inv[e]
-        x = M[0, 0] * w0 + M[0, 1] * w1 + M[0, 2] * w2 + M[0, 3]
-        y = M[1, 0] * w0 + M[1, 1] * w1 + M[1, 2] * w2 + M[1, 3]
-        z = M[2, 0] * w0 + M[2, 1] * w1 + M[2, 2] * w2 + M[2, 3]
-        if _prim_sdf(e_kind[e], e_params[e], x, y, z) < s_radius[i]:
+        # centre in the last frame, then in the element's frame
+        if _sphere_hits(e_inv[e], Ft[0, 0] * d0 + Ft[1, 0] * d1 + Ft[2, 0] * d2,
+                        Ft[0, 1] * d0 + Ft[1, 1] * d1 + Ft[2, 1] * d2,
+                        Ft[0, 2] * d0 + Ft[1, 2] * d1 + Ft[2, 2] * d2,
+                        e_kind[e], e_params[e], s_radius[i]):
             return True
     for k in range(ts_s.shape[0]):
-        i = ts_s[k]
-        e = ts_e[k]
+        i, e = ts_s[k], ts_e[k]
         c = s_centre[i]
-        w0 = Ft[0, 0] * c[0] + Ft[0, 1] * c[1] + Ft[0, 2] * c[2] + Ft[0, 3]
-        w1 = Ft[1, 0] * c[0] + Ft[1, 1] * c[1] + Ft[1, 2] * c[2] + Ft[1, 3]
-        w2 = Ft[2, 0] * c[0] + Ft[2, 1] * c[1] + Ft[2, 2] * c[2] + Ft[2, 3]
-        M = e_inv[e]
-        x = M[0, 0] * w0 + M[0, 1] * w1 + M[0, 2] * w2 + M[0, 3]
-        y = M[1, 0] * w0 + M[1, 1] * w1 + M[1, 2] * w2 + M[1, 3]
-        z = M[2, 0] * w0 + M[2, 1] * w1 + M[2, 2] * w2 + M[2, 3]
-        if _prim_sdf(e_kind[e], e_params[e], x, y, z) < s_radius[i]:
+        if _sphere_hits(e_inv[e], Ft[0, 0] * c[0] + Ft[0, 1] * c[1] + Ft[0, 2] * c[2] + Ft[0, 3],
+                        Ft[1, 0] * c[0] + Ft[1, 1] * c[1] + Ft[1, 2] * c[2] + Ft[1, 3],
+                        Ft[2, 0] * c[0] + Ft[2, 1] * c[1] + Ft[2, 2] * c[2] + Ft[2, 3],
+                        e_kind[e], e_params[e], s_radius[i]):
             return True
     return False
 
