@@ -152,16 +152,6 @@ def _state_distances(t, R, T, rho):
     return out
 
 
-@nb.njit(cache=True)
-def _better_duplicate(t, R, E, T, rho, thr, energy):
-    """True if an entry within state distance ``thr`` of pose ``T`` has energy <= ``energy``."""
-    d = _state_distances(t, R, T, rho)
-    for i in range(d.shape[0]):
-        if d[i] < thr and E[i] <= energy:
-            return True
-    return False
-
-
 @dataclass
 class BestEntry:
     energy: float
@@ -196,13 +186,10 @@ class BestList:
         full = len(self.entries) >= self.size
         if (not full and energy >= self.max_energy) or (full and energy >= self.worst()):
             return False
-        T = np.ascontiguousarray(state.pose_object, dtype=float)
-        if self.entries and _better_duplicate(self._t, self._R, self._E, T, self.rho,
-                                              self.dup, float(energy)):
-            return False
-        dup = set(np.flatnonzero(self.distances(T) < self.dup).tolist()) if self.entries \
-            else set()
-        keep = [e for i, e in enumerate(self.entries) if i not in dup]
+        near = self.distances(state.pose_object) < self.dup
+        if np.any(near & (self._E <= energy)):
+            return False  # a duplicate at least as good is already listed
+        keep = [e for e, n in zip(self.entries, near, strict=True) if not n]
         keep.append(BestEntry(float(energy), state))
         keep.sort(key=lambda e: e.energy)
         self.entries = keep[: self.size]

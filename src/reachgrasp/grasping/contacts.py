@@ -18,6 +18,7 @@ import numpy as np
 from reachgrasp.grasping.objects import GraspObject, friction
 from reachgrasp.grasping.sdf import sdf_dist, sdf_point
 from reachgrasp.robots.geometry import Box, Capsule, Cylinder, Mesh, Shape, Sphere
+from reachgrasp.robots.kinematics import _mul as compose
 from reachgrasp.transforms import invert
 
 __all__ = ["CollisionWorld", "Contact", "VirtualContactGeometry", "AutograspResult",
@@ -137,20 +138,6 @@ def prim_sdf(kind, inv, prm, x, y, z):
 
 
 @nb.njit(cache=True, fastmath=True)
-def mul4(A, B, out):
-    """``out = A @ B`` for 4x4 homogeneous transforms (last row 0 0 0 1), no allocation."""
-    for i in range(3):
-        a0, a1, a2, a3 = A[i, 0], A[i, 1], A[i, 2], A[i, 3]
-        for j in range(4):
-            out[i, j] = a0 * B[0, j] + a1 * B[1, j] + a2 * B[2, j]
-        out[i, 3] += a3
-    out[3, 0] = 0.0
-    out[3, 1] = 0.0
-    out[3, 2] = 0.0
-    out[3, 3] = 1.0
-
-
-@nb.njit(cache=True, fastmath=True)
 def fk_links(T_root, q, jtype, jparent, jchild, jorigin, jaxis, out):
     """Link frames ``out (nl, 4, 4)`` from the root pose and joint values (topological joints)."""
     out[0] = T_root
@@ -181,8 +168,8 @@ def fk_links(T_root, q, jtype, jparent, jchild, jorigin, jaxis, out):
                 M[0, 3] = jaxis[j, 0] * q[j]
                 M[1, 3] = jaxis[j, 1] * q[j]
                 M[2, 3] = jaxis[j, 2] * q[j]
-        mul4(out[jparent[j]], jorigin[j], P)
-        mul4(P, M, out[jchild[j]])
+        compose(out[jparent[j]], jorigin[j], P)
+        compose(P, M, out[jchild[j]])
 
 
 @nb.njit(cache=True, fastmath=True)

@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 import numba as nb
 import numpy as np
 
+from reachgrasp.robots.kinematics import _mul as compose
 from reachgrasp.transforms import invert
 
 __all__ = ["SearchSpace", "SearchState", "PlanningContext", "pose_from_variables",
@@ -88,14 +89,7 @@ def pose_kernel(v, com, A_inv, out):
     R[3, 1] = 0.0
     R[3, 2] = 0.0
     R[3, 3] = 1.0
-    for i in range(3):  # out = R @ A_inv (both homogeneous), without a BLAS call
-        for j in range(4):
-            out[i, j] = R[i, 0] * A_inv[0, j] + R[i, 1] * A_inv[1, j] + R[i, 2] * A_inv[2, j]
-        out[i, 3] += R[i, 3]
-    out[3, 0] = 0.0
-    out[3, 1] = 0.0
-    out[3, 2] = 0.0
-    out[3, 3] = 1.0
+    compose(R, A_inv, out)  # out = R @ A_inv, without a BLAS call
 
 
 @nb.njit(cache=True, fastmath=True)
