@@ -8,11 +8,13 @@ from hypothesis import strategies as st
 from reachgrasp.grasping.annealing import (
     ANNEAL_DEFAULT,
     BestList,
+    _best_offer,
     _neighbour,
     ingber_sample,
     run_chain,
     seed_numba,
 )
+from reachgrasp.grasping.energies import Energy, get_energy
 from reachgrasp.grasping.planner import GraspPlanner, PlannerConfig
 from reachgrasp.grasping.search_state import SearchState, pose_from_variables, variables_from_pose
 from reachgrasp.robots.geometry import Box
@@ -109,3 +111,47 @@ def test_failed_steps_do_not_advance(planner):
     p = GraspPlanner(planner.hand, planner.obj, obstacles=[wall])
     res = run_chain(p.context, p.energy, p.space, 50, max_attempts=20)
     assert res.steps == 0 and res.failed_steps == 20 and res.evaluations == 20 * 11
+
+
+class _PythonOnly(Energy):
+    """SA-C&P without its kernel: forces the Python loop."""
+
+    name = "python_only_cp"
+
+    def __init__(self):
+        self.inner = get_energy("contact_potential")
+
+    def evaluate(self, state):
+        return self.inner.evaluate(state)
+
+
+def test_compiled_chain_equals_the_python_loop(planner):
+    a = run_chain(planner.context, get_energy("contact_potential"), planner.space, 400, seed=7)
+    b = run_chain(planner.context, _PythonOnly(), planner.space, 400, seed=7)
+    assert a.extras["compiled"] and not b.extras["compiled"]
+    np.testing.assert_allclose(a.energy_trace, b.energy_trace, rtol=1e-12)
+    assert (a.attempts, a.failed_steps, a.evaluations) == (b.attempts, b.failed_steps,
+                                                           b.evaluations)
+    assert [e.energy for e in a.best.entries] == pytest.approx([e.energy for e in
+                                                                b.best.entries], rel=1e-12)
+    for ea, eb in zip(a.best.entries, b.best.entries, strict=True):
+        np.testing.assert_array_equal(ea.state.pose_object, eb.state.pose_object)
+        assert ea.state.terms == pytest.approx(eb.state.terms)
+
+
+def test_compiled_best_list_matches_the_python_rule():
+    rng = np.random.default_rng(5)
+    py = BestList(size=6, max_radius=0.1)
+    bE, bV, bT = np.empty(6), np.empty((6, 1)), np.empty((6, 4, 4))
+    bterms, near = np.empty((6, 1)), np.empty(6, dtype=np.bool_)
+    n = 0
+    for _ in range(300):
+        s = fake_state(rng.uniform(-0.05, 0.05, 3), yaw=rng.uniform(-3, 3))
+        e = float(rng.integers(0, 40))  # ties are frequent: order must be stable
+        entered = py.consider(e, s)
+        n, ok = _best_offer(bE, bV, bT, bterms, n, 0.1, 0.2, 1e5, near, e, np.zeros(1),
+                            s.pose_object, np.zeros(1))
+        assert ok == entered
+        assert list(bE[:n]) == [x.energy for x in py.entries]
+        for i, x in enumerate(py.entries):
+            np.testing.assert_array_equal(bT[i], x.state.pose_object)

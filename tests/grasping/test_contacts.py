@@ -172,3 +172,57 @@ def test_link_min_distance_matches_brute_force_within_cutoff(barrett):
             else:
                 assert cutoff < got[li] <= true + 1e-9
     assert checked > 10
+
+
+def test_link_collides_matches_brute_force(barrett):
+    """Per-link collision flag (the autograsp's test) equals "some sample deeper than tol"."""
+    from reachgrasp.grasping.contacts import _poses, link_collides, prim_sdf
+    from reachgrasp.grasping.sdf import sdf_dist
+    from reachgrasp.robots.geometry import Box
+    from reachgrasp.transforms import pose_from_xyz_rpy
+
+    obj = load_object("cylinder:0.04:0.2")
+    wall = Box(pose=pose_from_xyz_rpy(np.array([0.0, 0.09, 0.0]), np.zeros(3)),
+               size=np.array([0.3, 0.02, 0.3]))
+    world = CollisionWorld(obj, [wall])
+    g, A, tol = obj.sdf, barrett.arrays, world.collision_tol
+    ot, oi, op = world.prims
+    rng = np.random.default_rng(4)
+    hits = misses = 0
+    for _ in range(40):
+        T = pose_from_xyz_rpy(rng.uniform(-0.12, 0.12, 3), rng.uniform(-np.pi, np.pi, 3))
+        q = barrett.joint_values(rng.uniform(barrett.dof_limits[:, 0], barrett.dof_limits[:, 1]))
+        poses = _poses(barrett, T, q)
+        for li, lk in enumerate(barrett.links):
+            got = link_collides(poses, li, A["pts"], A["link_cl"], A["cl_start"],
+                                A["cl_center"], A["cl_radius"], A["bs_center"], A["bs_radius"],
+                                g.lo, g.pitch, g.values, ot, oi, op, tol)
+            P = lk.points @ poses[li, :3, :3].T + poses[li, :3, 3]
+            true = any(sdf_dist(*p, g.lo, g.pitch, g.values) < -tol
+                       or prim_sdf(ot[0], oi[0], op[0], *p) < -tol for p in P)
+            assert got == true
+            hits += true
+            misses += not true
+    assert hits > 10 and misses > 10
+
+
+@pytest.mark.parametrize("obj_spec", ["cylinder:0.0375:0.25", "mug"])
+def test_autograsp_ends_touching_without_penetration(barrett, obj_spec):
+    obj = load_object(obj_spec)
+    world = CollisionWorld(obj)
+    rng = np.random.default_rng(6)
+    closed = 0
+    for _ in range(30):
+        T = np.eye(4)
+        T[:3, :3] = np.column_stack([[0, 0, 1], [0, 1, 0], [-1, 0, 0]])
+        T[:3, 3] = obj.center_of_mass + [rng.uniform(0.035, 0.09), rng.uniform(-0.02, 0.02),
+                                         rng.uniform(-0.05, 0.05)]
+        d0 = np.zeros(4)
+        d0[0] = rng.uniform(0, np.pi)
+        if not is_legal(barrett, world, T, barrett.joint_values(d0)):
+            continue
+        ag = autograsp(barrett, world, T, d0)
+        assert is_legal(barrett, world, T, ag.joints)
+        assert np.all(ag.dofs >= d0[:] - 1e-12)  # closing only
+        closed += bool(ag.contacts)
+    assert closed >= 5

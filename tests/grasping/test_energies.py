@@ -105,3 +105,36 @@ def test_potential_shortcuts_never_change_the_result(seed, n):
     s = state(d, cos, normals, mu=0.4)
     assert potential_quality(s) == pytest.approx(reference_gq(d, cos, normals, 0.4),
                                                  rel=1e-7, abs=1e-9)
+
+
+def run_kernel(energy, s):
+    """Evaluate ``energy``'s compiled kernel on state ``s``: (energy, {term: value})."""
+    k = energy.kernel()
+    terms = np.full(len(k.terms), np.nan)
+    vc = s.vc
+    e = k.fn(k.fp, k.tab, k.ip, np.ascontiguousarray(s.pose_object), s.dofs, vc.distance,
+             vc.cos, np.ascontiguousarray(vc.points), np.ascontiguousarray(vc.normals), vc.mu,
+             terms)
+    return e, {n: float(v) for n, v in zip(k.terms, terms, strict=True) if np.isfinite(v)}
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 10**6), n=st.integers(2, 19),
+       name=st.sampled_from(["contact", "potential", "contact_potential"]))
+def test_compiled_kernels_equal_evaluate(seed, n, name):
+    rng = np.random.default_rng(seed)
+    normals = rng.normal(size=(n, 3)) + rng.normal(size=3) * rng.uniform(0, 2)
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    s = state(rng.uniform(0, 0.06, n), rng.uniform(0.5, 1.0, n), normals, mu=0.4)
+    energy = get_energy(name)
+    e, terms = run_kernel(energy, s)
+    assert e == pytest.approx(energy.evaluate(s), rel=1e-12, abs=1e-15)
+    assert terms == pytest.approx(s.terms, rel=1e-12, abs=1e-15)
+
+
+def test_energies_without_kernel_fall_back():
+    class Plain(Energy):
+        def evaluate(self, st):
+            return 0.0
+
+    assert Plain().kernel() is None

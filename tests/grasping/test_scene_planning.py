@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 
 from reachgrasp.cli import main
 from reachgrasp.errors import FileFormatError, InputError
+from reachgrasp.grasping.contacts import VirtualContactGeometry
 from reachgrasp.grasping.energies.reachability import ReachabilityEnergy
 from reachgrasp.grasping.ranking import rank_grasps
 from reachgrasp.grasping.scene import bundled_scenes, load_scene
@@ -113,6 +114,33 @@ def test_energy_is_the_papers_piecewise_rule(prepared, x, y, z, P, C):
     else:
         expected = C - 10 * R
     assert E == pytest.approx(expected, rel=1e-9, abs=1e-9)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.floats(0.1, 1.1), st.floats(-0.6, 0.6), st.floats(0.1, 1.0), st.floats(-3, 3),
+       st.integers(0, 10**6))
+def test_compiled_reachability_energy_equals_evaluate(prepared, x, y, z, yaw, seed):
+    rng = np.random.default_rng(seed)
+    n = 6
+    normals = rng.normal(size=(n, 3))
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    vc = VirtualContactGeometry(rng.uniform(0, 0.03, n), rng.uniform(0.6, 1.0, n),
+                                rng.uniform(-0.1, 0.1, (n, 3)), normals, np.full(n, 0.5))
+    Tw = pose_from_xyz_rpy(np.array([x, y, z]), np.array([0.0, 0.0, yaw]))
+    ctx = PlanningContext(hand=None, obj=None, world=None, object_pose_world=Tw)
+    T = pose_from_xyz_rpy(rng.uniform(-0.1, 0.1, 3), rng.uniform(-3, 3, 3))
+    s = SearchState(np.zeros(7), T, np.zeros(1), np.zeros(1), vc, ctx)
+    e = ReachabilityEnergy(prepared.field(), prepared.hand_to_link)
+    e.bind(ctx)
+    k = e.kernel()
+    terms = np.full(len(k.terms), np.nan)
+    k_e = k.fn(k.fp, k.tab, k.ip, T, s.dofs, vc.distance, vc.cos, vc.points, vc.normals,
+               vc.mu, terms)
+    k_terms = {n: float(v) for n, v in zip(k.terms, terms, strict=True) if np.isfinite(v)}
+    assert k_e == pytest.approx(e.evaluate(s), rel=1e-9, abs=1e-9)
+    assert k_terms.keys() == s.terms.keys()
+    for name, v in k_terms.items():
+        assert v == pytest.approx(s.terms[name], rel=1e-9, abs=1e-9)
 
 
 def test_sa_ours_finds_reachable_grasps_and_truth_is_real(prepared):

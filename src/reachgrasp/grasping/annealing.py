@@ -9,6 +9,10 @@
 * Acceptance: always if better, else with ``exp((E_old - E_new) * ERR_ADJ / T_h)``.
 * Best list: up to 20 accepted states with ``E < 1e5`` (list not full) or better than the
   worst; duplicates (``max(d_t, d_r) < 0.2``) keep the lower energy.
+
+An energy with a compiled kernel (:meth:`Energy.kernel`) runs the whole chain in one compiled
+call; any other energy runs the same loop in Python. Both draw from numba's generator in the
+same order, so for equal energies they produce identical chains.
 """
 
 from __future__ import annotations
@@ -28,6 +32,7 @@ from reachgrasp.grasping.contacts import (
     hand_mu,
     vc_geometry,
 )
+from reachgrasp.grasping.energies.base import ENERGY_FUNCTION_TYPE
 from reachgrasp.grasping.search_state import (
     PlanningContext,
     SearchSpace,
@@ -71,6 +76,12 @@ SCHEDULES = {"default": ANNEAL_DEFAULT, "strict": ANNEAL_STRICT, "online": ANNEA
 def seed_numba(seed):
     """Seed numba's internal generator (used by the neighbour kernel)."""
     np.random.seed(seed)
+
+
+@nb.njit(cache=True)
+def uniform():
+    """One uniform draw in [0, 1) from numba's generator (the acceptance test's)."""
+    return np.random.random()
 
 
 @nb.njit(cache=True, fastmath=True)
@@ -193,12 +204,20 @@ class BestList:
         keep.append(BestEntry(float(energy), state))
         keep.sort(key=lambda e: e.energy)
         self.entries = keep[: self.size]
+        self._refresh()
+        return True
+
+    def load(self, energies: list[float], states: list[SearchState]) -> None:
+        """Replace the entries by ``states`` with ``energies`` (already sorted, distinct)."""
+        self.entries = [BestEntry(e, s) for e, s in zip(energies, states, strict=True)]
+        self._refresh()
+
+    def _refresh(self) -> None:
         self._t = np.ascontiguousarray(
             np.array([e.state.pose_object[:3, 3] for e in self.entries]).reshape(-1, 3))
         self._R = np.ascontiguousarray(
             np.array([e.state.pose_object[:3, :3] for e in self.entries]).reshape(-1, 3, 3))
         self._E = np.array([e.energy for e in self.entries])
-        return True
 
     def merge(self, other: BestList) -> None:
         for e in other.entries:
@@ -221,6 +240,136 @@ class ChainResult:
     seconds: float
     seed: int
     extras: dict = field(default_factory=dict)
+
+
+@nb.njit(cache=True, fastmath=True)
+def _pose_distance(T0, T1, rho):
+    """GraspIt's state distance ``max(d_t / rho, d_r)`` between two 4x4 poses."""
+    dx = T0[0, 3] - T1[0, 3]
+    dy = T0[1, 3] - T1[1, 3]
+    dz = T0[2, 3] - T1[2, 3]
+    dt = np.sqrt(dx * dx + dy * dy + dz * dz) / rho
+    tr = 0.0
+    for a in range(3):
+        for b in range(3):
+            tr += T0[a, b] * T1[a, b]
+    c = min(max((tr - 1.0) / 2.0, -1.0), 1.0)
+    return max(dt, 0.5 * np.arccos(c) / np.pi)
+
+
+@nb.njit(cache=True)
+def _best_offer(bE, bV, bT, bterms, n, rho, dup, max_energy, near, e, v, T, terms):
+    """:meth:`BestList.consider` on arrays holding ``n`` entries; returns (n, entered)."""
+    size = bE.shape[0]
+    full = n >= size
+    if (not full and e >= max_energy) or (full and e >= bE[n - 1]):
+        return n, False
+    for i in range(n):
+        near[i] = _pose_distance(bT[i], T, rho) < dup
+        if near[i] and bE[i] <= e:
+            return n, False  # a duplicate at least as good is already listed
+    k = 0
+    for i in range(n):  # drop the (worse) duplicates, keep the order
+        if near[i]:
+            continue
+        if k != i:
+            bE[k] = bE[i]
+            bV[k] = bV[i]
+            bT[k] = bT[i]
+            bterms[k] = bterms[i]
+        k += 1
+    if k == size:  # full: the worst entry (worse than e) falls off
+        k -= 1
+    pos = k
+    while pos > 0 and bE[pos - 1] > e:  # after equal energies, as a stable sort
+        bE[pos] = bE[pos - 1]
+        bV[pos] = bV[pos - 1]
+        bT[pos] = bT[pos - 1]
+        bterms[pos] = bterms[pos - 1]
+        pos -= 1
+    bE[pos] = e
+    bV[pos] = v
+    bT[pos] = T
+    bterms[pos] = terms
+    return k + 1, True
+
+
+@nb.njit(cache=True)
+def _chain_kernel(cur_v, steps, limit, t_nbrs, t_accs, err_adj, max_tries, lo, hi, jump, circ,
+                  com, A_inv, E, eg_origin, dlim, ratio, offset, jdof, jlim, jtype, jparent,
+                  jchild, jorigin, jaxis, pts, link_cl, cl_start, cl_center, cl_radius, bs_c,
+                  bs_r, g_lo, g_pitch, g_vals, g_grad, otype, oinv, oprm, tol, vc_link,
+                  vc_point, vc_normal, mu, efn, fp, tab, ip, rho, dup, max_energy, bE, bV, bT,
+                  bterms, e_trace, b_trace, counts, final):
+    """The whole annealing chain compiled (same rules as the Python loop of :func:`run_chain`).
+
+    ``counts`` receives done, attempts, failed, evaluations, best-list size; ``final`` the
+    final state's variables followed by its energy.
+    """
+    nv = cur_v.shape[0]
+    nt = bterms.shape[1]
+    nd = eg_origin.shape[0]
+    nj = jdof.shape[0]
+    nc = vc_link.shape[0]
+    v = np.empty(nv)
+    T = np.empty((4, 4))
+    dofs = np.empty(nd)
+    q = np.empty(nj)
+    poses = np.empty((bs_r.shape[0], 4, 4))
+    dist = np.empty(nc)
+    cs = np.empty(nc)
+    p = np.empty((nc, 3))
+    nrm = np.empty((nc, 3))
+    terms = np.empty(nt)
+    near = np.empty(bE.shape[0], dtype=np.bool_)
+    cur = cur_v.copy()
+    terms[:] = np.nan
+    r = propose(cur, lo, hi, jump, circ, 0.0, 1, com, A_inv, E, eg_origin, dlim, ratio, offset,
+                jdof, jlim, jtype, jparent, jchild, jorigin, jaxis, pts, link_cl, cl_start,
+                cl_center, cl_radius, bs_c, bs_r, g_lo, g_pitch, g_vals, g_grad, otype, oinv,
+                oprm, tol, vc_link, vc_point, vc_normal, v, T, dofs, q, poses, dist, cs, p, nrm)
+    cur_e = efn(fp, tab, ip, T, dofs, dist, cs, p, nrm, mu, terms) if r > 0 else np.inf
+    best_e = np.inf
+    n_best = 0
+    done = 0
+    attempts = 0
+    failed = 0
+    evals = 0
+    while done < steps and attempts < limit:
+        attempts += 1
+        r = propose(cur, lo, hi, jump, circ, t_nbrs[done], max_tries, com, A_inv, E,
+                    eg_origin, dlim, ratio, offset, jdof, jlim, jtype, jparent, jchild,
+                    jorigin, jaxis, pts, link_cl, cl_start, cl_center, cl_radius, bs_c, bs_r,
+                    g_lo, g_pitch, g_vals, g_grad, otype, oinv, oprm, tol, vc_link, vc_point,
+                    vc_normal, v, T, dofs, q, poses, dist, cs, p, nrm)
+        evals += abs(r)
+        if r < 0:
+            failed += 1
+            continue
+        terms[:] = np.nan
+        e_new = efn(fp, tab, ip, T, dofs, dist, cs, p, nrm, mu, terms)
+        if e_new < cur_e:
+            accept = True
+        else:
+            x = (cur_e - e_new) * err_adj / t_accs[done]
+            accept = (np.exp(x) if x > -745.0 else 0.0) > np.random.random()
+        if accept:
+            cur, v = v, cur
+            cur_e = e_new
+            n_best, entered = _best_offer(bE, bV, bT, bterms, n_best, rho, dup, max_energy,
+                                          near, e_new, cur, T, terms)
+            if entered and e_new < best_e:
+                best_e = e_new
+        e_trace[done] = cur_e
+        b_trace[done] = best_e
+        done += 1  # k = K0 + done advances only here
+    counts[0] = done
+    counts[1] = attempts
+    counts[2] = failed
+    counts[3] = evals
+    counts[4] = n_best
+    final[:nv] = cur
+    final[nv] = cur_e
 
 
 def run_chain(context: PlanningContext, energy, space: SearchSpace, steps: int,
@@ -259,41 +408,104 @@ def run_chain(context: PlanningContext, energy, space: SearchSpace, steps: int,
 
     # initial state: the given start or the space default (GraspIt starts from the hand's pose)
     cur_v = np.array(space.default if start is None else start, dtype=float)
-    buf = fresh()
     geo = (com, A_inv, hand.eigengrasps, hand.eg_origin, hand.dof_limits, A["ratio"],
            A["offset"], A["jdof"], A["jlim"], A["jtype"], A["jparent"], A["jchild"],
            A["jorigin"], A["jaxis"], A["pts"], A["link_cl"], A["cl_start"], A["cl_center"],
            A["cl_radius"], A["bs_center"], A["bs_radius"], g.lo, g.pitch, g.values, g.grad,
            otype, oinv, oprm, world.collision_tol, A["vc_link"], A["vc_point"], A["vc_normal"])
-    # realise the start itself (temperature 0 means "no move")
-    r = propose(cur_v, lo, hi, jump, circ, 0.0, 1, *geo, *buf)
+    ks = schedule.k0 + np.arange(steps + 1, dtype=float)
+    t_nbrs = schedule.t0 * np.exp(-schedule.yc * ks ** (1.0 / schedule.ydims)) * schedule.nbr_adj
+    t_accs = schedule.t0 * np.exp(-schedule.hc * ks ** (1.0 / schedule.hdims))
+    limit = 3 * steps + 100 if max_attempts is None else int(max_attempts)
+
+    def realise(v):
+        """The legal state of variables ``v`` (None if it collides)."""
+        buf = fresh()
+        if propose(np.ascontiguousarray(v, float), lo, hi, jump, circ, 0.0, 1, *geo, *buf) < 0:
+            return None
+        return make_state(buf)
+
+    kern = energy.kernel()
+    t0 = time.perf_counter()
+    c0 = time.process_time()
+    if kern is not None:
+        nt = len(kern.terms)
+        bE = np.empty(best_size)
+        bV = np.empty((best_size, nv))
+        bT = np.empty((best_size, 4, 4))
+        bterms = np.empty((best_size, nt))
+        e_trace = np.empty(steps)
+        b_trace = np.empty(steps)
+        counts = np.zeros(5, dtype=np.int64)
+        final = np.empty(nv + 1)
+        args = (cur_v, int(steps), int(limit), t_nbrs, t_accs, float(schedule.err_adj),
+                int(max_tries), lo, hi, jump, circ, *geo, mu, kern.fn, kern.fp, kern.tab,
+                kern.ip, float(obj.max_radius), 0.2, 1e5, bE, bV, bT, bterms, e_trace, b_trace,
+                counts, final)
+        _compiled_chain(args)(*args)
+        done, attempts, failed, evals, n_best = (int(c) for c in counts)
+        best = BestList(best_size, obj.max_radius)
+        states = []
+        for i in range(n_best):
+            st = realise(bV[i])
+            st.terms = {k: float(x) for k, x in zip(kern.terms, bterms[i], strict=True)
+                        if np.isfinite(x)}
+            states.append(st)
+        best.load([float(e) for e in bE[:n_best]], states)
+        cur_e = float(final[nv])
+        cur_state = realise(final[:nv])
+        e_trace, b_trace = e_trace[:done], b_trace[:done]
+    else:
+        best, e_trace, b_trace, done, attempts, failed, evals, cur_e, cur_state = _python_chain(
+            context, energy, space, steps, max_tries, best_size, cur_v, geo, fresh, make_state,
+            t_nbrs.tolist(), t_accs.tolist(), float(schedule.err_adj), limit)
+    seconds = time.perf_counter() - t0
+    cpu = time.process_time() - c0
+    return ChainResult(best, e_trace, b_trace, done, attempts, failed, evals, seconds,
+                       int(seed), {"final_state": cur_state, "final_energy": cur_e,
+                                   "cpu_seconds": cpu, "compiled": kern is not None})
+
+
+_CHAIN_ENTRIES: dict = {}
+
+
+def _compiled_chain(args):
+    """The compiled chain's entry point for these argument types (the energy typed as a
+    function pointer, so one cached compilation serves every compiled energy)."""
+    sig = tuple(ENERGY_FUNCTION_TYPE if i == _EFN_ARG else nb.typeof(a)
+                for i, a in enumerate(args))
+    ep = _CHAIN_ENTRIES.get(sig)
+    if ep is None:
+        ep = _CHAIN_ENTRIES[sig] = _chain_kernel.compile(sig)
+    return ep
+
+
+#: position of the energy function among the compiled chain's arguments
+_EFN_ARG = 44
+
+
+def _python_chain(context, energy, space, steps, max_tries, best_size, cur_v, geo, fresh,
+                  make_state, t_nbrs, t_accs, err_adj, limit):
+    """The annealing loop in Python, for energies without a compiled kernel."""
+    lo, hi, jump, circ = space.lo, space.hi, space.max_jump, space.circular
+    buf = fresh()
+    r = propose(cur_v, lo, hi, jump, circ, 0.0, 1, *geo, *buf)  # realise the start itself
     cur_state = make_state(buf)
     cur_e = float(energy.evaluate(cur_state)) if r > 0 else np.inf
-    best = BestList(best_size, obj.max_radius)
+    best = BestList(best_size, context.obj.max_radius)
     e_trace = np.empty(steps)
     b_trace = np.empty(steps)
     done = attempts = failed = evals = 0
-    limit = 3 * steps + 100 if max_attempts is None else int(max_attempts)
     best_e = np.inf
     kept = True  # the start state holds the first buffer
-    t0 = time.perf_counter()
-    c0 = time.process_time()
-    rand = np.random.default_rng(seed).random
-    # temperatures of every k this chain can reach (k advances only on successful steps)
-    ks = schedule.k0 + np.arange(steps + 1, dtype=float)
-    t_nbrs = (schedule.t0 * np.exp(-schedule.yc * ks ** (1.0 / schedule.ydims))
-              * schedule.nbr_adj).tolist()
-    t_accs = (schedule.t0 * np.exp(-schedule.hc * ks ** (1.0 / schedule.hdims))).tolist()
-    err_adj = float(schedule.err_adj)
+    rand = uniform  # numba's stream, as the compiled chain: both loops draw the same numbers
     exp = math.exp
     while done < steps and attempts < limit:
         attempts += 1
-        t_nbr = t_nbrs[done]
-        t_acc = t_accs[done]
         if kept:
             buf = fresh()
             kept = False
-        r = propose(cur_v, lo, hi, jump, circ, t_nbr, max_tries, *geo, *buf)
+        r = propose(cur_v, lo, hi, jump, circ, t_nbrs[done], max_tries, *geo, *buf)
         evals += abs(r)
         if r < 0:
             failed += 1
@@ -303,7 +515,7 @@ def run_chain(context: PlanningContext, energy, space: SearchSpace, steps: int,
         if e_new < cur_e:
             accept = True
         else:
-            x = (cur_e - e_new) * err_adj / t_acc
+            x = (cur_e - e_new) * err_adj / t_accs[done]
             accept = (exp(x) if x > -745.0 else 0.0) > rand()
         if accept:
             cur_v, cur_e, cur_state = buf[0], e_new, state
@@ -313,8 +525,5 @@ def run_chain(context: PlanningContext, energy, space: SearchSpace, steps: int,
         e_trace[done] = cur_e
         b_trace[done] = best_e
         done += 1  # k = K0 + done advances only here
-    seconds = time.perf_counter() - t0
-    cpu = time.process_time() - c0
-    return ChainResult(best, e_trace[:done], b_trace[:done], done, attempts, failed, evals,
-                       seconds, int(seed), {"final_state": cur_state, "final_energy": cur_e,
-                                            "cpu_seconds": cpu})
+    return (best, e_trace[:done], b_trace[:done], done, attempts, failed, evals, cur_e,
+            cur_state)

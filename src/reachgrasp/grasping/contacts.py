@@ -253,57 +253,170 @@ def link_min_sdf(poses, pts, link_cl, cl_start, cl_center, cl_radius, bs_center,
 
 
 @nb.njit(cache=True, fastmath=True)
-def hand_collides(poses, pts, link_cl, cl_start, cl_center, cl_radius, bs_center, bs_radius,
-                  lo, pitch, vals, grad, otype, oinv, oprm, tol):
-    """True if any link sample lies more than ``tol`` inside the object or an obstacle.
+def link_collides(poses, li, pts, link_cl, cl_start, cl_center, cl_radius, bs_center, bs_radius,
+                  lo, pitch, vals, otype, oinv, oprm, tol):
+    """True if a sample of link ``li`` lies more than ``tol`` inside the object or an obstacle.
 
-    Two-level broadphase: link bounding spheres, then sample-cluster spheres.
+    Two-level broadphase: the link's bounding sphere, then its sample-cluster spheres.
     """
-    nl = poses.shape[0]
+    if link_cl[li + 1] == link_cl[li]:
+        return False
     no = otype.shape[0]
     margin = 0.003  # slack for the approximate grid distance
-    for li in range(nl):
-        if link_cl[li + 1] == link_cl[li]:
+    T = poses[li]
+    cx, cy, cz = _tf(T, bs_center, li)
+    r = bs_radius[li]
+    near_obj = sdf_dist(cx, cy, cz, lo, pitch, vals) - r < margin
+    near_obs = False
+    for k in range(no):
+        if prim_sdf(otype[k], oinv[k], oprm[k], cx, cy, cz) - r < 0.0:
+            near_obs = True
+    if not near_obj and not near_obs:
+        return False
+    for c in range(link_cl[li], link_cl[li + 1]):
+        x, y, z = _tf(T, cl_center, c)
+        rc = cl_radius[c]
+        c_obj = False
+        if near_obj:
+            dc = sdf_dist(x, y, z, lo, pitch, vals)
+            if dc + rc + margin < -tol:
+                return True  # the whole cluster lies deeper than tol inside the object
+            c_obj = dc - rc < margin
+        c_obs = False
+        if near_obs:
+            for k in range(no):
+                dk = prim_sdf(otype[k], oinv[k], oprm[k], x, y, z)
+                if dk + rc < -tol:
+                    return True  # the whole cluster lies inside the obstacle
+                if dk - rc < 0.0:
+                    c_obs = True
+        if not c_obj and not c_obs:
             continue
-        T = poses[li]
-        cx, cy, cz = _tf(T, bs_center, li)
-        r = bs_radius[li]
-        near_obj = sdf_dist(cx, cy, cz, lo, pitch, vals) - r < margin
-        near_obs = False
-        for k in range(no):
-            if prim_sdf(otype[k], oinv[k], oprm[k], cx, cy, cz) - r < 0.0:
-                near_obs = True
-        if not near_obj and not near_obs:
-            continue
-        for c in range(link_cl[li], link_cl[li + 1]):
-            x, y, z = _tf(T, cl_center, c)
-            rc = cl_radius[c]
-            c_obj = False
-            if near_obj:
-                dc = sdf_dist(x, y, z, lo, pitch, vals)
-                if dc + rc + margin < -tol:
-                    return True  # the whole cluster lies deeper than tol inside the object
-                c_obj = dc - rc < margin
-            c_obs = False
-            if near_obs:
+        for i in range(cl_start[c], cl_start[c + 1]):
+            x, y, z = _tf(T, pts, i)
+            if c_obj:
+                if sdf_dist(x, y, z, lo, pitch, vals) < -tol:
+                    return True
+            if c_obs:
                 for k in range(no):
-                    dk = prim_sdf(otype[k], oinv[k], oprm[k], x, y, z)
-                    if dk + rc < -tol:
-                        return True  # the whole cluster lies inside the obstacle
-                    if dk - rc < 0.0:
-                        c_obs = True
-            if not c_obj and not c_obs:
-                continue
-            for i in range(cl_start[c], cl_start[c + 1]):
-                x, y, z = _tf(T, pts, i)
-                if c_obj:
-                    if sdf_dist(x, y, z, lo, pitch, vals) < -tol:
+                    if prim_sdf(otype[k], oinv[k], oprm[k], x, y, z) < -tol:
                         return True
-                if c_obs:
-                    for k in range(no):
-                        if prim_sdf(otype[k], oinv[k], oprm[k], x, y, z) < -tol:
-                            return True
     return False
+
+
+@nb.njit(cache=True, fastmath=True)
+def hand_collides(poses, pts, link_cl, cl_start, cl_center, cl_radius, bs_center, bs_radius,
+                  lo, pitch, vals, grad, otype, oinv, oprm, tol):
+    """True if any link sample lies more than ``tol`` inside the object or an obstacle."""
+    for li in range(poses.shape[0]):
+        if link_collides(poses, li, pts, link_cl, cl_start, cl_center, cl_radius, bs_center,
+                         bs_radius, lo, pitch, vals, otype, oinv, oprm, tol):
+            return True
+    return False
+
+
+@nb.njit(cache=True)
+def _posture(d, stopped, q, ratio, offset, jdof, jlim, out):
+    """Joint values for DOFs ``d`` (couplings, clamped); stopped joints keep ``q``."""
+    for j in range(jdof.shape[0]):
+        if stopped[j]:
+            out[j] = q[j]
+        elif jdof[j] < 0:
+            out[j] = 0.0
+        else:
+            out[j] = min(max(ratio[j] * d[jdof[j]] + offset[j], jlim[j, 0]), jlim[j, 1])
+
+
+@nb.njit(cache=True)
+def _penetrating(T_hand, q, jtype, jparent, jchild, jorigin, jaxis, poses, pts, link_cl,
+                 cl_start, cl_center, cl_radius, bs_center, bs_radius, lo, pitch, vals, otype,
+                 oinv, oprm, tol, bad):
+    """Per-link collision flags ``bad`` at joint values ``q``; returns whether any is set."""
+    fk_links(T_hand, q, jtype, jparent, jchild, jorigin, jaxis, poses)
+    anyb = False
+    for li in range(poses.shape[0]):
+        bad[li] = link_collides(poses, li, pts, link_cl, cl_start, cl_center, cl_radius,
+                                bs_center, bs_radius, lo, pitch, vals, otype, oinv, oprm, tol)
+        anyb |= bad[li]
+    return anyb
+
+
+@nb.njit(cache=True)
+def autograsp_kernel(T_hand, d, dlim, closing, dstep, ratio, offset, jdof, jlim, jtype,
+                     jparent, jchild, jorigin, jaxis, link_joint, pts, link_cl, cl_start,
+                     cl_center, cl_radius, bs_center, bs_radius, lo, pitch, vals, otype, oinv,
+                     oprm, tol, q):
+    """Close the DOFs ``d`` (in place) along ``closing``; final joint values into ``q``.
+
+    See :func:`autograsp` for the rule (steps, 9 bisections, breakaway per link chain)."""
+    nj = jdof.shape[0]
+    nd = d.shape[0]
+    nl = bs_radius.shape[0]
+    stopped = np.empty(nj, dtype=np.bool_)
+    for j in range(nj):
+        stopped[j] = not (jdof[j] >= 0 and closing[jdof[j]] != 0)
+    none = np.zeros(nj, dtype=np.bool_)
+    _posture(d, none, q, ratio, offset, jdof, jlim, q)
+    d_new = np.empty(nd)
+    dm = np.empty(nd)
+    qt = np.empty(nj)
+    qm = np.empty(nj)
+    poses = np.empty((nl, 4, 4))
+    bad = np.empty(nl, dtype=np.bool_)
+    live = np.empty(nd, dtype=np.bool_)
+    for _ in range(400):
+        if stopped.all():
+            break
+        # a DOF keeps advancing while any joint it drives still moves
+        live[:] = False
+        for j in range(nj):
+            if jdof[j] >= 0 and not stopped[j]:
+                live[jdof[j]] = True
+        for i in range(nd):
+            step = closing[i] * dstep[i] if live[i] else 0.0
+            d_new[i] = min(max(d[i] + step, dlim[i, 0]), dlim[i, 1])
+        _posture(d_new, stopped, q, ratio, offset, jdof, jlim, qt)
+        same = True
+        for j in range(nj):  # np.allclose(qt, q, atol=1e-12)
+            if abs(qt[j] - q[j]) > 1e-12 + 1e-5 * abs(q[j]):
+                same = False
+        if same:
+            break
+        args = (jtype, jparent, jchild, jorigin, jaxis, poses, pts, link_cl, cl_start,
+                cl_center, cl_radius, bs_center, bs_radius, lo, pitch, vals, otype, oinv, oprm,
+                tol, bad)
+        if not _penetrating(T_hand, qt, *args):
+            q[:] = qt
+            d[:] = d_new
+            continue
+        # bisect the fraction of this step that stays collision-free
+        lo_t, hi_t = 0.0, 1.0
+        for _ in range(9):
+            mid = 0.5 * (lo_t + hi_t)
+            for i in range(nd):
+                dm[i] = d[i] + mid * (d_new[i] - d[i])
+            _posture(dm, stopped, q, ratio, offset, jdof, jlim, qm)
+            if _penetrating(T_hand, qm, *args):
+                hi_t = mid
+            else:
+                lo_t = mid
+        for i in range(nd):
+            dm[i] = d[i] + hi_t * (d_new[i] - d[i])
+            d[i] = d[i] + lo_t * (d_new[i] - d[i])
+        _posture(d, stopped, q, ratio, offset, jdof, jlim, qm)
+        q[:] = qm
+        _posture(dm, stopped, q, ratio, offset, jdof, jlim, qm)
+        if _penetrating(T_hand, qm, *args):
+            for li in range(nl):
+                if bad[li]:
+                    link = li
+                    while link != 0:  # stop the joints from the root to this link
+                        j = link_joint[link]
+                        stopped[j] = True
+                        link = jparent[j]
+        else:  # numerical corner case: avoid stalling
+            q[:] = qt
+            d[:] = d_new
 
 
 @nb.njit(cache=True, fastmath=True)
@@ -418,55 +531,17 @@ def autograsp(hand, world: CollisionWorld, T_hand: np.ndarray, dofs: np.ndarray,
     """
     A = hand.arrays
     d = np.clip(np.asarray(dofs, dtype=float).copy(), hand.dof_limits[:, 0], hand.dof_limits[:, 1])
-    q = hand.joint_values(d)
     span = hand.dof_limits[:, 1] - hand.dof_limits[:, 0]
     dstep = span / 25.0 if step is None else np.full(hand.n_dofs, float(step))
-    jdof = A["jdof"]
-    moving = np.array([jdof[j] >= 0 and hand.dof_closing[jdof[j]] != 0 for j in range(len(q))])
-    stopped = ~moving
-    tol = world.collision_tol
-
-    def coupled(dv):
-        return hand.joint_values(dv)
-
-    def penetrating(qv):
-        poses = _poses(hand, T_hand, qv)
-        return link_min_distance(hand, world, poses, cutoff=0.01) < -tol
-
-    dof_of = [np.flatnonzero(jdof == i) for i in range(hand.n_dofs)]
-    for _ in range(400):
-        if stopped.all():
-            break
-        # a DOF keeps advancing while any joint it drives still moves
-        live = np.array([bool(len(js)) and not stopped[js].all() for js in dof_of])
-        d_new = np.clip(d + np.where(live, hand.dof_closing, 0.0) * dstep,
-                        hand.dof_limits[:, 0], hand.dof_limits[:, 1])
-        q_target = np.where(stopped, q, coupled(d_new))
-        if np.allclose(q_target, q, atol=1e-12):
-            break
-        bad = penetrating(q_target)
-        if not bad.any():
-            q, d = q_target, d_new
-            continue
-        # bisect the fraction of this step that stays collision-free
-        lo_t, hi_t = 0.0, 1.0
-        for _ in range(9):
-            mid = 0.5 * (lo_t + hi_t)
-            qm = np.where(stopped, q, coupled(d + mid * (d_new - d)))
-            if penetrating(qm).any():
-                hi_t = mid
-            else:
-                lo_t = mid
-        d_lo = d + lo_t * (d_new - d)
-        q = np.where(stopped, q, coupled(d_lo))
-        d = d_lo
-        q_hi = np.where(stopped, q, coupled(d + hi_t * (d_new - d)))
-        bad = penetrating(q_hi)
-        for li in np.flatnonzero(bad):
-            for j in hand.chain_joints(int(li)):
-                stopped[j] = True
-        if not bad.any():  # numerical corner case: avoid stalling
-            q, d = q_target, d_new
+    q = np.empty(len(hand.joints))
+    T_hand = np.ascontiguousarray(T_hand, dtype=float)
+    g_lo, g_pitch, g_vals, _ = world.grid_args
+    autograsp_kernel(T_hand, d, hand.dof_limits, np.asarray(hand.dof_closing, float),
+                     np.asarray(dstep, float), A["ratio"], A["offset"], A["jdof"], A["jlim"],
+                     A["jtype"], A["jparent"], A["jchild"], A["jorigin"], A["jaxis"],
+                     A["link_joint"], A["pts"], A["link_cl"], A["cl_start"], A["cl_center"],
+                     A["cl_radius"], A["bs_center"], A["bs_radius"], g_lo, g_pitch, g_vals,
+                     *world.prims, world.collision_tol, q)
     contacts = _contacts(hand, world, _poses(hand, T_hand, q), contact_tol, max_points_per_link)
     return AutograspResult(d, q, contacts)
 

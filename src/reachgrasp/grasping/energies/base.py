@@ -5,6 +5,12 @@ sub-terms it computes go into ``state.terms`` through :meth:`SearchState.term` s
 energy reuses them instead of recomputing (``"contact"`` = contact energy C, ``"potential"`` =
 potential quality energy P, both in GraspIt units). ``bind`` is called once per planning run
 with the :class:`~reachgrasp.grasping.search_state.PlanningContext` before any evaluation.
+
+Compiled energies: an energy may also return an :class:`EnergyKernel` from :meth:`Energy.kernel`
+(a numba function of the fixed signature :data:`ENERGY_SIGNATURE` plus its data). The annealer
+then runs the whole chain compiled, calling the kernel through a function pointer; energies
+without a kernel run in the Python loop, with identical annealing rules. A kernel must return
+what :meth:`Energy.evaluate` returns for the same state (the tests check the built-in ones).
 """
 
 from __future__ import annotations
@@ -13,7 +19,45 @@ from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from typing import ClassVar
 
-__all__ = ["Energy", "EnergyResult", "register_energy", "ENERGY_REGISTRY"]
+import numba as nb
+import numpy as np
+from numba import types
+
+__all__ = ["Energy", "EnergyResult", "EnergyKernel", "ENERGY_SIGNATURE", "energy_kernel",
+           "register_energy", "ENERGY_REGISTRY"]
+
+_f8v = types.float64[::1]
+_f8m = types.float64[:, ::1]
+#: ``energy(fp, tab, ip, T_object_hand, dofs, distance, cos, points, normals, mu, terms)``:
+#: ``fp`` (float64), ``tab`` (float32) and ``ip`` (int64) are the energy's own data;
+#: ``T_object_hand`` the hand root pose in the object frame (4x4, m); ``dofs`` the DOF values;
+#: ``distance`` (m), ``cos``, ``points`` (m) and ``normals`` the virtual contacts in the object
+#: frame and ``mu`` their friction. ``terms`` arrives filled with NaN; the kernel writes the
+#: terms it computes in the slots named by :attr:`EnergyKernel.terms`. Returns the energy.
+ENERGY_SIGNATURE = types.float64(_f8v, types.float32[::1], types.int64[::1], _f8m, _f8v, _f8v,
+                                 _f8v, _f8m, _f8m, _f8v, _f8v)
+ENERGY_FUNCTION_TYPE = types.FunctionType(ENERGY_SIGNATURE)
+
+
+def energy_kernel(fn):
+    """Decorator compiling ``fn`` (cached) with :data:`ENERGY_SIGNATURE`."""
+    return nb.njit(ENERGY_SIGNATURE, cache=True)(fn)
+
+
+@dataclass(frozen=True)
+class EnergyKernel:
+    """A compiled energy: the function, its data arrays and the names of its term slots."""
+
+    fn: object
+    terms: tuple[str, ...]
+    fp: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    tab: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.float32))
+    ip: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+
+    def __post_init__(self):
+        object.__setattr__(self, "fp", np.ascontiguousarray(self.fp, dtype=np.float64))
+        object.__setattr__(self, "tab", np.ascontiguousarray(self.tab, dtype=np.float32))
+        object.__setattr__(self, "ip", np.ascontiguousarray(self.ip, dtype=np.int64))
 
 ENERGY_REGISTRY: dict[str, type] = {}
 
@@ -35,6 +79,10 @@ class Energy(ABC):
 
     def bind(self, context) -> None:  # noqa: B027 - optional hook
         """Precompute per-run data from the planning context (optional)."""
+
+    def kernel(self) -> EnergyKernel | None:
+        """The compiled form of this energy (called after :meth:`bind`), or None."""
+        return None
 
     @abstractmethod
     def evaluate(self, state) -> float:

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numba as nb
 
-from reachgrasp.grasping.energies.base import Energy, register_energy
+from reachgrasp.grasping.energies.base import Energy, EnergyKernel, energy_kernel, register_energy
 
 __all__ = ["ContactEnergy", "contact_energy"]
 
@@ -23,6 +23,13 @@ def contact_energy_kernel(distance_m, cos):
     for i in range(distance_m.shape[0]):
         acc += distance_m[i] * M_TO_MM + 50.0 * (1.0 - cos[i])
     return acc / distance_m.shape[0]
+
+
+@energy_kernel
+def _kernel(fp, tab, ip, T, dofs, dist, cos, points, normals, mu, terms):
+    c = contact_energy_kernel(dist, cos)
+    terms[0] = c
+    return c
 
 
 def _contact(state) -> float:
@@ -41,3 +48,6 @@ class ContactEnergy(Energy):
 
     def evaluate(self, state) -> float:
         return contact_energy(state)
+
+    def kernel(self) -> EnergyKernel:
+        return EnergyKernel(_kernel, ("contact",))

@@ -12,8 +12,8 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from reachgrasp.grasping.energies.base import Energy, register_energy
-from reachgrasp.grasping.quality import epsilon_3d_forces
+from reachgrasp.grasping.energies.base import Energy, EnergyKernel, energy_kernel, register_energy
+from reachgrasp.grasping.quality import epsilon_3d_forces, hull_epsilon_3d
 
 __all__ = ["PotentialQualityEnergy", "potential_energy", "potential_quality"]
 
@@ -119,6 +119,23 @@ def potential_quality(state, n_edges: int = 8) -> float:
     return epsilon_3d_forces(F)
 
 
+@nb.njit(cache=True)
+def potential_energy_kernel(dist, cos, normals, mu):
+    """Potential quality energy P (``-gq`` or +1) of virtual contacts, 8-edge cones."""
+    F, active, possible = scaled_forces(dist, cos, normals, mu, 8, M_TO_MM)
+    if active < 3 or not possible or F.shape[0] < 4:
+        return 1.0
+    gq = hull_epsilon_3d(F)
+    return -gq if gq > 0 else 1.0
+
+
+@energy_kernel
+def _kernel(fp, tab, ip, T, dofs, dist, cos, points, normals, mu, terms):
+    p = potential_energy_kernel(dist, cos, normals, mu)
+    terms[0] = p
+    return p
+
+
 def _potential(state) -> float:
     gq = potential_quality(state)
     return -gq if gq > 0 else 1.0
@@ -137,3 +154,6 @@ class PotentialQualityEnergy(Energy):
 
     def evaluate(self, state) -> float:
         return potential_energy(state)
+
+    def kernel(self) -> EnergyKernel:
+        return EnergyKernel(_kernel, ("potential",))

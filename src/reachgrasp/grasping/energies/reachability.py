@@ -20,9 +20,9 @@ import numba as nb
 import numpy as np
 
 from reachgrasp.errors import InputError
-from reachgrasp.grasping.energies.base import Energy, register_energy
-from reachgrasp.grasping.energies.contact import contact_energy
-from reachgrasp.grasping.energies.potential import potential_energy
+from reachgrasp.grasping.energies.base import Energy, EnergyKernel, energy_kernel, register_energy
+from reachgrasp.grasping.energies.contact import contact_energy, contact_energy_kernel
+from reachgrasp.grasping.energies.potential import potential_energy, potential_energy_kernel
 from reachgrasp.reachability.field import ReachabilityField, query_kernel
 
 __all__ = ["ReachabilityEnergy"]
@@ -40,6 +40,55 @@ def _link_sdf(Tw, H, P, flat, shape, strides, mins, steps, periodic, cap, v, g):
     P[0, 5] = np.arctan2(M[1, 0], M[0, 0])
     query_kernel(P, 0, 1, flat, shape, strides, mins, steps, periodic, cap, False, v, g)
     return v[0]
+
+
+# kernel data layout: fp = [T_world_object (16), T_hand_link (16), a1, a2, a3, offset,
+# outside_cap, grid mins (6), grid steps (6)]; ip = [shape (6), strides (6), periodic (6)];
+# tab = the flat float32 SDF.
+_MINS = 37
+_STEPS = 43
+
+
+@energy_kernel
+def _kernel(fp, tab, ip, T, dofs, dist, cos, points, normals, mu, terms):
+    # M = T_world_object @ T @ T_hand_link, row by row (no temporaries beyond one 4x4)
+    A = np.empty((4, 4))
+    for i in range(4):
+        for j in range(4):
+            acc = 0.0
+            for k in range(4):
+                acc += fp[4 * i + k] * T[k, j]
+            A[i, j] = acc
+    M = np.empty((4, 4))
+    for i in range(4):
+        for j in range(4):
+            acc = 0.0
+            for k in range(4):
+                acc += A[i, k] * fp[16 + 4 * k + j]
+            M[i, j] = acc
+    P = np.empty((1, 6))
+    P[0, 0] = M[0, 3]
+    P[0, 1] = M[1, 3]
+    P[0, 2] = M[2, 3]
+    P[0, 3] = np.arctan2(M[2, 1], M[2, 2])
+    P[0, 4] = np.arctan2(-M[2, 0], np.sqrt(M[0, 0] * M[0, 0] + M[1, 0] * M[1, 0]))
+    P[0, 5] = np.arctan2(M[1, 0], M[0, 0])
+    v = np.empty(1)
+    query_kernel(P, 0, 1, tab, ip[0:6], ip[6:12], fp[_MINS:_MINS + 6], fp[_STEPS:_STEPS + 6],
+                 ip[12:18], fp[36], False, v, np.empty((0, 6)))
+    R = v[0] - fp[35]
+    terms[2] = R
+    if R > 0:
+        p = potential_energy_kernel(dist, cos, normals, mu)
+        terms[1] = p
+        if p < 0:
+            return p + fp[32] * R
+        c = contact_energy_kernel(dist, cos)
+        terms[0] = c
+        return c + fp[33] * R
+    c = contact_energy_kernel(dist, cos)
+    terms[0] = c
+    return c + fp[34] * R
 
 
 @register_energy("reachability", "sa_ours")
@@ -74,6 +123,17 @@ class ReachabilityEnergy(Energy):
         self._v = np.empty(1)
         self._g = np.empty((0, 6))
         self._kargs = field.kernel_args()
+        self._T_world_object = np.eye(4)
+
+    def bind(self, context) -> None:
+        self._T_world_object = np.asarray(context.object_pose_world, float)
+
+    def kernel(self) -> EnergyKernel:
+        flat, shape, strides, mins, steps, periodic, cap = self._kargs
+        fp = np.concatenate([self._T_world_object.ravel(), self._H.ravel(),
+                             [self.a1, self.a2, self.a3, self.offset, cap], mins, steps])
+        ip = np.concatenate([shape, strides, np.asarray(periodic, dtype=np.int64)])
+        return EnergyKernel(_kernel, ("contact", "potential", "reachability"), fp, flat, ip)
 
     def link_pose(self, state) -> np.ndarray:
         """Reachability link pose in the robot base frame (4x4, m) for ``state``."""
