@@ -341,7 +341,7 @@ def _penetrating(T_hand, q, jtype, jparent, jchild, jorigin, jaxis, poses, pts, 
     return anyb
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, nogil=True)
 def autograsp_kernel(T_hand, d, dlim, closing, dstep, ratio, offset, jdof, jlim, jtype,
                      jparent, jchild, jorigin, jaxis, link_joint, pts, link_cl, cl_start,
                      cl_center, cl_radius, bs_center, bs_radius, lo, pitch, vals, otype, oinv,

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
@@ -59,6 +60,8 @@ class PlannerConfig:
     #: patch). Two per link resist torsion at a pad and keep the 6-D hull small (qhull's
     #: cost grows steeply with the number of wrenches); more points give a larger epsilon.
     contact_points: int = 2
+    #: threads that autograsp and score candidates (None: up to 4, one per core)
+    finalize_threads: int | None = None
 
 
 class GraspPlanner:
@@ -141,18 +144,36 @@ class GraspPlanner:
 
     def _finalize_until(self, merged: BestList, cache: dict) -> list[Grasp]:
         """Autograsp candidates in energy order until ``best_size`` are in force closure
-        (at least ``best_size`` are always processed)."""
+        (at least ``best_size`` are always processed).
+
+        Candidates are finalised a few at a time in threads (the autograsp kernel and qhull
+        release the GIL); the returned list is exactly the sequential one."""
         out: list[Grasp] = []
         n_fc = 0
-        for e in merged.entries:
-            key = id(e.state)
-            g = cache.get(key)
-            if g is None:
-                g = cache[key] = self.finalize(e.energy, e.state)
-            out.append(g)
-            n_fc += g.force_closure
-            if n_fc >= self.config.best_size and len(out) >= self.config.best_size:
-                break
+        entries = merged.entries
+        workers = self.config.finalize_threads or min(4, os.cpu_count() or 1)
+        pool = ThreadPoolExecutor(workers) if workers > 1 else None
+        try:
+            i = 0
+            while i < len(entries):
+                batch = [e for e in entries[i:i + max(1, 2 * workers)]
+                         if id(e.state) not in cache]
+                if pool is not None and len(batch) > 1:
+                    done = list(pool.map(lambda e: self.finalize(e.energy, e.state), batch))
+                else:
+                    done = [self.finalize(e.energy, e.state) for e in batch]
+                for e, g in zip(batch, done, strict=True):
+                    cache[id(e.state)] = g
+                for e in entries[i:i + max(1, 2 * workers)]:
+                    g = cache[id(e.state)]
+                    out.append(g)
+                    n_fc += g.force_closure
+                    if n_fc >= self.config.best_size and len(out) >= self.config.best_size:
+                        return out
+                i += max(1, 2 * workers)
+        finally:
+            if pool is not None:
+                pool.shutdown()
         return out
 
     def run_chain(self, steps: int, seed: int) -> ChainResult:
