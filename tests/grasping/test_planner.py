@@ -46,6 +46,23 @@ def test_parallel_chains_merge():
     assert 0 < len(res.grasps) <= 20
 
 
+def _summary(res):
+    return [(g.energy, g.epsilon, tuple(np.round(g.pose_object.ravel(), 12))) for g in res.grasps]
+
+
+@pytest.mark.parametrize("obj", ["sphere:0.08", "box:0.06:0.05:0.12"])
+def test_threaded_and_speculative_chains_equal_sequential(obj):
+    """Threads (parallel chains, the speculative restart, finalising) change no result."""
+    cfg = dict(steps=500, candidates=20, restarts=1, chains=2)
+    seq = GraspPlanner("fetch_gripper", obj, config=PlannerConfig(
+        **cfg, processes=1, finalize_threads=1)).plan()
+    par = GraspPlanner("fetch_gripper", obj, config=PlannerConfig(
+        **cfg, processes=4, finalize_threads=2)).plan()
+    assert _summary(seq) == _summary(par)
+    assert seq.chains == par.chains and seq.attempts == par.attempts
+    assert par.extras["chains_run"] == 4  # the restart round ran alongside the first
+
+
 def test_restart_runs_only_while_force_closure_is_short():
     # a sphere too big for the Fetch gripper: never force closure, so the restart runs
     big = GraspPlanner("fetch_gripper", "sphere:0.08",

@@ -228,7 +228,7 @@ class BestList:
 @dataclass
 class ChainResult:
     """One annealing chain: best states, energy trace per step (current and best), counts;
-    ``seconds`` is wall time, ``extras['cpu_seconds']`` the process CPU time."""
+    ``seconds`` is wall time, ``extras['cpu_seconds']`` the CPU time of the chain's thread."""
 
     best: BestList
     energy_trace: np.ndarray
@@ -294,14 +294,17 @@ def _best_offer(bE, bV, bT, bterms, n, rho, dup, max_energy, near, e, v, T, term
     return k + 1, True
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, nogil=True)
 def _chain_kernel(cur_v, steps, limit, t_nbrs, t_accs, err_adj, max_tries, lo, hi, jump, circ,
                   com, A_inv, E, eg_origin, dlim, ratio, offset, jdof, jlim, jtype, jparent,
                   jchild, jorigin, jaxis, pts, link_cl, cl_start, cl_center, cl_radius, bs_c,
                   bs_r, g_lo, g_pitch, g_vals, g_grad, otype, oinv, oprm, tol, vc_link,
                   vc_point, vc_normal, mu, efn, fp, tab, ip, rho, dup, max_energy, bE, bV, bT,
-                  bterms, e_trace, b_trace, counts, final):
+                  bterms, e_trace, b_trace, counts, final, seed):
     """The whole annealing chain compiled (same rules as the Python loop of :func:`run_chain`).
+
+    Seeds numba's generator of the calling thread with ``seed`` first, and releases the GIL,
+    so chains may run in parallel threads.
 
     ``counts`` receives done, attempts, failed, evaluations, best-list size; ``final`` the
     final state's variables followed by its energy.
@@ -322,6 +325,7 @@ def _chain_kernel(cur_v, steps, limit, t_nbrs, t_accs, err_adj, max_tries, lo, h
     nrm = np.empty((nc, 3))
     terms = np.empty(nt)
     near = np.empty(bE.shape[0], dtype=np.bool_)
+    np.random.seed(seed)
     cur = cur_v.copy()
     terms[:] = np.nan
     r = propose(cur, lo, hi, jump, circ, 0.0, 1, com, A_inv, E, eg_origin, dlim, ratio, offset,
@@ -396,7 +400,6 @@ def run_chain(context: PlanningContext, energy, space: SearchSpace, steps: int,
     nc = len(hand.vc_link)
     mu = context.mu if context.mu is not None else hand_mu(hand, obj)
     energy.bind(context)
-    seed_numba(int(seed) % (2**32))
 
     def fresh():
         return (np.empty(nv), np.empty((4, 4)), np.empty(nd), np.empty(nj), np.empty((nl, 4, 4)),
@@ -427,7 +430,7 @@ def run_chain(context: PlanningContext, energy, space: SearchSpace, steps: int,
 
     kern = energy.kernel()
     t0 = time.perf_counter()
-    c0 = time.process_time()
+    c0 = time.thread_time()
     if kern is not None:
         nt = len(kern.terms)
         bE = np.empty(best_size)
@@ -441,7 +444,7 @@ def run_chain(context: PlanningContext, energy, space: SearchSpace, steps: int,
         args = (cur_v, int(steps), int(limit), t_nbrs, t_accs, float(schedule.err_adj),
                 int(max_tries), lo, hi, jump, circ, *geo, mu, kern.fn, kern.fp, kern.tab,
                 kern.ip, float(obj.max_radius), 0.2, 1e5, bE, bV, bT, bterms, e_trace, b_trace,
-                counts, final)
+                counts, final, int(seed) % (2**32))
         _compiled_chain(args)(*args)
         done, attempts, failed, evals, n_best = (int(c) for c in counts)
         best = BestList(best_size, obj.max_radius)
@@ -456,11 +459,12 @@ def run_chain(context: PlanningContext, energy, space: SearchSpace, steps: int,
         cur_state = realise(final[:nv])
         e_trace, b_trace = e_trace[:done], b_trace[:done]
     else:
+        seed_numba(int(seed) % (2**32))
         best, e_trace, b_trace, done, attempts, failed, evals, cur_e, cur_state = _python_chain(
             context, energy, space, steps, max_tries, best_size, cur_v, geo, fresh, make_state,
             t_nbrs.tolist(), t_accs.tolist(), float(schedule.err_adj), limit)
     seconds = time.perf_counter() - t0
-    cpu = time.process_time() - c0
+    cpu = time.thread_time() - c0
     return ChainResult(best, e_trace, b_trace, done, attempts, failed, evals, seconds,
                        int(seed), {"final_state": cur_state, "final_energy": cur_e,
                                    "cpu_seconds": cpu, "compiled": kern is not None})

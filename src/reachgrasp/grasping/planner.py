@@ -38,7 +38,8 @@ __all__ = ["PlannerConfig", "GraspPlanner", "plan_grasps"]
 @dataclass
 class PlannerConfig:
     """Planner parameters (GraspIt's defaults). ``chains`` > 1 runs independent chains with
-    seeds ``seed + i`` in up to ``processes`` worker processes and merges their best lists."""
+    seeds ``seed + i`` on up to ``processes`` cores (threads for compiled energies, worker
+    processes otherwise) and merges their best lists."""
 
     steps: int = 10000
     seed: int = 0
@@ -109,11 +110,29 @@ class GraspPlanner:
         finalized: dict[int, Grasp] = {}  # id(state) -> grasp, reused across restarts
         plain: list[Grasp] = []
         anneal_s = 0.0
+        rounds = [[seed + 1000 * r + i for i in range(cfg.chains)]
+                  for r in range(cfg.restarts + 1)]
+        # with a compiled energy and a spare core, the first restart runs alongside the first
+        # round (threads); it is used only if the first round falls short
+        speculative = (cfg.restarts >= 1 and self.energy.kernel() is not None
+                       and (cfg.processes or os.cpu_count() or 1) >= 2 * cfg.chains)
+        ready: dict[int, list[ChainResult]] = {}
+        ran = 0  # chains run, including a speculative one left unused
         for r in range(cfg.restarts + 1):
-            base = seed + 1000 * r
-            new = self._run_chains(steps, [base + i for i in range(cfg.chains)])
+            if r in ready:
+                new = ready.pop(r)
+            elif r == 0 and speculative:
+                t = time.perf_counter()
+                both = self._run_chains(steps, rounds[0] + rounds[1])
+                anneal_s += time.perf_counter() - t
+                new, ready[1] = both[:cfg.chains], both[cfg.chains:]
+                ran += len(both)
+            else:
+                t = time.perf_counter()
+                new = self._run_chains(steps, rounds[r])
+                anneal_s += time.perf_counter() - t
+                ran += len(new)
             chains += new
-            anneal_s += max(c.seconds for c in new)
             merged = BestList(max(cfg.candidates, cfg.best_size), self.obj.max_radius)
             for c in chains:
                 merged.merge(c.best)
@@ -136,6 +155,7 @@ class GraspPlanner:
             best_trace=first.best_trace,
             extras={"steps_per_second": len(chains) * steps / max(anneal_s, 1e-9),
                     "restarts_used": len(chains) // cfg.chains - 1,
+                    "chains_run": ran,
                     # CPU time per chain slot (exact for chains=1)
                     "anneal_cpu_seconds": sum(c.extras.get("cpu_seconds", c.seconds)
                                               for c in chains) / cfg.chains,
@@ -183,9 +203,14 @@ class GraspPlanner:
                          cfg.max_tries, max(cfg.candidates, cfg.best_size))
 
     def _run_chains(self, steps: int, seeds: list[int]) -> list[ChainResult]:
+        """Chains for ``seeds``: in threads when the energy is compiled (the chain kernel
+        releases the GIL), else in worker processes."""
         nproc = self.config.processes or min(len(seeds), os.cpu_count() or 1)
         if len(seeds) == 1 or nproc <= 1:
             return [self.run_chain(steps, s) for s in seeds]
+        if self.energy.kernel() is not None:
+            with ThreadPoolExecutor(nproc) as ex:
+                return list(ex.map(lambda s: self.run_chain(steps, s), seeds))
         import multiprocessing as mp
         from concurrent.futures import ProcessPoolExecutor
 
