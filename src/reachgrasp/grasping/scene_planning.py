@@ -46,6 +46,15 @@ class PreparedScene:
     obj: object  # GraspObject
     embed_seconds: float
     solver: IKSolver | None = None  # truth IK in the full scene, built on first use
+    hand: object = None  # the scene's Hand, loaded on first use
+
+    def loaded_hand(self):
+        """The scene's hand (loaded once; plans reuse it)."""
+        if self.hand is None:
+            from reachgrasp.grasping.hands import load_hand
+
+            self.hand = load_hand(self.scene.hand)
+        return self.hand
 
     def field(self, embed: bool = True) -> ReachabilityField:
         return (self.rmap_embedded if embed else self.rmap).field()
@@ -186,7 +195,7 @@ def plan_scene(ps: PreparedScene, energy: str = "reachability", embed: bool = Tr
     if select == "verified":
         cfg = dataclasses.replace(cfg, best_size=2 * want,
                                   candidates=max(cfg.candidates, 2 * want))
-    planner = GraspPlanner(ps.scene.hand, ps.obj, en, obstacles=obstacles,
+    planner = GraspPlanner(ps.loaded_hand(), ps.obj, en, obstacles=obstacles,
                            object_pose_world=ps.scene.object_pose, config=cfg)
     res = planner.plan()
     t = time.perf_counter()
