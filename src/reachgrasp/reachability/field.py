@@ -71,88 +71,117 @@ def as_xyzrpy(poses) -> tuple[np.ndarray, bool]:
 
 
 # fastmath: inputs and the SDF are checked finite; results match the strict build to ~1e-14
+@njit(cache=True, nogil=True, fastmath=True, inline="always")
+def _lerp_level(val, g, t, half, a, want_grad):
+    """Interpolate ``val[:2 half]`` pairwise along axis ``a`` (in place); with ``want_grad``
+    keep the axis' differences in ``g[a]`` and interpolate those of later axes."""
+    for j in range(half):
+        v0 = val[2 * j]
+        d = val[2 * j + 1] - v0
+        val[j] = v0 + t * d
+        if want_grad:
+            for b in range(a + 1, 6):
+                g0 = g[b, 2 * j]
+                g[b, j] = g0 + t * (g[b, 2 * j + 1] - g0)
+            g[a, j] = d
+
+
 @njit(cache=True, nogil=True, fastmath=True)
 def _query(P, lo, hi, sdf, shape, strides, mins, steps, periodic, cap, want_grad, vals, grads):
+    """Values (and gradients) of rows ``lo:hi`` of ``P``; see the module docstring."""
     off = np.empty(64, dtype=np.int64)
     val = np.empty(64)
-    g = np.empty((6, 64))
-    o0 = np.empty(6, dtype=np.int64)
-    o1 = np.empty(6, dtype=np.int64)
+    g = np.empty((6, 32))
+    d1 = np.empty(6, dtype=np.int64)
     tt = np.empty(6)
     ex = np.empty(6)
     live = np.empty(6, dtype=np.bool_)
+    inv = np.empty(6)
+    nn = np.empty(6)
+    for k in range(6):
+        inv[k] = 1.0 / steps[k]
+        nn[k] = float(shape[k])
     for q in range(lo, hi):
         d2 = 0.0
+        base = 0
         for k in range(6):
             n = shape[k]
-            f = (P[q, k] - mins[k]) / steps[k]
+            f = (P[q, k] - mins[k]) * inv[k]
             e = 0.0
+            lv = True
             if periodic[k]:
-                f = f % n
-                i0 = int(np.floor(f))
+                if f < 0.0 or f >= nn[k]:
+                    f = f % nn[k]
+                i0 = int(f)
                 if i0 >= n:
                     i0 = n - 1
                 t = f - i0
-                i1 = i0 + 1
-                if i1 == n:
-                    i1 = 0
-                lv = True
+                step = strides[k] if i0 + 1 < n else -(n - 1) * strides[k]
             elif n == 1:
                 e = f
                 i0 = 0
-                i1 = 0
                 t = 0.0
+                step = 0
                 lv = False
             else:
-                lv = True
                 if f < 0.0:
                     e = f
                     f = 0.0
                     lv = False
-                elif f > n - 1:
-                    e = f - (n - 1)
-                    f = float(n - 1)
+                elif f > nn[k] - 1.0:
+                    e = f - (nn[k] - 1.0)
+                    f = nn[k] - 1.0
                     lv = False
-                i0 = int(np.floor(f))
+                i0 = int(f)
                 if i0 > n - 2:
                     i0 = n - 2
                 t = f - i0
-                i1 = i0 + 1
-            o0[k] = i0 * strides[k]
-            o1[k] = i1 * strides[k]
+                step = strides[k]
+            base += i0 * strides[k]
+            d1[k] = step
             tt[k] = t
             ex[k] = e
             live[k] = lv
             d2 += e * e
-        # corner offsets: axis 0 in the highest bit, axis 5 in the lowest
-        off[0] = 0
+        # offsets of the 32 corners of axes 0-4 (axis 0 in the highest bit); the last axis'
+        # pair is read and interpolated at once
+        off[0] = base
         m = 1
-        for k in range(6):
+        for k in range(5):
+            s = d1[k]
             for j in range(m - 1, -1, -1):
                 b = off[j]
-                off[2 * j] = b + o0[k]
-                off[2 * j + 1] = b + o1[k]
+                off[2 * j] = b
+                off[2 * j + 1] = b + s
             m *= 2
-        for c in range(64):
-            val[c] = sdf[off[c]]
-        L = 64
-        for a in range(5, -1, -1):
-            t = tt[a]
-            half = L // 2
-            for j in range(half):
-                v0 = val[2 * j]
-                v1 = val[2 * j + 1]
-                val[j] = v0 + t * (v1 - v0)
-                if want_grad:
-                    g[a, j] = v1 - v0
-                    for b in range(a + 1, 6):
-                        g0 = g[b, 2 * j]
-                        g[b, j] = g0 + t * (g[b, 2 * j + 1] - g0)
-            L = half
+        s5 = d1[5]
+        t5 = tt[5]
+        if want_grad:
+            for j in range(32):
+                v0 = sdf[off[j]]
+                dd = sdf[off[j] + s5] - v0
+                val[j] = v0 + t5 * dd
+                g[5, j] = dd
+        else:
+            for j in range(32):
+                v0 = sdf[off[j]]
+                val[j] = v0 + t5 * (sdf[off[j] + s5] - v0)
+        if want_grad:
+            _lerp_level(val, g, tt[4], 16, 4, True)
+            _lerp_level(val, g, tt[3], 8, 3, True)
+            _lerp_level(val, g, tt[2], 4, 2, True)
+            _lerp_level(val, g, tt[1], 2, 1, True)
+            _lerp_level(val, g, tt[0], 1, 0, True)
+        else:
+            _lerp_level(val, g, tt[4], 16, 4, False)
+            _lerp_level(val, g, tt[3], 8, 3, False)
+            _lerp_level(val, g, tt[2], 4, 2, False)
+            _lerp_level(val, g, tt[1], 2, 1, False)
+            _lerp_level(val, g, tt[0], 1, 0, False)
         v = val[0]
         if want_grad:
             for k in range(6):
-                grads[q, k] = g[k, 0] / steps[k] if live[k] else 0.0
+                grads[q, k] = g[k, 0] * inv[k] if live[k] else 0.0
         if d2 > 0.0:
             d = np.sqrt(d2)
             if v > -cap:
@@ -164,7 +193,7 @@ def _query(P, lo, hi, sdf, shape, strides, mins, steps, periodic, cap, want_grad
             if want_grad:
                 for k in range(6):
                     if ex[k] != 0.0:
-                        grads[q, k] -= ex[k] / (d * steps[k])
+                        grads[q, k] -= ex[k] * inv[k] / d
         vals[q] = v
 
 
