@@ -143,3 +143,41 @@ def test_public_kernel_matches_batched_queries():
     query_kernel(P, 0, 30, *FIELD.kernel_args(), True, vals, grads)
     np.testing.assert_array_equal(vals, v_ref)
     np.testing.assert_array_equal(grads, g_ref)
+
+
+def test_matches_scipy_multilinear_with_wrapped_angles():
+    """Independent reference: scipy's linear RegularGridInterpolator on the SDF padded by one
+    node along each periodic axis (the wrap), gradients by central differences of it."""
+    from scipy.interpolate import RegularGridInterpolator
+
+    sdf = RANDOM_SDF.astype(float)
+    axes = []
+    for k in range(6):
+        n = SPEC.shape[k]
+        a = SPEC.mins[k] + SPEC.steps[k] * np.arange(n + (1 if SPEC.periodic[k] else 0))
+        axes.append(a)
+        if SPEC.periodic[k]:
+            sdf = np.concatenate([sdf, np.take(sdf, [0], axis=k)], axis=k)
+    ref = RegularGridInterpolator(axes, sdf, method="linear")
+    rng = np.random.default_rng(11)
+    P = np.array([interior_pose(u) for u in rng.uniform(0, 1, (400, 6))])
+    Q = P.copy()
+    for k in range(6):  # angles into [min, min + period) for scipy
+        if SPEC.periodic[k]:
+            per = SPEC.steps[k] * SPEC.shape[k]
+            Q[:, k] = SPEC.mins[k] + np.mod(Q[:, k] - SPEC.mins[k], per)
+    v, g = FIELD.value_and_gradient(P)
+    np.testing.assert_allclose(v, ref(Q), atol=1e-9)
+    h = 1e-6
+    for k in range(6):
+        lo_k, hi_k = Q.copy(), Q.copy()
+        lo_k[:, k] -= h
+        hi_k[:, k] += h
+        if SPEC.periodic[k]:
+            per = SPEC.steps[k] * SPEC.shape[k]
+            lo_k[:, k] = SPEC.mins[k] + np.mod(lo_k[:, k] - SPEC.mins[k], per)
+            hi_k[:, k] = SPEC.mins[k] + np.mod(hi_k[:, k] - SPEC.mins[k], per)
+        inside = np.all((lo_k >= [a[0] for a in axes]) & (hi_k <= [a[-1] for a in axes]),
+                        axis=1)
+        fd = (ref(hi_k[inside]) - ref(lo_k[inside])) / (2 * h)
+        np.testing.assert_allclose(g[inside, k], fd, atol=1e-4 * np.abs(fd).max() + 1e-6)

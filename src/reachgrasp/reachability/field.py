@@ -158,14 +158,14 @@ def _query(P, lo, hi, sdf, shape, strides, mins, steps, periodic, cap, want_grad
         t5 = tt[5]
         if want_grad:
             for j in range(32):
-                v0 = sdf[off[j]]
-                dd = sdf[off[j] + s5] - v0
+                v0 = np.float64(sdf[off[j]])  # float64 arithmetic on the float32 field
+                dd = np.float64(sdf[off[j] + s5]) - v0
                 val[j] = v0 + t5 * dd
                 g[5, j] = dd
         else:
             for j in range(32):
-                v0 = sdf[off[j]]
-                val[j] = v0 + t5 * (sdf[off[j] + s5] - v0)
+                v0 = np.float64(sdf[off[j]])
+                val[j] = v0 + t5 * (np.float64(sdf[off[j] + s5]) - v0)
         if want_grad:
             _lerp_level(val, g, tt[4], 16, 4, True)
             _lerp_level(val, g, tt[3], 8, 3, True)
