@@ -98,3 +98,21 @@ def test_cli_errors_are_one_line(capsys):
     assert main(["plan", "--object", "cylinder:x:1", "-o", "/tmp/x.json"]) == 2
     with pytest.raises(SystemExit):
         main(["plan", "--object", "mug", "--steps", "0"])
+
+
+def test_admissible_grasps_come_first():
+    """An energy's ``admissible`` rule orders the returned grasps before closure and energy."""
+    from reachgrasp.grasping.energies.contact_potential import ContactPotentialEnergy
+
+    class EvenContact(ContactPotentialEnergy):
+        """Admissible when the contact term is present (the state showed no closure)."""
+
+        def admissible(self, terms):
+            return "contact" in terms
+
+    p = GraspPlanner("fetch_gripper", "box:0.06:0.05:0.12", EvenContact(),
+                     config=PlannerConfig(steps=800, candidates=30, restarts=0))
+    res = p.plan()
+    keys = [("contact" not in g.terms, not g.force_closure, g.energy) for g in res.grasps]
+    assert keys == sorted(keys)
+    assert not keys[0][0]  # some admissible grasp exists and leads

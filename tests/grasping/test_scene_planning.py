@@ -86,6 +86,34 @@ def test_map_of_another_robot_is_refused(tmp_path, coarse_reach):
         prepare(load_scene(str(_scene_file(tmp_path, p))))
 
 
+def test_arm_rule_leaves_only_collision_free_stored_configurations(prepared, coarse_reach,
+                                                                     tmp_path):
+    """Rule (c): every cell left reachable keeps an arm configuration that misses the table
+    and the obstacles; the removed cells are ones whose stored configuration hit them."""
+    emb, plain = prepared.rmap_embedded, prepared.rmap
+    rec = emb.build["embedded_obstacles"][-1]
+    assert rec["cells_removed_by_arm"] > 0
+    live = emb.reachable.ravel()[emb.joint_indices]
+    q = emb.joint_values[live].astype(float)
+    scene = prepared.collision.against_fixtures([s.name for s in prepared.scene.world_shapes()])
+    assert not scene.in_collision(q).any()
+    # the same cells through FK: the stored solutions reach their cells
+    from reachgrasp.robots.kinematics import forward_kinematics
+
+    T = forward_kinematics(prepared.robot.model, q[:200])
+    C = emb.spec.matrices_of(emb.joint_indices[live][:200])
+    np.testing.assert_allclose(T[:, :3, 3], C[:, :3, 3], atol=2e-3)
+    lost = plain.reachable & ~emb.reachable
+    off = prepare(load_scene(str(_scene_file(tmp_path, coarse_reach))), arm_rule=False)
+    assert rec["cells_removed_by_arm"] == int(np.count_nonzero(
+        off.rmap_embedded.reachable & ~emb.reachable))
+    assert np.count_nonzero(lost) >= rec["cells_removed_by_arm"]
+    by_index = {k: i for i, k in enumerate(plain.joint_indices.tolist())}
+    gone = np.flatnonzero((off.rmap_embedded.reachable & ~emb.reachable).ravel())
+    q_gone = plain.joint_values[[by_index[k] for k in gone]].astype(float)
+    assert scene.in_collision(q_gone).all()
+
+
 def test_hand_to_link_comes_from_the_model(fetch):
     H = hand_to_link(fetch, "gripper_link")
     np.testing.assert_allclose(H[:3, 3], [-0.16645, 0, 0], atol=1e-12)
@@ -150,6 +178,8 @@ def test_sa_ours_finds_reachable_grasps_and_truth_is_real(prepared):
     sdf_cp = np.mean([t["sdf"] for t in cp.extras["truth"]])
     assert sdf_ours > sdf_cp
     assert ours.extras["reachable_fraction"] >= cp.extras["reachable_fraction"]
+    R = [g.terms["reachability"] > 0 for g in ours.grasps]
+    assert R == sorted(R, reverse=True)  # inside the map's reachable region first
     model = prepared.robot.model
     for g, t in zip(ours.grasps, ours.extras["truth"], strict=True):
         Tl = np.array(t["pose_robot"])

@@ -139,10 +139,12 @@ class GraspPlanner:
             cands = self._finalize_until(merged, finalized)
             if r == 0:
                 plain = cands[: cfg.best_size]  # GraspIt: the lowest-energy states
-            if sum(g.force_closure for g in cands) >= cfg.best_size:
+            if sum(self._good(g) for g in cands) >= cfg.best_size:
                 break
         fc_plain = float(np.mean([g.force_closure for g in plain])) if plain else 0.0
-        grasps = sorted(cands, key=lambda g: (not g.force_closure, g.energy))[: cfg.best_size]
+        adm = self.energy.admissible
+        grasps = sorted(cands, key=lambda g: (not adm(g.terms), not g.force_closure,
+                                              g.energy))[: cfg.best_size]
         seconds = time.perf_counter() - t0
         first = chains[0]
         return PlanResult(
@@ -162,9 +164,13 @@ class GraspPlanner:
                     "candidates": len(cands),
                     "force_closure_fraction_lowest_energy": fc_plain})
 
+    def _good(self, g: Grasp) -> bool:
+        """In force closure and admissible to the energy (e.g. inside the reachable region)."""
+        return bool(g.force_closure and self.energy.admissible(g.terms))
+
     def _finalize_until(self, merged: BestList, cache: dict) -> list[Grasp]:
-        """Autograsp candidates in energy order until ``best_size`` are in force closure
-        (at least ``best_size`` are always processed).
+        """Autograsp candidates in energy order until ``best_size`` are good (force closure,
+        admissible; at least ``best_size`` are always processed).
 
         Candidates are finalised a few at a time in threads (the autograsp kernel and qhull
         release the GIL); the returned list is exactly the sequential one."""
@@ -187,7 +193,7 @@ class GraspPlanner:
                 for e in entries[i:i + max(1, 2 * workers)]:
                     g = cache[id(e.state)]
                     out.append(g)
-                    n_fc += g.force_closure
+                    n_fc += self._good(g)
                     if n_fc >= self.config.best_size and len(out) >= self.config.best_size:
                         return out
                 i += max(1, 2 * workers)

@@ -95,13 +95,16 @@ def _object_shape(scene: Scene, obj) -> Shape:
 
 
 def prepare(scene: Scene, rmap: ReachabilityMap | None = None, margin: float = 0.0,
-            hand_rule: bool = False) -> PreparedScene:
+            hand_rule: bool = False, arm_rule: bool = True) -> PreparedScene:
     """Load robot, map and object of ``scene``; embed its table and obstacles.
 
     The table and obstacles are embedded by position (the paper's rule: cells whose link
     position lies inside them, grown by ``margin``); with ``hand_rule`` the obstacles also
     block every pose where the hand's open geometry would hit them (stricter; on the coarse
-    paper grids it blocks good grasps too, so it is off by default).
+    paper grids it blocks good grasps too, so it is off by default). With ``arm_rule`` (on by
+    default) every cell whose stored arm configuration hits the table or an obstacle is solved
+    again in the scene and dropped if the IK finds no collision-free configuration (rule (c)
+    of :mod:`reachgrasp.reachability.obstacles`).
     """
     from reachgrasp.grasping.objects import load_object
     from reachgrasp.reachability.obstacles import embed_obstacles
@@ -112,26 +115,6 @@ def prepare(scene: Scene, rmap: ReachabilityMap | None = None, margin: float = 0
     H = hand_to_link(robot, scene.hand_link)
     obj = load_object(scene.object_spec)
     shapes = scene.world_shapes()
-    t = time.perf_counter()
-    embedded = rmap
-    if scene.table is not None:
-        # The paper's rule for the table: positions inside it are unreachable. Hand-table
-        # contact is the planner's legality test (with the real finger posture).
-        embedded = embed_obstacles(embedded, [scene.table], margin=margin)
-    if scene.obstacles and not hand_rule:
-        embedded = embed_obstacles(embedded, scene.obstacles, margin=margin)
-    elif scene.obstacles:
-        # Our rule for runtime obstacles: also every (position, orientation) where the hand
-        # (the robot's own hand geometry, its covering spheres) would hit the obstacle.
-        last = robot.model.n_frames - 1
-        hand_links = [g.link for g in robot.model.link_geometry if g.frame == last]
-        frames, centres, radii = robot.collision.spheres_of(hand_links)
-        # spheres live in the last chain frame; express them in the reachability link frame
-        Tinv = invert(robot.model.tip_offset)
-        c_link = centres @ Tinv[:3, :3].T + Tinv[:3, 3]
-        embedded = embed_obstacles(embedded, scene.obstacles, margin=margin,
-                                   hand=(c_link, radii - robot.collision.margin))
-    embed_s = time.perf_counter() - t
     obj_shape = _object_shape(scene, obj)
     # The hand's contact with the object, table and obstacles is the planner's legality test,
     # done with the real finger posture; the truth IK checks everything else (arm links
@@ -141,6 +124,31 @@ def prepare(scene: Scene, rmap: ReachabilityMap | None = None, margin: float = 0
     ignore = {frozenset((g.link, f"fixture:{n}")) for g in robot.model.link_geometry
               if g.frame == last for n in names}
     col = robot.collision.with_fixtures(shapes + [obj_shape], ignore=ignore)
+    # arm rule against the table and obstacles, not the object: grid nodes near the object put
+    # the wrist into it, which would block cells whose in-between grasp poses are fine
+    arm = (col, names[1:]) if arm_rule else None
+    t = time.perf_counter()
+    embedded = rmap
+    if scene.table is not None:
+        # The paper's rule for the table: positions inside it are unreachable. Hand-table
+        # contact is the planner's legality test (with the real finger posture).
+        embedded = embed_obstacles(embedded, [scene.table], margin=margin,
+                                   arm=None if scene.obstacles else arm)
+    if scene.obstacles and not hand_rule:
+        embedded = embed_obstacles(embedded, scene.obstacles, margin=margin, arm=arm)
+    elif scene.obstacles:
+        # Our rule for runtime obstacles: also every (position, orientation) where the hand
+        # (the robot's own hand geometry, its covering spheres) would hit the obstacle.
+        hand_links = [g.link for g in robot.model.link_geometry if g.frame == last]
+        frames, centres, radii = robot.collision.spheres_of(hand_links)
+        # spheres live in the last chain frame; express them in the reachability link frame
+        Tinv = invert(robot.model.tip_offset)
+        c_link = centres @ Tinv[:3, :3].T + Tinv[:3, 3]
+        embedded = embed_obstacles(embedded, scene.obstacles, margin=margin,
+                                   hand=(c_link, radii - robot.collision.margin), arm=arm)
+    elif arm is not None and scene.table is None:
+        embedded = embed_obstacles(embedded, [], arm=arm)  # the object alone
+    embed_s = time.perf_counter() - t
     return PreparedScene(scene, robot, rmap, embedded, H, col, obj, embed_s)
 
 
@@ -165,9 +173,10 @@ def plan_scene(ps: PreparedScene, energy: str = "reachability", embed: bool = Tr
                None, select: str = "energy"):
     """Plan grasps in the scene and attach the truth check to each grasp.
 
-    ``select="energy"`` returns the planner's grasps (force closure first, then energy), the
-    paper's method. ``select="verified"`` asks the planner for twice as many grasps, runs the
-    truth IK on all of them and returns the IK-reachable ones first (then force closure,
+    ``select="energy"`` returns the planner's grasps (for the reachability energy those inside
+    the map's reachable region first, then force closure, then energy), the paper's method.
+    ``select="verified"`` asks the planner for twice as many grasps, runs the truth IK on all
+    of them and returns the IK-reachable ones first (then force closure,
     then energy): the same annealing, with the IK check moved before the selection.
 
     Returns the planner's :class:`~reachgrasp.grasping.results.PlanResult`;

@@ -13,6 +13,13 @@ Obstacles are :mod:`reachgrasp.robots.geometry` shapes posed in the grid's robot
   exactly only when the cell position is within ``|c_k| + r_k + margin`` of the obstacle and
   the sphere centre within ``r_k + margin`` of the obstacle's bounding box (numba cull).
 
+* (c) ours, when ``arm`` is given (a :class:`~reachgrasp.robots.collision.CollisionModel` of
+  the robot in the scene and the names of the runtime fixtures in it): every still-reachable
+  cell whose stored joint solution hits one of those fixtures is solved again by the
+  collision-aware IK in the full scene, seeded with the stored solution; the cell keeps the
+  new solution, or becomes unreachable when the IK finds none. This catches the arm, not just
+  the hand, running into obstacles, the table or the object.
+
 Joint solutions of cells that become unreachable are dropped. The result is a new map (the
 input is untouched) with the SDF recomputed and the embedding recorded in
 ``build["embedded_obstacles"]`` and ``timings["embed_seconds"]``.
@@ -31,7 +38,7 @@ from reachgrasp.reachability.storage import ReachabilityMap
 from reachgrasp.robots.geometry import Box, Shape, shape_to_dict
 from reachgrasp.transforms import rpy_to_matrix
 
-__all__ = ["embed_obstacles", "blocked_cells"]
+__all__ = ["embed_obstacles", "blocked_cells", "arm_blocked_cells"]
 
 _CHUNK = 1 << 18  # sphere centres per signed-distance call
 
@@ -134,27 +141,64 @@ def blocked_cells(rmap: ReachabilityMap, obstacles: list[Shape], margin: float =
     return blocked.reshape(shape)
 
 
+def arm_blocked_cells(rmap: ReachabilityMap, reachable: np.ndarray, collision,
+                      fixture_names: list[str], ik_settings=None, seed: int = 0
+                      ) -> tuple[np.ndarray, np.ndarray]:
+    """Rule (c): flat indices of reachable cells the arm cannot reach in the scene, and the
+    new joint solutions ``(len(joint_indices), dof)`` (NaN rows: unchanged)."""
+    from reachgrasp.robots.ik import IKSettings, IKSolver
+
+    ji = rmap.joint_indices
+    jv = np.asarray(rmap.joint_values, dtype=float)
+    new_q = np.full(jv.shape, np.nan)
+    live = np.flatnonzero(reachable.ravel()[ji]) if len(ji) else np.zeros(0, np.int64)
+    if not len(live) or not fixture_names:
+        return np.zeros(0, np.int64), new_q
+    hits = collision.against_fixtures(fixture_names).in_collision(jv[live])
+    rows = live[np.asarray(hits, bool)]
+    if not len(rows):
+        return np.zeros(0, np.int64), new_q
+    settings = ik_settings or IKSettings(restarts=2, collision_restarts=6)
+    solver = IKSolver(collision.model, collision, settings)
+    res = solver.solve(rmap.spec.matrices_of(ji[rows]), seeds=jv[rows], seed=seed)
+    new_q[rows[res.success]] = res.q[res.success]
+    return ji[rows[~res.success]], new_q
+
+
 def embed_obstacles(rmap: ReachabilityMap, obstacles: list[Shape], margin: float = 0.0,
-                    hand=None, ratio: float | None = None, method: str = "edt"
-                    ) -> ReachabilityMap:
+                    hand=None, ratio: float | None = None, method: str = "edt",
+                    arm=None) -> ReachabilityMap:
     """A new map with ``obstacles`` embedded (see module docstring) and its SDF regenerated.
 
     ``ratio`` defaults to the ratio of the map's current SDF (``sdf_info``), else 1.0; the
-    SDF resolutions are carried over from ``sdf_info`` as well.
+    SDF resolutions are carried over from ``sdf_info`` as well. ``arm``: ``(collision model
+    of the scene, names of its runtime fixtures)`` for rule (c).
     """
     t0 = time.perf_counter()
     blocked = blocked_cells(rmap, list(obstacles), margin=margin, hand=hand)
     reachable = rmap.reachable & ~blocked
     removed = int(np.count_nonzero(rmap.reachable & blocked))
+    joint_values = rmap.joint_values
+    arm_removed = 0
+    if arm is not None:
+        collision, names = arm
+        lost, new_q = arm_blocked_cells(rmap, reachable, collision, list(names))
+        reachable = reachable.copy()
+        reachable.ravel()[lost] = False
+        arm_removed = len(lost)
+        fixed = np.isfinite(new_q[:, 0]) if new_q.size else np.zeros(0, bool)
+        if fixed.any():
+            joint_values = joint_values.copy()
+            joint_values[fixed] = new_q[fixed].astype(joint_values.dtype)
     keep = reachable.ravel()[rmap.joint_indices] if len(rmap.joint_indices) else np.zeros(0, bool)
     build = dict(rmap.build)
     record = {"obstacles": [shape_to_dict(o) for o in obstacles], "margin": float(margin),
               "hand_spheres": 0 if hand is None else len(_check_hand(hand)[1]),
-              "cells_removed": removed}
+              "cells_removed": removed + arm_removed, "cells_removed_by_arm": arm_removed}
     build["embedded_obstacles"] = list(build.get("embedded_obstacles", [])) + [record]
     new = dataclasses.replace(
         rmap, reachable=reachable, sdf=None, sdf_info={},
-        joint_indices=rmap.joint_indices[keep], joint_values=rmap.joint_values[keep],
+        joint_indices=rmap.joint_indices[keep], joint_values=joint_values[keep],
         fixtures=list(rmap.fixtures), build=build)
     info = rmap.sdf_info or {}
     r = float(info.get("ratio", 1.0)) if ratio is None else float(ratio)

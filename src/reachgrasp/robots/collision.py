@@ -15,6 +15,7 @@ base frame such as tables, walls, floor). All in metres, base frame.
 
 from __future__ import annotations
 
+import copy
 import logging
 from dataclasses import dataclass
 
@@ -341,6 +342,26 @@ class CollisionModel:
         return CollisionModel(self.model, self.fixtures + list(extra),
                               self.margin if margin is None else margin,
                               ignore=self.ignore | set(ignore or set()))
+
+    def against_fixtures(self, names: list[str]) -> CollisionModel:
+        """A copy that checks only the robot against the named fixtures (no self pairs):
+        a fast first pass for "does this configuration hit the runtime obstacles"."""
+        want = {f"fixture:{n}" for n in names}
+        sub = copy.copy(self)
+        keep = np.array([self.e.owner[e] in want for e in self.pair_e], dtype=bool)
+        # only the spheres and elements of the kept pairs (the kernel places all it is given)
+        s_idx = np.unique(self.pair_s[keep])
+        e_idx = np.unique(self.pair_e[keep])
+        sub.s_frame = self.s_frame[s_idx]
+        sub.s_centre = self.s_centre[s_idx]
+        sub.s_radius = self.s_radius[s_idx]
+        sub.s_owner = [self.s_owner[i] for i in s_idx]
+        sub.e = _Elements(self.e.frame[e_idx], self.e.kind[e_idx], self.e.params[e_idx],
+                          self.e.pose[e_idx], [self.e.owner[i] for i in e_idx])
+        sub.pair_s = np.searchsorted(s_idx, self.pair_s[keep]).astype(np.int64)
+        sub.pair_e = np.searchsorted(e_idx, self.pair_e[keep]).astype(np.int64)
+        sub.pair_link = self.pair_link[keep]
+        return sub
 
     def tip_static_pairs(self) -> tuple[np.ndarray, ...]:
         """Checked pairs between the last chain frame and the base frame (fixtures and the

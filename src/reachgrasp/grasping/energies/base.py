@@ -84,6 +84,12 @@ class Energy(ABC):
         """The compiled form of this energy (called after :meth:`bind`), or None."""
         return None
 
+    def admissible(self, terms: dict) -> bool:
+        """Whether a state with these terms meets the energy's hard requirement (default:
+        always). The planner returns admissible grasps first, then force closure, then by
+        energy, and restarts while fewer than ``best_size`` are admissible and in closure."""
+        return True
+
     @abstractmethod
     def evaluate(self, state) -> float:
         """Energy of ``state`` (lower is better); may record terms in ``state.terms``."""

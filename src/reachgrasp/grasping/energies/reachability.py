@@ -135,6 +135,10 @@ class ReachabilityEnergy(Energy):
         ip = np.concatenate([shape, strides, np.asarray(periodic, dtype=np.int64)])
         return EnergyKernel(_kernel, ("contact", "potential", "reachability"), fp, flat, ip)
 
+    def admissible(self, terms: dict) -> bool:
+        """Inside the reachable region by the map: ``R > 0`` (SDF above ``offset``)."""
+        return terms.get("reachability", 0.0) > 0.0
+
     def link_pose(self, state) -> np.ndarray:
         """Reachability link pose in the robot base frame (4x4, m) for ``state``."""
         return state.pose_world @ self.hand_to_link
