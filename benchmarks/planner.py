@@ -139,7 +139,7 @@ def summarise(rows: list[dict]) -> list[dict]:
 
 def markdown(summary: list[dict], args) -> str:
     lines = [
-        f"# Planner benchmark ({args.seeds} seeds, one chain, one core, "
+        f"# Planner benchmark ({args.seeds} seeds, one chain per round, "
         f"candidates={args.candidates}, restarts={args.restarts})",
         "",
         "| hand | object | steps | anneal wall s (mean / max) | anneal CPU s | total s "
@@ -165,9 +165,10 @@ def markdown(summary: list[dict], args) -> str:
             f"{100 * r['fc_lowest_energy']:.0f}% | {r['mean_eps_fc']:.3f} | {gs} | {gf} |")
     lines += ["", "GraspIt numbers: graspit-planner.md section 8 (GraspIt's own mug model and a "
               "250x100x100 mm box, 10 seeds); our mug is a made cup with handle.",
-              "'anneal' is the annealing loop only (wall and process CPU time; the machine is "
-              "shared, so wall time includes contention); 'total s' adds autograsp + 6-D "
-              "epsilon of the candidates."]
+              "'anneal' is the annealing loop only: wall time (the restart chain runs on the "
+              "second core alongside the first round) and CPU time per used chain (its "
+              "thread's); 'total s' adds autograsp + 6-D epsilon of the candidates. One "
+              "chain alone on one core: --timing-only."]
     return "\n".join(lines) + "\n"
 
 
