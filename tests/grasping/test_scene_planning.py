@@ -243,8 +243,12 @@ def test_plan_and_rank_cli(tmp_path, coarse_reach, capsys):
     r = json.loads(ranked.read_text())
     assert r["mode"] == "verified" and len(r["grasps"]) == len(d["grasps"])
     plain = tmp_path / "plain.json"
+    assert d["arm_rule"] is True
     assert main(["plan", "--scene", str(scene), "--steps", "1500", "--select", "energy",
-                 "-o", str(plain), "--quiet"]) == 0
-    assert json.loads(plain.read_text())["selection"] == "energy"
+                 "--no-arm-rule", "-o", str(plain), "--quiet"]) == 0
+    p = json.loads(plain.read_text())
+    assert p["selection"] == "energy" and p["arm_rule"] is False
     assert main(["plan", "--scene", str(scene), "--object", "mug"]) == 2
     assert "either --scene or --object" in capsys.readouterr().err
+    assert main(["plan", "--object", "mug", "--no-arm-rule"]) == 2
+    assert "only apply with --scene" in capsys.readouterr().err

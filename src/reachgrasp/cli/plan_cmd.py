@@ -44,6 +44,9 @@ def add_plan_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-embed", action="store_true",
                    help="with --scene: use the plain reachability field (obstacles not "
                         "embedded)")
+    p.add_argument("--no-arm-rule", action="store_true",
+                   help="with --scene: embed obstacles by position only (the paper's rule), "
+                        "not also where the stored arm configurations hit them")
     p.add_argument("--material", default="plastic", help="object material (default plastic)")
     p.add_argument("--steps", type=_positive_int, default=10000,
                    help="annealing steps per chain (default 10000)")
@@ -143,8 +146,8 @@ def run(args: argparse.Namespace) -> int:
         return run_plan_scene(args)
     if args.object is None:
         raise InputError("plan needs --object (or --scene)")
-    if args.no_embed:
-        raise InputError("--no-embed only applies with --scene")
+    if args.no_embed or args.no_arm_rule:
+        raise InputError("--no-embed and --no-arm-rule only apply with --scene")
     t0 = time.perf_counter()
     if args.output and Path(args.output).is_dir():
         raise InputError(f"output {args.output} is a directory")

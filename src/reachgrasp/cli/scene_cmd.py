@@ -31,6 +31,8 @@ def register(sub) -> None:
     p.add_argument("--verify", action="store_true", help="run IK on every kept grasp")
     p.add_argument("--threshold", type=float, default=0.0, help="SDF threshold (grid cells)")
     p.add_argument("--no-embed", action="store_true", help="use the plain field")
+    p.add_argument("--no-arm-rule", action="store_true",
+                   help="embed obstacles by position only (the paper's rule)")
     p.add_argument("-o", "--output", default="ranked.json")
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=cmd_rank)
@@ -70,7 +72,7 @@ def run_plan_scene(args) -> int:
     energy = ENERGY_ALIASES.get(args.energy, args.energy)
     if energy == "contact_potential" and not args.energy_given:
         energy = "reachability"  # a scene means reachability-aware planning by default
-    ps = prepare(scene)
+    ps = prepare(scene, arm_rule=not args.no_arm_rule)
     cfg = PlannerConfig(steps=args.steps, seed=args.seed, schedule=SCHEDULES[args.schedule],
                         chains=args.chains, processes=args.processes, best_size=args.best,
                         candidates=max(args.candidates, args.best))
@@ -108,7 +110,7 @@ def cmd_rank(args) -> int:
     except json.JSONDecodeError as exc:
         raise InputError(f"{p} is not valid JSON: {exc.msg} (line {exc.lineno})") from None
     grasps = grasps_from_json(data)
-    ps = prepare(load_scene(args.scene))
+    ps = prepare(load_scene(args.scene), arm_rule=not args.no_arm_rule)
     ranked, info = rank_grasps(ps, grasps, verify=args.verify, embed=not args.no_embed,
                                threshold=args.threshold)
     out = {"scene": ps.scene.name, "mode": "verified" if args.verify else "fast",

@@ -47,6 +47,7 @@ class PreparedScene:
     embed_seconds: float
     solver: IKSolver | None = None  # truth IK in the full scene, built on first use
     hand: object = None  # the scene's Hand, loaded on first use
+    arm_rule: bool = True  # obstacles also embedded where the stored arm configurations hit
 
     def loaded_hand(self):
         """The scene's hand (loaded once; plans reuse it)."""
@@ -149,7 +150,8 @@ def prepare(scene: Scene, rmap: ReachabilityMap | None = None, margin: float = 0
     elif arm is not None and scene.table is None:
         embedded = embed_obstacles(embedded, [], arm=arm)  # the object alone
     embed_s = time.perf_counter() - t
-    return PreparedScene(scene, robot, rmap, embedded, H, col, obj, embed_s)
+    return PreparedScene(scene, robot, rmap, embedded, H, col, obj, embed_s,
+                         arm_rule=bool(arm_rule))
 
 
 def verify(ps: PreparedScene, link_poses: np.ndarray, seed: int = 0) -> IKResult:
@@ -228,7 +230,8 @@ def plan_scene(ps: PreparedScene, energy: str = "reachability", embed: bool = Tr
     res.extras.update(verify_seconds=verify_s, embed_seconds=ps.embed_seconds,
                       joint_names=ps.robot.model.joint_names,
                       reachable_fraction=float(np.mean(ik.success)) if len(link) else 0.0,
-                      scene=ps.scene.name, embedded=bool(embed), selection=select)
+                      scene=ps.scene.name, embedded=bool(embed), selection=select,
+                      arm_rule=bool(embed and ps.arm_rule))
     return res
 
 
@@ -243,6 +246,7 @@ def result_dict(res, ps: PreparedScene) -> dict:
         g["joint_names"] = names
     d["scene"] = ps.scene.name
     d["selection"] = res.extras.get("selection", "energy")
+    d["arm_rule"] = res.extras.get("arm_rule", False)
     d["robot"] = ps.robot.name
     d["reachability_link"] = ps.robot.model.tip
     d["object_pose_robot"] = ps.scene.object_pose.tolist()
