@@ -267,12 +267,17 @@ def link_collides(poses, li, pts, link_cl, cl_start, cl_center, cl_radius, bs_ce
     cx, cy, cz = _tf(T, bs_center, li)
     r = bs_radius[li]
     near_obj = sdf_dist(cx, cy, cz, lo, pitch, vals) - r < margin
+    # obstacles near the link's sphere, then per cluster only those (a table near the hand
+    # would otherwise be tested with every other obstacle at every sample)
+    link_obs = np.zeros(no, dtype=np.bool_)
     near_obs = False
     for k in range(no):
         if prim_sdf(otype[k], oinv[k], oprm[k], cx, cy, cz) - r < 0.0:
+            link_obs[k] = True
             near_obs = True
     if not near_obj and not near_obs:
         return False
+    cl_obs = np.zeros(no, dtype=np.bool_)
     for c in range(link_cl[li], link_cl[li + 1]):
         x, y, z = _tf(T, cl_center, c)
         rc = cl_radius[c]
@@ -285,11 +290,14 @@ def link_collides(poses, li, pts, link_cl, cl_start, cl_center, cl_radius, bs_ce
         c_obs = False
         if near_obs:
             for k in range(no):
-                dk = prim_sdf(otype[k], oinv[k], oprm[k], x, y, z)
-                if dk + rc < -tol:
-                    return True  # the whole cluster lies inside the obstacle
-                if dk - rc < 0.0:
-                    c_obs = True
+                cl_obs[k] = False
+                if link_obs[k]:
+                    dk = prim_sdf(otype[k], oinv[k], oprm[k], x, y, z)
+                    if dk + rc < -tol:
+                        return True  # the whole cluster lies inside the obstacle
+                    if dk - rc < 0.0:
+                        cl_obs[k] = True
+                        c_obs = True
         if not c_obj and not c_obs:
             continue
         for i in range(cl_start[c], cl_start[c + 1]):
@@ -299,7 +307,7 @@ def link_collides(poses, li, pts, link_cl, cl_start, cl_center, cl_radius, bs_ce
                     return True
             if c_obs:
                 for k in range(no):
-                    if prim_sdf(otype[k], oinv[k], oprm[k], x, y, z) < -tol:
+                    if cl_obs[k] and prim_sdf(otype[k], oinv[k], oprm[k], x, y, z) < -tol:
                         return True
     return False
 
