@@ -1,3 +1,7 @@
 """reachgrasp: workspace-aware online grasp planning."""
 
+from reachgrasp._jit_cache import configure as _configure_jit_cache
+
 __version__ = "0.1.0"
+
+_configure_jit_cache()
