@@ -29,15 +29,20 @@ __all__ = ["ReachabilityEnergy"]
 
 
 @nb.njit(cache=True)
-def _link_sdf(Tw, H, P, flat, shape, strides, mins, steps, periodic, cap, v, g):
-    """SDF at the link pose ``Tw @ H``: ZYX rpy of the product, then the 6-D query."""
-    M = Tw @ H
+def _xyzrpy_row(M, P):
+    """Row 0 of ``P`` = x, y, z, ZYX roll, pitch, yaw of the 4x4 pose ``M``."""
     P[0, 0] = M[0, 3]
     P[0, 1] = M[1, 3]
     P[0, 2] = M[2, 3]
     P[0, 3] = np.arctan2(M[2, 1], M[2, 2])
     P[0, 4] = np.arctan2(-M[2, 0], np.sqrt(M[0, 0] * M[0, 0] + M[1, 0] * M[1, 0]))
     P[0, 5] = np.arctan2(M[1, 0], M[0, 0])
+
+
+@nb.njit(cache=True)
+def _link_sdf(Tw, H, P, flat, shape, strides, mins, steps, periodic, cap, v, g):
+    """SDF at the link pose ``Tw @ H``: ZYX rpy of the product, then the 6-D query."""
+    _xyzrpy_row(Tw @ H, P)
     query_kernel(P, 0, 1, flat, shape, strides, mins, steps, periodic, cap, False, v, g)
     return v[0]
 
@@ -51,7 +56,7 @@ _STEPS = 43
 
 @energy_kernel
 def _kernel(fp, tab, ip, T, dofs, dist, cos, points, normals, mu, terms):
-    # M = T_world_object @ T @ T_hand_link, row by row (no temporaries beyond one 4x4)
+    # M = T_world_object @ T @ T_hand_link, without a BLAS call
     A = np.empty((4, 4))
     for i in range(4):
         for j in range(4):
@@ -67,12 +72,7 @@ def _kernel(fp, tab, ip, T, dofs, dist, cos, points, normals, mu, terms):
                 acc += A[i, k] * fp[16 + 4 * k + j]
             M[i, j] = acc
     P = np.empty((1, 6))
-    P[0, 0] = M[0, 3]
-    P[0, 1] = M[1, 3]
-    P[0, 2] = M[2, 3]
-    P[0, 3] = np.arctan2(M[2, 1], M[2, 2])
-    P[0, 4] = np.arctan2(-M[2, 0], np.sqrt(M[0, 0] * M[0, 0] + M[1, 0] * M[1, 0]))
-    P[0, 5] = np.arctan2(M[1, 0], M[0, 0])
+    _xyzrpy_row(M, P)
     v = np.empty(1)
     query_kernel(P, 0, 1, tab, ip[0:6], ip[6:12], fp[_MINS:_MINS + 6], fp[_STEPS:_STEPS + 6],
                  ip[12:18], fp[36], False, v, np.empty((0, 6)))
