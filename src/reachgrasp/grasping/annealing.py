@@ -144,22 +144,27 @@ def propose(cur, lo, hi, jump, circ, T, max_tries, com, A_inv,
     return -max_tries
 
 
+@nb.njit(cache=True, fastmath=True)
+def _pose_distance(T0, T1, rho):
+    """GraspIt's state distance ``max(d_t / rho, d_r)`` between two 4x4 poses."""
+    dx = T0[0, 3] - T1[0, 3]
+    dy = T0[1, 3] - T1[1, 3]
+    dz = T0[2, 3] - T1[2, 3]
+    dt = np.sqrt(dx * dx + dy * dy + dz * dz) / rho
+    tr = 0.0
+    for a in range(3):
+        for b in range(3):
+            tr += T0[a, b] * T1[a, b]
+    c = min(max((tr - 1.0) / 2.0, -1.0), 1.0)
+    return max(dt, 0.5 * np.arccos(c) / np.pi)
+
+
 @nb.njit(cache=True)
-def _state_distances(t, R, T, rho):
-    n = t.shape[0]
-    out = np.empty(n)
-    for i in range(n):
-        dx = t[i, 0] - T[0, 3]
-        dy = t[i, 1] - T[1, 3]
-        dz = t[i, 2] - T[2, 3]
-        dt = np.sqrt(dx * dx + dy * dy + dz * dz) / rho
-        tr = 0.0
-        for a in range(3):
-            for b in range(3):
-                tr += R[i, a, b] * T[a, b]
-        c = min(max((tr - 1.0) / 2.0, -1.0), 1.0)
-        dr = 0.5 * np.arccos(c) / np.pi
-        out[i] = max(dt, dr)
+def _state_distances(P, T, rho):
+    """:func:`_pose_distance` from pose ``T`` to each of the poses ``P (n, 4, 4)``."""
+    out = np.empty(P.shape[0])
+    for i in range(P.shape[0]):
+        out[i] = _pose_distance(P[i], T, rho)
     return out
 
 
@@ -179,15 +184,14 @@ class BestList:
         self.dup = float(dup_threshold)
         self.max_energy = float(max_energy)
         self.entries: list[BestEntry] = []
-        self._t = np.zeros((0, 3))
-        self._R = np.zeros((0, 3, 3))
+        self._P = np.zeros((0, 4, 4))
         self._E = np.zeros(0)
 
     def distances(self, T: np.ndarray) -> np.ndarray:
         """GraspIt's state distance ``max(d_t, d_r)`` from pose ``T`` to every entry."""
         if not self.entries:
             return np.zeros(0)
-        return _state_distances(self._t, self._R, np.asarray(T, dtype=float), self.rho)
+        return _state_distances(self._P, np.ascontiguousarray(T, dtype=float), self.rho)
 
     def worst(self) -> float:
         return self.entries[-1].energy if self.entries else np.inf
@@ -213,10 +217,8 @@ class BestList:
         self._refresh()
 
     def _refresh(self) -> None:
-        self._t = np.ascontiguousarray(
-            np.array([e.state.pose_object[:3, 3] for e in self.entries]).reshape(-1, 3))
-        self._R = np.ascontiguousarray(
-            np.array([e.state.pose_object[:3, :3] for e in self.entries]).reshape(-1, 3, 3))
+        self._P = np.ascontiguousarray(
+            np.array([e.state.pose_object for e in self.entries], dtype=float).reshape(-1, 4, 4))
         self._E = np.array([e.energy for e in self.entries])
 
     def merge(self, other: BestList) -> None:
@@ -240,21 +242,6 @@ class ChainResult:
     seconds: float
     seed: int
     extras: dict = field(default_factory=dict)
-
-
-@nb.njit(cache=True, fastmath=True)
-def _pose_distance(T0, T1, rho):
-    """GraspIt's state distance ``max(d_t / rho, d_r)`` between two 4x4 poses."""
-    dx = T0[0, 3] - T1[0, 3]
-    dy = T0[1, 3] - T1[1, 3]
-    dz = T0[2, 3] - T1[2, 3]
-    dt = np.sqrt(dx * dx + dy * dy + dz * dz) / rho
-    tr = 0.0
-    for a in range(3):
-        for b in range(3):
-            tr += T0[a, b] * T1[a, b]
-    c = min(max((tr - 1.0) / 2.0, -1.0), 1.0)
-    return max(dt, 0.5 * np.arccos(c) / np.pi)
 
 
 @nb.njit(cache=True)
@@ -441,13 +428,13 @@ def run_chain(context: PlanningContext, energy, space: SearchSpace, steps: int,
         b_trace = np.empty(steps)
         counts = np.zeros(5, dtype=np.int64)
         final = np.empty(nv + 1)
+        best = BestList(best_size, obj.max_radius)
         args = (cur_v, int(steps), int(limit), t_nbrs, t_accs, float(schedule.err_adj),
                 int(max_tries), lo, hi, jump, circ, *geo, mu, kern.fn, kern.fp, kern.tab,
-                kern.ip, float(obj.max_radius), 0.2, 1e5, bE, bV, bT, bterms, e_trace, b_trace,
-                counts, final, int(seed) % (2**32))
-        _compiled_chain(args)(*args)
+                kern.ip, best.rho, best.dup, best.max_energy, bE, bV, bT, bterms, e_trace,
+                b_trace, counts, final, int(seed) % (2**32))
+        _compiled_chain(args, kern.fn)(*args)
         done, attempts, failed, evals, n_best = (int(c) for c in counts)
-        best = BestList(best_size, obj.max_radius)
         states = []
         for i in range(n_best):
             st = realise(bV[i])
@@ -473,19 +460,14 @@ def run_chain(context: PlanningContext, energy, space: SearchSpace, steps: int,
 _CHAIN_ENTRIES: dict = {}
 
 
-def _compiled_chain(args):
-    """The compiled chain's entry point for these argument types (the energy typed as a
-    function pointer, so one cached compilation serves every compiled energy)."""
-    sig = tuple(ENERGY_FUNCTION_TYPE if i == _EFN_ARG else nb.typeof(a)
-                for i, a in enumerate(args))
+def _compiled_chain(args, efn):
+    """The compiled chain's entry point for these argument types, the energy function
+    ``efn`` typed as a function pointer (one cached compilation serves every energy)."""
+    sig = tuple(ENERGY_FUNCTION_TYPE if a is efn else nb.typeof(a) for a in args)
     ep = _CHAIN_ENTRIES.get(sig)
     if ep is None:
         ep = _CHAIN_ENTRIES[sig] = _chain_kernel.compile(sig)
     return ep
-
-
-#: position of the energy function among the compiled chain's arguments
-_EFN_ARG = 44
 
 
 def _python_chain(context, energy, space, steps, max_tries, best_size, cur_v, geo, fresh,

@@ -17,6 +17,7 @@ import numpy as np
 
 from reachgrasp.grasping.objects import GraspObject, friction
 from reachgrasp.grasping.sdf import sdf_dist, sdf_point
+from reachgrasp.grasping.search_state import coupled_joints
 from reachgrasp.robots.geometry import Box, Capsule, Cylinder, Mesh, Shape, Sphere
 from reachgrasp.robots.kinematics import _mul as compose
 from reachgrasp.transforms import invert
@@ -326,13 +327,10 @@ def hand_collides(poses, pts, link_cl, cl_start, cl_center, cl_radius, bs_center
 @nb.njit(cache=True)
 def _posture(d, stopped, q, ratio, offset, jdof, jlim, out):
     """Joint values for DOFs ``d`` (couplings, clamped); stopped joints keep ``q``."""
+    coupled_joints(d, ratio, offset, jdof, jlim, out)
     for j in range(jdof.shape[0]):
         if stopped[j]:
             out[j] = q[j]
-        elif jdof[j] < 0:
-            out[j] = 0.0
-        else:
-            out[j] = min(max(ratio[j] * d[jdof[j]] + offset[j], jlim[j, 0]), jlim[j, 1])
 
 
 @nb.njit(cache=True)
@@ -363,8 +361,7 @@ def autograsp_kernel(T_hand, d, dlim, closing, dstep, ratio, offset, jdof, jlim,
     stopped = np.empty(nj, dtype=np.bool_)
     for j in range(nj):
         stopped[j] = not (jdof[j] >= 0 and closing[jdof[j]] != 0)
-    none = np.zeros(nj, dtype=np.bool_)
-    _posture(d, none, q, ratio, offset, jdof, jlim, q)
+    coupled_joints(d, ratio, offset, jdof, jlim, q)
     d_new = np.empty(nd)
     dm = np.empty(nd)
     qt = np.empty(nj)

@@ -177,26 +177,25 @@ class GraspPlanner:
         out: list[Grasp] = []
         n_fc = 0
         entries = merged.entries
-        workers = self.config.finalize_threads or min(4, os.cpu_count() or 1)
+        workers = max(1, self.config.finalize_threads or min(4, os.cpu_count() or 1))
         pool = ThreadPoolExecutor(workers) if workers > 1 else None
+        step = 2 * workers  # candidates finalised per round
         try:
-            i = 0
-            while i < len(entries):
-                batch = [e for e in entries[i:i + max(1, 2 * workers)]
-                         if id(e.state) not in cache]
-                if pool is not None and len(batch) > 1:
-                    done = list(pool.map(lambda e: self.finalize(e.energy, e.state), batch))
+            for i in range(0, len(entries), step):
+                chunk = entries[i:i + step]
+                todo = [e for e in chunk if id(e.state) not in cache]
+                if pool is not None and len(todo) > 1:
+                    done = list(pool.map(lambda e: self.finalize(e.energy, e.state), todo))
                 else:
-                    done = [self.finalize(e.energy, e.state) for e in batch]
-                for e, g in zip(batch, done, strict=True):
+                    done = [self.finalize(e.energy, e.state) for e in todo]
+                for e, g in zip(todo, done, strict=True):
                     cache[id(e.state)] = g
-                for e in entries[i:i + max(1, 2 * workers)]:
+                for e in chunk:
                     g = cache[id(e.state)]
                     out.append(g)
                     n_fc += self._good(g)
                     if n_fc >= self.config.best_size and len(out) >= self.config.best_size:
                         return out
-                i += max(1, 2 * workers)
         finally:
             if pool is not None:
                 pool.shutdown()

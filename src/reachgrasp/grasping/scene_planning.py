@@ -130,14 +130,11 @@ def prepare(scene: Scene, rmap: ReachabilityMap | None = None, margin: float = 0
     arm = (col, names[1:]) if arm_rule else None
     t = time.perf_counter()
     embedded = rmap
-    if scene.table is not None:
+    if scene.obstacles and hand_rule:
         # The paper's rule for the table: positions inside it are unreachable. Hand-table
         # contact is the planner's legality test (with the real finger posture).
-        embedded = embed_obstacles(embedded, [scene.table], margin=margin,
-                                   arm=None if scene.obstacles else arm)
-    if scene.obstacles and not hand_rule:
-        embedded = embed_obstacles(embedded, scene.obstacles, margin=margin, arm=arm)
-    elif scene.obstacles:
+        if scene.table is not None:
+            embedded = embed_obstacles(embedded, [scene.table], margin=margin)
         # Our rule for runtime obstacles: also every (position, orientation) where the hand
         # (the robot's own hand geometry, its covering spheres) would hit the obstacle.
         hand_links = [g.link for g in robot.model.link_geometry if g.frame == last]
@@ -147,8 +144,9 @@ def prepare(scene: Scene, rmap: ReachabilityMap | None = None, margin: float = 0
         c_link = centres @ Tinv[:3, :3].T + Tinv[:3, 3]
         embedded = embed_obstacles(embedded, scene.obstacles, margin=margin,
                                    hand=(c_link, radii - robot.collision.margin), arm=arm)
-    elif arm is not None and scene.table is None:
-        embedded = embed_obstacles(embedded, [], arm=arm)  # the object alone
+    elif shapes:
+        # table and obstacles by position (the paper's rule), one pass, one SDF
+        embedded = embed_obstacles(embedded, shapes, margin=margin, arm=arm)
     embed_s = time.perf_counter() - t
     return PreparedScene(scene, robot, rmap, embedded, H, col, obj, embed_s,
                          arm_rule=bool(arm_rule))

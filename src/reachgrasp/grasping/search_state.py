@@ -93,6 +93,18 @@ def pose_kernel(v, com, A_inv, out):
 
 
 @nb.njit(cache=True, fastmath=True)
+def coupled_joints(dofs, ratio, offset, jdof, jlim, out_q):
+    """Joint values from DOF values: ``ratio * dof + offset`` clamped to the joint limits,
+    0 for joints driven by no DOF (as :meth:`Hand.joint_values`)."""
+    for j in range(jdof.shape[0]):
+        if jdof[j] < 0:
+            out_q[j] = 0.0
+        else:
+            x = ratio[j] * dofs[jdof[j]] + offset[j]
+            out_q[j] = min(max(x, jlim[j, 0]), jlim[j, 1])
+
+
+@nb.njit(cache=True, fastmath=True)
 def posture_kernel(v, E, eg_origin, dlim, ratio, offset, jdof, jlim, out_dofs, out_q):
     """DOF values and coupled joint values from the eigengrasp amplitudes ``v[6:]``."""
     nd = eg_origin.shape[0]
@@ -101,12 +113,7 @@ def posture_kernel(v, E, eg_origin, dlim, ratio, offset, jdof, jlim, out_dofs, o
         for e in range(E.shape[0]):
             x += v[6 + e] * E[e, i]
         out_dofs[i] = min(max(x, dlim[i, 0]), dlim[i, 1])
-    for j in range(jdof.shape[0]):
-        if jdof[j] < 0:
-            out_q[j] = 0.0
-        else:
-            x = ratio[j] * out_dofs[jdof[j]] + offset[j]
-            out_q[j] = min(max(x, jlim[j, 0]), jlim[j, 1])
+    coupled_joints(out_dofs, ratio, offset, jdof, jlim, out_q)
 
 
 def pose_from_variables(v: np.ndarray, com: np.ndarray, approach: np.ndarray) -> np.ndarray:

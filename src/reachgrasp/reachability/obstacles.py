@@ -18,7 +18,7 @@ Obstacles are :mod:`reachgrasp.robots.geometry` shapes posed in the grid's robot
   cell whose stored joint solution hits one of those fixtures is solved again by the
   collision-aware IK in the full scene, seeded with the stored solution; the cell keeps the
   new solution, or becomes unreachable when the IK finds none. This catches the arm, not just
-  the hand, running into obstacles, the table or the object.
+  the hand, running into the named fixtures (scene planning names the table and obstacles).
 
 Joint solutions of cells that become unreachable are dropped. The result is a new map (the
 input is untouched) with the SDF recomputed and the embedding recorded in
@@ -143,26 +143,26 @@ def blocked_cells(rmap: ReachabilityMap, obstacles: list[Shape], margin: float =
 
 def arm_blocked_cells(rmap: ReachabilityMap, reachable: np.ndarray, collision,
                       fixture_names: list[str], ik_settings=None, seed: int = 0
-                      ) -> tuple[np.ndarray, np.ndarray]:
-    """Rule (c): flat indices of reachable cells the arm cannot reach in the scene, and the
-    new joint solutions ``(len(joint_indices), dof)`` (NaN rows: unchanged)."""
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Rule (c): flat indices of the reachable cells the arm cannot reach in the scene, and
+    the rows of ``rmap.joint_values`` solved again with their new joint solutions."""
     from reachgrasp.robots.ik import IKSettings, IKSolver
 
+    none = (np.zeros(0, np.int64), np.zeros(0, np.int64),
+            np.zeros((0, rmap.joint_values.shape[1])))
     ji = rmap.joint_indices
     jv = np.asarray(rmap.joint_values, dtype=float)
-    new_q = np.full(jv.shape, np.nan)
     live = np.flatnonzero(reachable.ravel()[ji]) if len(ji) else np.zeros(0, np.int64)
     if not len(live) or not fixture_names:
-        return np.zeros(0, np.int64), new_q
+        return none
     hits = collision.against_fixtures(fixture_names).in_collision(jv[live])
     rows = live[np.asarray(hits, bool)]
     if not len(rows):
-        return np.zeros(0, np.int64), new_q
+        return none
     settings = ik_settings or IKSettings(restarts=2, collision_restarts=6)
     solver = IKSolver(collision.model, collision, settings)
     res = solver.solve(rmap.spec.matrices_of(ji[rows]), seeds=jv[rows], seed=seed)
-    new_q[rows[res.success]] = res.q[res.success]
-    return ji[rows[~res.success]], new_q
+    return ji[rows[~res.success]], rows[res.success], res.q[res.success]
 
 
 def embed_obstacles(rmap: ReachabilityMap, obstacles: list[Shape], margin: float = 0.0,
@@ -182,14 +182,13 @@ def embed_obstacles(rmap: ReachabilityMap, obstacles: list[Shape], margin: float
     arm_removed = 0
     if arm is not None:
         collision, names = arm
-        lost, new_q = arm_blocked_cells(rmap, reachable, collision, list(names))
+        lost, rows, q = arm_blocked_cells(rmap, reachable, collision, list(names))
         reachable = reachable.copy()
         reachable.ravel()[lost] = False
         arm_removed = len(lost)
-        fixed = np.isfinite(new_q[:, 0]) if new_q.size else np.zeros(0, bool)
-        if fixed.any():
+        if len(rows):
             joint_values = joint_values.copy()
-            joint_values[fixed] = new_q[fixed].astype(joint_values.dtype)
+            joint_values[rows] = q.astype(joint_values.dtype)
     keep = reachable.ravel()[rmap.joint_indices] if len(rmap.joint_indices) else np.zeros(0, bool)
     build = dict(rmap.build)
     record = {"obstacles": [shape_to_dict(o) for o in obstacles], "margin": float(margin),

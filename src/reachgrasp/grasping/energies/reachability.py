@@ -24,6 +24,7 @@ from reachgrasp.grasping.energies.base import Energy, EnergyKernel, energy_kerne
 from reachgrasp.grasping.energies.contact import contact_energy, contact_energy_kernel
 from reachgrasp.grasping.energies.potential import potential_energy, potential_energy_kernel
 from reachgrasp.reachability.field import ReachabilityField, query_kernel
+from reachgrasp.robots.kinematics import _mul as compose
 
 __all__ = ["ReachabilityEnergy"]
 
@@ -56,21 +57,10 @@ _STEPS = 43
 
 @energy_kernel
 def _kernel(fp, tab, ip, T, dofs, dist, cos, points, normals, mu, terms):
-    # M = T_world_object @ T @ T_hand_link, without a BLAS call
     A = np.empty((4, 4))
-    for i in range(4):
-        for j in range(4):
-            acc = 0.0
-            for k in range(4):
-                acc += fp[4 * i + k] * T[k, j]
-            A[i, j] = acc
     M = np.empty((4, 4))
-    for i in range(4):
-        for j in range(4):
-            acc = 0.0
-            for k in range(4):
-                acc += A[i, k] * fp[16 + 4 * k + j]
-            M[i, j] = acc
+    compose(fp[0:16].reshape((4, 4)), T, A)  # T_world_object @ T_object_hand
+    compose(A, fp[16:32].reshape((4, 4)), M)  # ... @ T_hand_link
     P = np.empty((1, 6))
     _xyzrpy_row(M, P)
     v = np.empty(1)
