@@ -89,8 +89,8 @@ def _lerp_level(val, g, t, half, a, want_grad):
 @njit(cache=True, nogil=True, fastmath=True)
 def _query(P, lo, hi, sdf, shape, strides, mins, steps, periodic, cap, want_grad, vals, grads):
     """Values (and gradients) of rows ``lo:hi`` of ``P``; see the module docstring."""
-    off = np.empty(64, dtype=np.int64)
-    val = np.empty(64)
+    off = np.empty(32, dtype=np.int64)  # the 64 corners are read as 32 last-axis pairs
+    val = np.empty(32)
     g = np.empty((6, 32))
     d1 = np.empty(6, dtype=np.int64)
     tt = np.empty(6)
