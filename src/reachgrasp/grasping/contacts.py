@@ -111,7 +111,7 @@ def _pack_obstacles(shapes: list[Shape]):
 
 # --------------------------------------------------------------------------- numba kernels
 
-@nb.njit(cache=True, fastmath=True)
+@nb.njit(cache=True, fastmath=True, inline="always")
 def prim_sdf(kind, inv, prm, x, y, z):
     """Signed distance (m) of a point to one packed primitive obstacle."""
     px = inv[0, 0] * x + inv[0, 1] * y + inv[0, 2] * z + inv[0, 3]
@@ -140,40 +140,37 @@ def prim_sdf(kind, inv, prm, x, y, z):
 
 @nb.njit(cache=True, fastmath=True)
 def fk_links(T_root, q, jtype, jparent, jchild, jorigin, jaxis, out):
-    """Link frames ``out (nl, 4, 4)`` from the root pose and joint values (topological joints)."""
-    out[0] = T_root
-    M = np.empty((4, 4))
-    P = np.empty((4, 4))
+    """Link frames ``out (nl, 4, 4)`` from the root pose and joint values (topological joints).
+
+    Allocation-free: each child frame is ``parent @ origin`` multiplied in place by the joint's
+    motion (rotation about / translation along ``jaxis``; ``jtype`` 1 revolute, 2 prismatic).
+    """
+    for a in range(4):
+        for b in range(4):
+            out[0, a, b] = T_root[a, b]
     for j in range(q.shape[0]):
-        M[:, :] = 0.0
-        M[3, 3] = 1.0
+        C = out[jchild[j]]
+        compose(out[jparent[j]], jorigin[j], C)
+        ax, ay, az = jaxis[j, 0], jaxis[j, 1], jaxis[j, 2]
         if jtype[j] == 1:
-            ax, ay, az = jaxis[j, 0], jaxis[j, 1], jaxis[j, 2]
             c = np.cos(q[j])
             s = np.sin(q[j])
-            C = 1.0 - c
-            M[0, 0] = c + ax * ax * C
-            M[0, 1] = ax * ay * C - az * s
-            M[0, 2] = ax * az * C + ay * s
-            M[1, 0] = ay * ax * C + az * s
-            M[1, 1] = c + ay * ay * C
-            M[1, 2] = ay * az * C - ax * s
-            M[2, 0] = az * ax * C - ay * s
-            M[2, 1] = az * ay * C + ax * s
-            M[2, 2] = c + az * az * C
-        else:
-            M[0, 0] = 1.0
-            M[1, 1] = 1.0
-            M[2, 2] = 1.0
-            if jtype[j] == 2:
-                M[0, 3] = jaxis[j, 0] * q[j]
-                M[1, 3] = jaxis[j, 1] * q[j]
-                M[2, 3] = jaxis[j, 2] * q[j]
-        compose(out[jparent[j]], jorigin[j], P)
-        compose(P, M, out[jchild[j]])
+            k = 1.0 - c
+            m00, m01, m02 = c + ax * ax * k, ax * ay * k - az * s, ax * az * k + ay * s
+            m10, m11, m12 = ay * ax * k + az * s, c + ay * ay * k, ay * az * k - ax * s
+            m20, m21, m22 = az * ax * k - ay * s, az * ay * k + ax * s, c + az * az * k
+            for i in range(3):
+                a0, a1, a2 = C[i, 0], C[i, 1], C[i, 2]
+                C[i, 0] = a0 * m00 + a1 * m10 + a2 * m20
+                C[i, 1] = a0 * m01 + a1 * m11 + a2 * m21
+                C[i, 2] = a0 * m02 + a1 * m12 + a2 * m22
+        elif jtype[j] == 2:
+            d = q[j]
+            for i in range(3):
+                C[i, 3] += (C[i, 0] * ax + C[i, 1] * ay + C[i, 2] * az) * d
 
 
-@nb.njit(cache=True, fastmath=True)
+@nb.njit(cache=True, fastmath=True, inline="always")
 def _tf(T, p, i):
     x = T[0, 0] * p[i, 0] + T[0, 1] * p[i, 1] + T[0, 2] * p[i, 2] + T[0, 3]
     y = T[1, 0] * p[i, 0] + T[1, 1] * p[i, 1] + T[1, 2] * p[i, 2] + T[1, 3]
@@ -269,16 +266,14 @@ def link_collides(poses, li, pts, link_cl, cl_start, cl_center, cl_radius, bs_ce
     r = bs_radius[li]
     near_obj = sdf_dist(cx, cy, cz, lo, pitch, vals) - r < margin
     # obstacles near the link's sphere, then per cluster only those (a table near the hand
-    # would otherwise be tested with every other obstacle at every sample)
-    link_obs = np.zeros(no, dtype=np.bool_)
-    near_obs = False
+    # would otherwise be tested with every other obstacle at every sample); bit k of a mask
+    # marks obstacle k, and obstacles past the 63rd are always tested (no allocation here)
+    link_obs = 0
     for k in range(no):
-        if prim_sdf(otype[k], oinv[k], oprm[k], cx, cy, cz) - r < 0.0:
-            link_obs[k] = True
-            near_obs = True
-    if not near_obj and not near_obs:
+        if k >= 63 or prim_sdf(otype[k], oinv[k], oprm[k], cx, cy, cz) - r < 0.0:
+            link_obs |= 1 << min(k, 63)
+    if not near_obj and link_obs == 0:
         return False
-    cl_obs = np.zeros(no, dtype=np.bool_)
     for c in range(link_cl[li], link_cl[li + 1]):
         x, y, z = _tf(T, cl_center, c)
         rc = cl_radius[c]
@@ -288,27 +283,26 @@ def link_collides(poses, li, pts, link_cl, cl_start, cl_center, cl_radius, bs_ce
             if dc + rc + margin < -tol:
                 return True  # the whole cluster lies deeper than tol inside the object
             c_obj = dc - rc < margin
-        c_obs = False
-        if near_obs:
+        cl_obs = 0
+        if link_obs != 0:
             for k in range(no):
-                cl_obs[k] = False
-                if link_obs[k]:
+                if link_obs & (1 << min(k, 63)):
                     dk = prim_sdf(otype[k], oinv[k], oprm[k], x, y, z)
                     if dk + rc < -tol:
                         return True  # the whole cluster lies inside the obstacle
                     if dk - rc < 0.0:
-                        cl_obs[k] = True
-                        c_obs = True
-        if not c_obj and not c_obs:
+                        cl_obs |= 1 << min(k, 63)
+        if not c_obj and cl_obs == 0:
             continue
         for i in range(cl_start[c], cl_start[c + 1]):
             x, y, z = _tf(T, pts, i)
             if c_obj:
                 if sdf_dist(x, y, z, lo, pitch, vals) < -tol:
                     return True
-            if c_obs:
+            if cl_obs != 0:
                 for k in range(no):
-                    if cl_obs[k] and prim_sdf(otype[k], oinv[k], oprm[k], x, y, z) < -tol:
+                    if (cl_obs & (1 << min(k, 63))
+                            and prim_sdf(otype[k], oinv[k], oprm[k], x, y, z) < -tol):
                         return True
     return False
 

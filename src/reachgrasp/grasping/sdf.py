@@ -79,7 +79,7 @@ def grid_from_function(fn, lo: np.ndarray, hi: np.ndarray, pitch: float) -> SDFG
                    np.ascontiguousarray(_unit_gradient(vals, pitch)))
 
 
-@nb.njit(cache=True, fastmath=True)
+@nb.njit(cache=True, fastmath=True, inline="always")
 def _interp(x, y, z, lo, pitch, vals, grad):
     nx, ny, nz = vals.shape
     fx = (x - lo[0]) / pitch
@@ -113,7 +113,7 @@ def _interp(x, y, z, lo, pitch, vals, grad):
     return d, gx, gy, gz
 
 
-@nb.njit(cache=True, fastmath=True)
+@nb.njit(cache=True, fastmath=True, inline="always")
 def sdf_dist(x, y, z, lo, pitch, vals):
     """Signed distance only (no gradient) at one point.
 
@@ -148,7 +148,7 @@ def sdf_dist(x, y, z, lo, pitch, vals):
     return d
 
 
-@nb.njit(cache=True, fastmath=True)
+@nb.njit(cache=True, fastmath=True, inline="always")
 def sdf_point(x, y, z, lo, pitch, vals, grad):
     """Signed distance and unit outward gradient at one point (see module docstring)."""
     nx, ny, nz = vals.shape

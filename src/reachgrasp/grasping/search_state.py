@@ -19,7 +19,6 @@ from dataclasses import dataclass, field
 import numba as nb
 import numpy as np
 
-from reachgrasp.robots.kinematics import _mul as compose
 from reachgrasp.transforms import invert
 
 __all__ = ["SearchSpace", "SearchState", "PlanningContext", "pose_from_variables",
@@ -72,24 +71,24 @@ def pose_kernel(v, com, A_inv, out):
     c = np.cos(v[5])
     s = np.sin(v[5])
     C = 1.0 - c
-    R = np.empty((4, 4))
-    R[0, 0] = c + ax * ax * C
-    R[0, 1] = ax * ay * C - az * s
-    R[0, 2] = ax * az * C + ay * s
-    R[1, 0] = ay * ax * C + az * s
-    R[1, 1] = c + ay * ay * C
-    R[1, 2] = ay * az * C - ax * s
-    R[2, 0] = az * ax * C - ay * s
-    R[2, 1] = az * ay * C + ax * s
-    R[2, 2] = c + az * az * C
-    R[0, 3] = com[0] + v[0]
-    R[1, 3] = com[1] + v[1]
-    R[2, 3] = com[2] + v[2]
-    R[3, 0] = 0.0
-    R[3, 1] = 0.0
-    R[3, 2] = 0.0
-    R[3, 3] = 1.0
-    compose(R, A_inv, out)  # out = R @ A_inv, without a BLAS call
+    # out = [R t] @ A_inv, R the rotation about (ax, ay, az) by v[5], t = com + v[:3];
+    # scalars only (no temporary array: the annealing step runs without allocations)
+    r00, r01, r02 = c + ax * ax * C, ax * ay * C - az * s, ax * az * C + ay * s
+    r10, r11, r12 = ay * ax * C + az * s, c + ay * ay * C, ay * az * C - ax * s
+    r20, r21, r22 = az * ax * C - ay * s, az * ay * C + ax * s, c + az * az * C
+    t0, t1, t2 = com[0] + v[0], com[1] + v[1], com[2] + v[2]
+    for j in range(4):
+        b0, b1, b2 = A_inv[0, j], A_inv[1, j], A_inv[2, j]
+        out[0, j] = r00 * b0 + r01 * b1 + r02 * b2
+        out[1, j] = r10 * b0 + r11 * b1 + r12 * b2
+        out[2, j] = r20 * b0 + r21 * b1 + r22 * b2
+    out[0, 3] += t0
+    out[1, 3] += t1
+    out[2, 3] += t2
+    out[3, 0] = 0.0
+    out[3, 1] = 0.0
+    out[3, 2] = 0.0
+    out[3, 3] = 1.0
 
 
 @nb.njit(cache=True, fastmath=True)
