@@ -251,6 +251,26 @@ class ChainResult:
 
 
 @nb.njit(cache=True)
+def _fill(x, value):
+    for i in range(x.shape[0]):
+        x[i] = value
+
+
+@nb.njit(cache=True)
+def _put(bE, bV, bT, bterms, dst, e, v, T, terms):
+    """Entry ``dst`` of the array best list set to ``(e, v, T, terms)`` (element loops: the
+    chain runs without reference counting, so no array slices are assigned)."""
+    bE[dst] = e
+    for j in range(v.shape[0]):
+        bV[dst, j] = v[j]
+    for a in range(4):
+        for b in range(4):
+            bT[dst, a, b] = T[a, b]
+    for j in range(terms.shape[0]):
+        bterms[dst, j] = terms[j]
+
+
+@nb.njit(cache=True)
 def _best_offer(bE, bV, bT, bterms, n, rho, dup, max_energy, near, e, v, T, terms):
     """:meth:`BestList.consider` on arrays holding ``n`` entries; returns (n, entered)."""
     size = bE.shape[0]
@@ -266,61 +286,43 @@ def _best_offer(bE, bV, bT, bterms, n, rho, dup, max_energy, near, e, v, T, term
         if near[i]:
             continue
         if k != i:
-            bE[k] = bE[i]
-            bV[k] = bV[i]
-            bT[k] = bT[i]
-            bterms[k] = bterms[i]
+            _put(bE, bV, bT, bterms, k, bE[i], bV[i], bT[i], bterms[i])
         k += 1
     if k == size:  # full: the worst entry (worse than e) falls off
         k -= 1
     pos = k
     while pos > 0 and bE[pos - 1] > e:  # after equal energies, as a stable sort
-        bE[pos] = bE[pos - 1]
-        bV[pos] = bV[pos - 1]
-        bT[pos] = bT[pos - 1]
-        bterms[pos] = bterms[pos - 1]
+        _put(bE, bV, bT, bterms, pos, bE[pos - 1], bV[pos - 1], bT[pos - 1], bterms[pos - 1])
         pos -= 1
-    bE[pos] = e
-    bV[pos] = v
-    bT[pos] = T
-    bterms[pos] = terms
+    _put(bE, bV, bT, bterms, pos, e, v, T, terms)
     return k + 1, True
 
 
-@nb.njit(cache=True, nogil=True)
+@nb.njit(cache=True, nogil=True, _nrt=False)
 def _chain_kernel(cur_v, steps, limit, t_nbrs, t_accs, err_adj, max_tries, lo, hi, jump, circ,
                   com, A_inv, E, eg_origin, dlim, ratio, offset, jdof, jlim, jtype, jparent,
                   jchild, jorigin, jaxis, pts, link_cl, cl_start, cl_center, cl_radius, bs_c,
                   bs_r, g_lo, g_pitch, g_vals, g_grad, otype, oinv, oprm, tol, vc_link,
                   vc_point, vc_normal, mu, efn, fp, tab, ip, rho, dup, max_energy, bE, bV, bT,
-                  bterms, e_trace, b_trace, counts, final, seed):
+                  bterms, e_trace, b_trace, counts, final, seed, work):
     """The whole annealing chain compiled (same rules as the Python loop of :func:`run_chain`).
 
     Seeds numba's generator of the calling thread with ``seed`` first, and releases the GIL,
     so chains may run in parallel threads.
 
     ``counts`` receives done, attempts, failed, evaluations, best-list size; ``final`` the
-    final state's variables followed by its energy.
+    final state's variables followed by its energy. ``work`` holds the scratch arrays (two
+    state-variable vectors, pose, DOFs, joints, link frames, virtual-contact distance, cosine,
+    points and normals, energy terms, best-list flags): the chain allocates nothing and runs
+    without numba's reference counting (``_nrt=False``), which saves ~120 atomic updates
+    per step around the calls below.
     """
+    cur, v, T, dofs, q, poses, dist, cs, p, nrm, terms, near = work
     nv = cur_v.shape[0]
-    nt = bterms.shape[1]
-    nd = eg_origin.shape[0]
-    nj = jdof.shape[0]
-    nc = vc_link.shape[0]
-    v = np.empty(nv)
-    T = np.empty((4, 4))
-    dofs = np.empty(nd)
-    q = np.empty(nj)
-    poses = np.empty((bs_r.shape[0], 4, 4))
-    dist = np.empty(nc)
-    cs = np.empty(nc)
-    p = np.empty((nc, 3))
-    nrm = np.empty((nc, 3))
-    terms = np.empty(nt)
-    near = np.empty(bE.shape[0], dtype=np.bool_)
     np.random.seed(seed)
-    cur = cur_v.copy()
-    terms[:] = np.nan
+    for i in range(nv):
+        cur[i] = cur_v[i]
+    _fill(terms, np.nan)
     r = propose(cur, lo, hi, jump, circ, 0.0, 1, com, A_inv, E, eg_origin, dlim, ratio, offset,
                 jdof, jlim, jtype, jparent, jchild, jorigin, jaxis, pts, link_cl, cl_start,
                 cl_center, cl_radius, bs_c, bs_r, g_lo, g_pitch, g_vals, g_grad, otype, oinv,
@@ -343,7 +345,7 @@ def _chain_kernel(cur_v, steps, limit, t_nbrs, t_accs, err_adj, max_tries, lo, h
         if r < 0:
             failed += 1
             continue
-        terms[:] = np.nan
+        _fill(terms, np.nan)
         e_new = efn(fp, tab, ip, T, dofs, dist, cs, p, nrm, mu, terms)
         if e_new < cur_e:
             accept = True
@@ -365,7 +367,8 @@ def _chain_kernel(cur_v, steps, limit, t_nbrs, t_accs, err_adj, max_tries, lo, h
     counts[2] = failed
     counts[3] = evals
     counts[4] = n_best
-    final[:nv] = cur
+    for i in range(nv):
+        final[i] = cur[i]
     final[nv] = cur_e
 
 
@@ -438,7 +441,8 @@ def run_chain(context: PlanningContext, energy, space: SearchSpace, steps: int,
         args = (cur_v, int(steps), int(limit), t_nbrs, t_accs, float(schedule.err_adj),
                 int(max_tries), lo, hi, jump, circ, *geo, mu, kern.fn, kern.fp, kern.tab,
                 kern.ip, best.rho, best.dup, best.max_energy, bE, bV, bT, bterms, e_trace,
-                b_trace, counts, final, int(seed) % (2**32))
+                b_trace, counts, final, int(seed) % (2**32),
+                (np.empty(nv), *fresh(), np.empty(nt), np.empty(best_size, dtype=np.bool_)))
         _compiled_chain(args, kern.fn)(*args)
         done, attempts, failed, evals, n_best = (int(c) for c in counts)
         states = []
