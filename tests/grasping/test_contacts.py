@@ -206,6 +206,38 @@ def test_link_collides_matches_brute_force(barrett):
     assert hits > 10 and misses > 10
 
 
+
+def test_link_collides_past_the_obstacle_bitmask(barrett):
+    """Obstacles past the 63rd (one shared mask bit) are still tested exactly."""
+    from reachgrasp.grasping.contacts import _poses, link_collides, prim_sdf
+    from reachgrasp.robots.geometry import Box
+    from reachgrasp.transforms import pose_from_xyz_rpy
+
+    obj = load_object("cylinder:0.04:0.2")
+    far = [Sphere(pose=pose_from_xyz_rpy(np.array([5.0 + i, 0, 0]), np.zeros(3)), radius=0.01)
+           for i in range(66)]
+    wall = Box(pose=pose_from_xyz_rpy(np.array([0.0, 0.09, 0.0]), np.zeros(3)),
+               size=np.array([0.3, 0.02, 0.3]))
+    world = CollisionWorld(obj, far + [wall] + far[:3])
+    g, A, tol = obj.sdf, barrett.arrays, world.collision_tol
+    ot, oi, op = world.prims
+    assert len(ot) == 70
+    rng = np.random.default_rng(5)
+    hits = 0
+    for _ in range(40):
+        T = pose_from_xyz_rpy(rng.uniform(-0.12, 0.12, 3), rng.uniform(-np.pi, np.pi, 3))
+        q = barrett.joint_values(rng.uniform(barrett.dof_limits[:, 0], barrett.dof_limits[:, 1]))
+        poses = _poses(barrett, T, q)
+        for li, lk in enumerate(barrett.links):
+            got = link_collides(poses, li, A["pts"], A["link_cl"], A["cl_start"],
+                                A["cl_center"], A["cl_radius"], A["bs_center"], A["bs_radius"],
+                                g.lo, g.pitch, np.full_like(g.values, 1.0), ot, oi, op, tol)
+            P = lk.points @ poses[li, :3, :3].T + poses[li, :3, 3]
+            true = any(prim_sdf(ot[66], oi[66], op[66], *p) < -tol for p in P)
+            assert got == true
+            hits += true
+    assert hits > 5
+
 @pytest.mark.parametrize("obj_spec", ["cylinder:0.0375:0.25", "mug"])
 def test_autograsp_ends_touching_without_penetration(barrett, obj_spec):
     obj = load_object(obj_spec)
