@@ -5,8 +5,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from reachgrasp.grasping.hull3d import hull_epsilon_3d, hull_epsilon_3d_full
-from reachgrasp.grasping.quality import friction_edges, hull_epsilon_volume
+from reachgrasp.grasping.hull3d import hull_epsilon_3d, hull_epsilon_3d_full, origin_in_hull
+from reachgrasp.grasping.quality import contact_wrenches, friction_edges, hull_epsilon_volume
 
 
 def cone_forces(rng, n, mu, spread):
@@ -48,3 +48,26 @@ def test_scaling_the_points_scales_epsilon():
     e = hull_epsilon_3d(F)
     assert e > 0
     assert hull_epsilon_3d(3.0 * F) == pytest.approx(3.0 * e, rel=1e-9)
+
+
+@settings(max_examples=80, deadline=None)
+@given(seed=st.integers(0, 10**6), n=st.integers(7, 120), offset=st.floats(0, 3))
+def test_origin_in_hull_agrees_with_qhull_in_6d(seed, n, offset):
+    rng = np.random.default_rng(seed)
+    P = rng.normal(size=(n, 6)) + offset * rng.normal(size=6)
+    inside = hull_epsilon_volume(P, check_rank=False).epsilon > 0
+    assert origin_in_hull(P) == inside
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 10**6), n=st.integers(2, 8), mu=st.floats(0.1, 1.0))
+def test_origin_in_hull_never_rejects_a_force_closure_grasp(seed, n, mu):
+    """Contact wrenches (coplanar cone edges, rank-deficient sets included): a False answer
+    always means the 6-D hull excludes the origin."""
+    rng = np.random.default_rng(seed)
+    pts = rng.normal(size=(n, 3))
+    pts /= np.linalg.norm(pts, axis=1, keepdims=True)
+    pts *= 0.05
+    W = contact_wrenches(pts, -pts / 0.05, mu, np.zeros(3), 0.05)
+    if not origin_in_hull(np.ascontiguousarray(W)):
+        assert hull_epsilon_volume(W).epsilon < 0

@@ -11,6 +11,9 @@ have the origin strictly inside proves that the origin is outside: -1.
 :func:`hull_epsilon_3d_full` inserts every point (an incremental hull) and serves as the
 fallback for degenerate inputs and as the tests' second reference besides qhull. Both are exact
 up to a relative tolerance of 1e-10 of the point-set scale. Units are those of ``P``.
+
+:func:`origin_in_hull` (any dimension) is the 6-D epsilon's cheap pre-test: a phase-1 simplex
+that can prove the origin outside the hull before qhull is asked for the whole 6-D hull.
 """
 
 from __future__ import annotations
@@ -18,7 +21,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-__all__ = ["hull_epsilon_3d", "hull_epsilon_3d_full"]
+__all__ = ["hull_epsilon_3d", "hull_epsilon_3d_full", "origin_in_hull"]
 
 
 @nb.njit(cache=True)
@@ -220,3 +223,82 @@ def hull_epsilon_3d(P):
         if nf <= 0:
             break
     return hull_epsilon_3d_full(P)  # degenerate faces stalled the expansion
+
+
+@nb.njit(cache=True)
+def origin_in_hull(P):
+    """False when the origin lies (by more than a relative 1e-7) outside conv(``P (m, d)``).
+
+    Phase 1 of the simplex method, Bland's rule, on ``P.T @ l = 0``, ``sum(l) = 1``,
+    ``l >= 0``: a positive optimum of the artificial variables proves the system infeasible,
+    so the origin is outside. Otherwise (inside, on the boundary, or within the tolerance)
+    it returns True and leaves the exact answer to a hull.
+    """
+    m, d = P.shape
+    rows = d + 1
+    cols = m + rows  # weights, then one artificial per row
+    tab = np.zeros((rows, cols + 1))
+    for r in range(d):
+        for i in range(m):
+            tab[r, i] = P[i, r]
+    for i in range(m):
+        tab[d, i] = 1.0
+    tab[d, cols] = 1.0
+    for r in range(rows):  # make every right-hand side >= 0 (row d already is)
+        if tab[r, cols] < 0.0:
+            for j in range(cols + 1):
+                tab[r, j] = -tab[r, j]
+        tab[r, m + r] = 1.0
+    basis = np.empty(rows, dtype=np.int64)
+    for r in range(rows):
+        basis[r] = m + r
+    scale = 1.0
+    for i in range(m):
+        for r in range(d):
+            scale = max(scale, abs(P[i, r]))
+    tol = 1e-12 * scale
+    cost = np.zeros(cols + 1)  # reduced costs of sum(artificials)
+    for j in range(cols + 1):
+        if j < m or j == cols:
+            acc = 0.0
+            for r in range(rows):
+                acc += tab[r, j]
+            cost[j] = -acc
+    for _ in range(50 * (cols + rows)):
+        enter = -1
+        for j in range(cols):  # Bland: the lowest index with a negative reduced cost
+            if cost[j] < -tol:
+                enter = j
+                break
+        if enter < 0:
+            break
+        leave = -1
+        best = np.inf
+        for r in range(rows):
+            a = tab[r, enter]
+            if a > tol:
+                ratio = tab[r, cols] / a
+                if ratio < best - 1e-15 or (abs(ratio - best) <= 1e-15 and leave >= 0
+                                            and basis[r] < basis[leave]):
+                    best = ratio
+                    leave = r
+        if leave < 0:
+            break  # unbounded direction: cannot happen in phase 1 (artificials >= 0)
+        piv = tab[leave, enter]
+        for j in range(cols + 1):
+            tab[leave, j] /= piv
+        for r in range(rows):
+            if r != leave:
+                f = tab[r, enter]
+                if f != 0.0:
+                    for j in range(cols + 1):
+                        tab[r, j] -= f * tab[leave, j]
+        f = cost[enter]
+        for j in range(cols + 1):
+            cost[j] -= f * tab[leave, j]
+        basis[leave] = enter
+    infeas = 0.0
+    for r in range(rows):
+        if basis[r] >= m:
+            infeas += tab[r, cols]
+    return infeas <= 1e-7

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
-from reachgrasp.grasping.hull3d import hull_epsilon_3d
+from reachgrasp.grasping.hull3d import hull_epsilon_3d, origin_in_hull
 
 __all__ = [
     "GraspQuality",
@@ -29,6 +29,7 @@ __all__ = [
     "epsilon_3d_forces",
     "NOT_FORCE_CLOSURE",
     "hull_epsilon_3d",
+    "origin_in_hull",
 ]
 
 NOT_FORCE_CLOSURE = -1.0
@@ -122,7 +123,8 @@ def epsilon_6d(points: np.ndarray, normals: np.ndarray, mu: np.ndarray | float,
     # necessary conditions first (cheap): the origin must be inside the force-only and the
     # torque-only projections of the wrench hull
     if (hull_epsilon_3d(np.ascontiguousarray(w[:, :3])) <= 0
-            or hull_epsilon_3d(np.ascontiguousarray(w[:, 3:])) <= 0):
+            or hull_epsilon_3d(np.ascontiguousarray(w[:, 3:])) <= 0
+            or not origin_in_hull(np.ascontiguousarray(w))):
         vol = hull_epsilon_volume(w).volume if volume_always else 0.0
         return GraspQuality(NOT_FORCE_CLOSURE, vol)
     return hull_epsilon_volume(w)
