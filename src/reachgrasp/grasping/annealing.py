@@ -252,6 +252,7 @@ class ChainResult:
 
 @nb.njit(cache=True)
 def _fill(x, value):
+    """``x[:] = value`` as a loop (no slice assignment without reference counting)."""
     for i in range(x.shape[0]):
         x[i] = value
 
@@ -314,8 +315,8 @@ def _chain_kernel(cur_v, steps, limit, t_nbrs, t_accs, err_adj, max_tries, lo, h
     final state's variables followed by its energy. ``work`` holds the scratch arrays (two
     state-variable vectors, pose, DOFs, joints, link frames, virtual-contact distance, cosine,
     points and normals, energy terms, best-list flags): the chain allocates nothing and runs
-    without numba's reference counting (``_nrt=False``), which saves ~120 atomic updates
-    per step around the calls below.
+    without numba's reference counting (``_nrt=False``), which saved ~90 atomic updates per
+    step around the calls below (counted with gdb on 1,000 steps).
     """
     cur, v, T, dofs, q, poses, dist, cs, p, nrm, terms, near = work
     nv = cur_v.shape[0]
