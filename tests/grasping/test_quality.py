@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from reachgrasp.grasping.quality import (
@@ -70,6 +70,7 @@ unit = st.tuples(*[st.floats(-1, 1)] * 3).filter(lambda v: np.linalg.norm(v) > 0
 @settings(max_examples=25, deadline=None)
 @given(axis=unit, angle=st.floats(0, np.pi), shift=st.tuples(*[st.floats(-0.1, 0.1)] * 3),
        mu=st.floats(0.2, 1.0))
+@example(axis=(0.0, 1.0, 0.0), angle=0.0005, shift=(0.0, 0.0, 0.0), mu=0.5)  # once rejected
 def test_epsilon_invariant_under_rigid_motion_of_the_whole_grasp(axis, angle, shift, mu):
     pts, nrm = three_at_120()
     pts = np.vstack([pts, [[0, 0, 0.05]]])

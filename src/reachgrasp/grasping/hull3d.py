@@ -227,12 +227,14 @@ def hull_epsilon_3d(P):
 
 @nb.njit(cache=True)
 def origin_in_hull(P):
-    """False when the origin lies (by more than a relative 1e-7) outside conv(``P (m, d)``).
+    """False only when the origin is certified outside conv(``P (m, d)``).
 
     Phase 1 of the simplex method, Bland's rule, on ``P.T @ l = 0``, ``sum(l) = 1``,
-    ``l >= 0``: a positive optimum of the artificial variables proves the system infeasible,
-    so the origin is outside. Otherwise (inside, on the boundary, or within the tolerance)
-    it returns True and leaves the exact answer to a hull.
+    ``l >= 0``. When the artificial variables keep a positive optimum, the final duals give
+    a direction ``u`` with ``u . p < 0`` for every point, which is checked directly: the
+    origin is then strictly separated from the hull. Every other outcome (inside, on the
+    boundary, an uncertified or numerically doubtful answer) returns True and leaves the
+    decision to an exact hull.
     """
     m, d = P.shape
     rows = d + 1
@@ -243,11 +245,8 @@ def origin_in_hull(P):
             tab[r, i] = P[i, r]
     for i in range(m):
         tab[d, i] = 1.0
-    tab[d, cols] = 1.0
-    for r in range(rows):  # make every right-hand side >= 0 (row d already is)
-        if tab[r, cols] < 0.0:
-            for j in range(cols + 1):
-                tab[r, j] = -tab[r, j]
+    tab[d, cols] = 1.0  # right-hand sides: 0 (d rows) and 1, all >= 0
+    for r in range(rows):
         tab[r, m + r] = 1.0
     basis = np.empty(rows, dtype=np.int64)
     for r in range(rows):
@@ -256,14 +255,14 @@ def origin_in_hull(P):
     for i in range(m):
         for r in range(d):
             scale = max(scale, abs(P[i, r]))
-    tol = 1e-12 * scale
-    cost = np.zeros(cols + 1)  # reduced costs of sum(artificials)
-    for j in range(cols + 1):
-        if j < m or j == cols:
-            acc = 0.0
-            for r in range(rows):
-                acc += tab[r, j]
-            cost[j] = -acc
+    tol = 1e-9 * scale
+    cost = np.zeros(cols + 1)  # reduced costs of sum(artificials); duals start at 1
+    for j in range(m):
+        acc = 0.0
+        for r in range(rows):
+            acc += tab[r, j]
+        cost[j] = -acc
+    cost[cols] = -1.0
     for _ in range(50 * (cols + rows)):
         enter = -1
         for j in range(cols):  # Bland: the lowest index with a negative reduced cost
@@ -278,12 +277,11 @@ def origin_in_hull(P):
             a = tab[r, enter]
             if a > tol:
                 ratio = tab[r, cols] / a
-                if ratio < best - 1e-15 or (abs(ratio - best) <= 1e-15 and leave >= 0
-                                            and basis[r] < basis[leave]):
+                if leave < 0 or ratio < best or (ratio == best and basis[r] < basis[leave]):
                     best = ratio
                     leave = r
         if leave < 0:
-            break  # unbounded direction: cannot happen in phase 1 (artificials >= 0)
+            return True  # cannot happen in phase 1; do not decide
         piv = tab[leave, enter]
         for j in range(cols + 1):
             tab[leave, j] /= piv
@@ -297,8 +295,19 @@ def origin_in_hull(P):
         for j in range(cols + 1):
             cost[j] -= f * tab[leave, j]
         basis[leave] = enter
-    infeas = 0.0
-    for r in range(rows):
-        if basis[r] >= m:
-            infeas += tab[r, cols]
-    return infeas <= 1e-7
+    if -cost[cols] <= 1e-7:  # the artificials' optimum: (nearly) feasible
+        return True
+    # duals y_r = 1 - reduced cost of artificial r; u = y[:d] separates if u . p < 0 for all
+    un = 0.0
+    for r in range(d):
+        un += (1.0 - cost[m + r]) ** 2
+    un = np.sqrt(un)
+    if un == 0.0:
+        return True
+    for i in range(m):
+        h = 0.0
+        for r in range(d):
+            h += (1.0 - cost[m + r]) * P[i, r]
+        if h >= -1e-9 * un * scale:
+            return True  # no certificate
+    return False
