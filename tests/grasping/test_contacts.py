@@ -174,69 +174,73 @@ def test_link_min_distance_matches_brute_force_within_cutoff(barrett):
     assert checked > 10
 
 
-def test_link_collides_matches_brute_force(barrett):
-    """Per-link collision flag (the autograsp's test) equals "some sample deeper than tol"."""
-    from reachgrasp.grasping.contacts import _poses, link_collides, prim_sdf
-    from reachgrasp.grasping.sdf import sdf_dist
+def link_collision_cases(hand, world, values, seed, n=40):
+    """``link_collides`` on ``n`` random hand states (object grid ``values``): yields the
+    answer and the link's samples in the object frame, per link."""
+    from reachgrasp.grasping.contacts import _poses, link_collides
+    from reachgrasp.transforms import pose_from_xyz_rpy
+
+    g, A = world.obj.sdf, hand.arrays
+    ot, oi, op = world.prims
+    rng = np.random.default_rng(seed)
+    for _ in range(n):
+        T = pose_from_xyz_rpy(rng.uniform(-0.12, 0.12, 3), rng.uniform(-np.pi, np.pi, 3))
+        q = hand.joint_values(rng.uniform(hand.dof_limits[:, 0], hand.dof_limits[:, 1]))
+        poses = _poses(hand, T, q)
+        for li, lk in enumerate(hand.links):
+            got = link_collides(poses, li, A["pts"], A["link_cl"], A["cl_start"],
+                                A["cl_center"], A["cl_radius"], A["bs_center"], A["bs_radius"],
+                                g.lo, g.pitch, values, ot, oi, op, world.collision_tol)
+            yield got, lk.points @ poses[li, :3, :3].T + poses[li, :3, 3]
+
+
+def wall_box():
     from reachgrasp.robots.geometry import Box
     from reachgrasp.transforms import pose_from_xyz_rpy
 
-    obj = load_object("cylinder:0.04:0.2")
-    wall = Box(pose=pose_from_xyz_rpy(np.array([0.0, 0.09, 0.0]), np.zeros(3)),
+    return Box(pose=pose_from_xyz_rpy(np.array([0.0, 0.09, 0.0]), np.zeros(3)),
                size=np.array([0.3, 0.02, 0.3]))
-    world = CollisionWorld(obj, [wall])
-    g, A, tol = obj.sdf, barrett.arrays, world.collision_tol
-    ot, oi, op = world.prims
-    rng = np.random.default_rng(4)
-    hits = misses = 0
-    for _ in range(40):
-        T = pose_from_xyz_rpy(rng.uniform(-0.12, 0.12, 3), rng.uniform(-np.pi, np.pi, 3))
-        q = barrett.joint_values(rng.uniform(barrett.dof_limits[:, 0], barrett.dof_limits[:, 1]))
-        poses = _poses(barrett, T, q)
-        for li, lk in enumerate(barrett.links):
-            got = link_collides(poses, li, A["pts"], A["link_cl"], A["cl_start"],
-                                A["cl_center"], A["cl_radius"], A["bs_center"], A["bs_radius"],
-                                g.lo, g.pitch, g.values, ot, oi, op, tol)
-            P = lk.points @ poses[li, :3, :3].T + poses[li, :3, 3]
-            true = any(sdf_dist(*p, g.lo, g.pitch, g.values) < -tol
-                       or prim_sdf(ot[0], oi[0], op[0], *p) < -tol for p in P)
-            assert got == true
-            hits += true
-            misses += not true
-    assert hits > 10 and misses > 10
 
+
+def test_link_collides_matches_brute_force(barrett):
+    """Per-link collision flag (the autograsp's test) equals "some sample deeper than tol"."""
+    from reachgrasp.grasping.contacts import prim_sdf
+    from reachgrasp.grasping.sdf import sdf_dist
+
+    obj = load_object("cylinder:0.04:0.2")
+    world = CollisionWorld(obj, [wall_box()])
+    g, tol = obj.sdf, world.collision_tol
+    ot, oi, op = world.prims
+    hits = misses = 0
+    for got, P in link_collision_cases(barrett, world, g.values, seed=4):
+        true = any(sdf_dist(*p, g.lo, g.pitch, g.values) < -tol
+                   or prim_sdf(ot[0], oi[0], op[0], *p) < -tol for p in P)
+        assert got == true
+        hits += true
+        misses += not true
+    assert hits > 10 and misses > 10
 
 
 def test_link_collides_past_the_obstacle_bitmask(barrett):
     """Obstacles past the 63rd (one shared mask bit) are still tested exactly."""
-    from reachgrasp.grasping.contacts import _poses, link_collides, prim_sdf
-    from reachgrasp.robots.geometry import Box
+    from reachgrasp.grasping.contacts import prim_sdf
     from reachgrasp.transforms import pose_from_xyz_rpy
 
     obj = load_object("cylinder:0.04:0.2")
     far = [Sphere(pose=pose_from_xyz_rpy(np.array([5.0 + i, 0, 0]), np.zeros(3)), radius=0.01)
            for i in range(66)]
-    wall = Box(pose=pose_from_xyz_rpy(np.array([0.0, 0.09, 0.0]), np.zeros(3)),
-               size=np.array([0.3, 0.02, 0.3]))
-    world = CollisionWorld(obj, far + [wall] + far[:3])
-    g, A, tol = obj.sdf, barrett.arrays, world.collision_tol
+    world = CollisionWorld(obj, far + [wall_box()] + far[:3])
+    tol = world.collision_tol
     ot, oi, op = world.prims
     assert len(ot) == 70
-    rng = np.random.default_rng(5)
     hits = 0
-    for _ in range(40):
-        T = pose_from_xyz_rpy(rng.uniform(-0.12, 0.12, 3), rng.uniform(-np.pi, np.pi, 3))
-        q = barrett.joint_values(rng.uniform(barrett.dof_limits[:, 0], barrett.dof_limits[:, 1]))
-        poses = _poses(barrett, T, q)
-        for li, lk in enumerate(barrett.links):
-            got = link_collides(poses, li, A["pts"], A["link_cl"], A["cl_start"],
-                                A["cl_center"], A["cl_radius"], A["bs_center"], A["bs_radius"],
-                                g.lo, g.pitch, np.full_like(g.values, 1.0), ot, oi, op, tol)
-            P = lk.points @ poses[li, :3, :3].T + poses[li, :3, 3]
-            true = any(prim_sdf(ot[66], oi[66], op[66], *p) < -tol for p in P)
-            assert got == true
-            hits += true
+    far_object = np.full_like(obj.sdf.values, 1.0)  # only the obstacles can be hit
+    for got, P in link_collision_cases(barrett, world, far_object, seed=5):
+        true = any(prim_sdf(ot[66], oi[66], op[66], *p) < -tol for p in P)
+        assert got == true
+        hits += true
     assert hits > 5
+
 
 @pytest.mark.parametrize("obj_spec", ["cylinder:0.0375:0.25", "mug"])
 def test_autograsp_ends_touching_without_penetration(barrett, obj_spec):

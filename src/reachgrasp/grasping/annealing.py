@@ -116,6 +116,20 @@ def _neighbour(cur, lo, hi, jump, circ, T, out):
         out[i] = min(max(v, lo[i]), hi[i])
 
 
+@nb.njit(cache=True)
+def _fill(x, value):
+    """``x[:] = value`` as a loop (no slice assignment without reference counting)."""
+    for i in range(x.shape[0]):
+        x[i] = value
+
+
+@nb.njit(cache=True)
+def _copy(dst, src):
+    """``dst[:len(src)] = src`` for vectors, as a loop (same reason as :func:`_fill`)."""
+    for i in range(src.shape[0]):
+        dst[i] = src[i]
+
+
 @nb.njit(cache=True, fastmath=True, _nrt=False)
 def propose(cur, lo, hi, jump, circ, T, max_tries, com, A_inv,
             E, eg_origin, dlim, ratio, offset, jdof, jlim,
@@ -137,8 +151,7 @@ def propose(cur, lo, hi, jump, circ, T, max_tries, com, A_inv,
         if T > 0.0:
             _neighbour(cur, lo, hi, jump, circ, T, out_v)
         else:  # T <= 0: realise ``cur`` itself
-            for i in range(cur.shape[0]):
-                out_v[i] = cur[i]
+            _copy(out_v, cur)
         pose_kernel(out_v, com, A_inv, out_T)
         posture_kernel(out_v, E, eg_origin, dlim, ratio, offset, jdof, jlim, out_dofs, out_q)
         fk_links(out_T, out_q, jtype, jparent, jchild, jorigin, jaxis, poses)
@@ -251,24 +264,14 @@ class ChainResult:
 
 
 @nb.njit(cache=True)
-def _fill(x, value):
-    """``x[:] = value`` as a loop (no slice assignment without reference counting)."""
-    for i in range(x.shape[0]):
-        x[i] = value
-
-
-@nb.njit(cache=True)
 def _put(bE, bV, bT, bterms, dst, e, v, T, terms):
     """Entry ``dst`` of the array best list set to ``(e, v, T, terms)`` (element loops: the
     chain runs without reference counting, so no array slices are assigned)."""
     bE[dst] = e
-    for j in range(v.shape[0]):
-        bV[dst, j] = v[j]
+    _copy(bV[dst], v)
     for a in range(4):
-        for b in range(4):
-            bT[dst, a, b] = T[a, b]
-    for j in range(terms.shape[0]):
-        bterms[dst, j] = terms[j]
+        _copy(bT[dst, a], T[a])
+    _copy(bterms[dst], terms)
 
 
 @nb.njit(cache=True)
@@ -321,8 +324,7 @@ def _chain_kernel(cur_v, steps, limit, t_nbrs, t_accs, err_adj, max_tries, lo, h
     cur, v, T, dofs, q, poses, dist, cs, p, nrm, terms, near = work
     nv = cur_v.shape[0]
     np.random.seed(seed)
-    for i in range(nv):
-        cur[i] = cur_v[i]
+    _copy(cur, cur_v)
     _fill(terms, np.nan)
     r = propose(cur, lo, hi, jump, circ, 0.0, 1, com, A_inv, E, eg_origin, dlim, ratio, offset,
                 jdof, jlim, jtype, jparent, jchild, jorigin, jaxis, pts, link_cl, cl_start,
@@ -368,8 +370,7 @@ def _chain_kernel(cur_v, steps, limit, t_nbrs, t_accs, err_adj, max_tries, lo, h
     counts[2] = failed
     counts[3] = evals
     counts[4] = n_best
-    for i in range(nv):
-        final[i] = cur[i]
+    _copy(final, cur)
     final[nv] = cur_e
 
 

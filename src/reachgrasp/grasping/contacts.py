@@ -20,6 +20,7 @@ from reachgrasp.grasping.sdf import sdf_dist, sdf_point
 from reachgrasp.grasping.search_state import coupled_joints
 from reachgrasp.robots.geometry import Box, Capsule, Cylinder, Mesh, Shape, Sphere
 from reachgrasp.robots.kinematics import _mul as compose
+from reachgrasp.robots.kinematics import axis_rotation
 from reachgrasp.transforms import invert
 
 __all__ = ["CollisionWorld", "Contact", "VirtualContactGeometry", "AutograspResult",
@@ -153,12 +154,8 @@ def fk_links(T_root, q, jtype, jparent, jchild, jorigin, jaxis, out):
         compose(out[jparent[j]], jorigin[j], C)
         ax, ay, az = jaxis[j, 0], jaxis[j, 1], jaxis[j, 2]
         if jtype[j] == 1:
-            c = np.cos(q[j])
-            s = np.sin(q[j])
-            k = 1.0 - c
-            m00, m01, m02 = c + ax * ax * k, ax * ay * k - az * s, ax * az * k + ay * s
-            m10, m11, m12 = ay * ax * k + az * s, c + ay * ay * k, ay * az * k - ax * s
-            m20, m21, m22 = az * ax * k - ay * s, az * ay * k + ax * s, c + az * az * k
+            m00, m01, m02, m10, m11, m12, m20, m21, m22 = axis_rotation(
+                ax, ay, az, np.cos(q[j]), np.sin(q[j]))
             for i in range(3):
                 a0, a1, a2 = C[i, 0], C[i, 1], C[i, 2]
                 C[i, 0] = a0 * m00 + a1 * m10 + a2 * m20
@@ -250,6 +247,12 @@ def link_min_sdf(poses, pts, link_cl, cl_start, cl_center, cl_radius, bs_center,
         out[li] = best
 
 
+@nb.njit(cache=True, inline="always")
+def _obstacle_bit(k):
+    """Mask bit of obstacle ``k`` (obstacles past the 63rd share the last bit)."""
+    return 1 << min(k, 63)
+
+
 @nb.njit(cache=True, fastmath=True)
 def link_collides(poses, li, pts, link_cl, cl_start, cl_center, cl_radius, bs_center, bs_radius,
                   lo, pitch, vals, otype, oinv, oprm, tol):
@@ -271,7 +274,7 @@ def link_collides(poses, li, pts, link_cl, cl_start, cl_center, cl_radius, bs_ce
     link_obs = 0
     for k in range(no):
         if k >= 63 or prim_sdf(otype[k], oinv[k], oprm[k], cx, cy, cz) - r < 0.0:
-            link_obs |= 1 << min(k, 63)
+            link_obs |= _obstacle_bit(k)
     if not near_obj and link_obs == 0:
         return False
     for c in range(link_cl[li], link_cl[li + 1]):
@@ -286,12 +289,12 @@ def link_collides(poses, li, pts, link_cl, cl_start, cl_center, cl_radius, bs_ce
         cl_obs = 0
         if link_obs != 0:
             for k in range(no):
-                if link_obs & (1 << min(k, 63)):
+                if link_obs & _obstacle_bit(k):
                     dk = prim_sdf(otype[k], oinv[k], oprm[k], x, y, z)
                     if dk + rc < -tol:
                         return True  # the whole cluster lies inside the obstacle
                     if dk - rc < 0.0:
-                        cl_obs |= 1 << min(k, 63)
+                        cl_obs |= _obstacle_bit(k)
         if not c_obj and cl_obs == 0:
             continue
         for i in range(cl_start[c], cl_start[c + 1]):
@@ -301,7 +304,7 @@ def link_collides(poses, li, pts, link_cl, cl_start, cl_center, cl_radius, bs_ce
                     return True
             if cl_obs != 0:
                 for k in range(no):
-                    if (cl_obs & (1 << min(k, 63))
+                    if (cl_obs & _obstacle_bit(k)
                             and prim_sdf(otype[k], oinv[k], oprm[k], x, y, z) < -tol):
                         return True
     return False

@@ -134,8 +134,9 @@ def _insert(P, p, F, N, nf, vis, edges, cx, cy, cz, tol):
 
 @nb.njit(cache=True)
 def _setup(P):
-    """Scale tolerance, start tetrahedron, its centre, and face arrays with its four faces
-    (``nf = 0`` when the points are degenerate)."""
+    """Scale tolerance, face arrays holding the start tetrahedron's four faces (``nf = 0``
+    when the points are degenerate) with the insertion's scratch arrays, the tetrahedron's
+    centre and its vertices."""
     m = P.shape[0]
     scale = 0.0
     for i in range(m):
@@ -145,11 +146,13 @@ def _setup(P):
     cap = 16 * m + 64
     F = np.empty((cap, 3), dtype=np.int64)
     N = np.empty((cap, 4))
+    vis = np.empty(cap, dtype=np.int64)
+    edges = np.empty((3 * cap, 2), dtype=np.int64)
     if m < 4 or scale <= 0.0:
-        return tol, F, N, 0, 0.0, 0.0, 0.0, (0, 0, 0, 0)
+        return tol, F, N, vis, edges, 0, 0.0, 0.0, 0.0, (0, 0, 0, 0)
     i0, i1, i2, i3 = _start(P, tol, scale)
     if i0 < 0:
-        return tol, F, N, 0, 0.0, 0.0, 0.0, (0, 0, 0, 0)
+        return tol, F, N, vis, edges, 0, 0.0, 0.0, 0.0, (0, 0, 0, 0)
     cx = 0.25 * (P[i0, 0] + P[i1, 0] + P[i2, 0] + P[i3, 0])
     cy = 0.25 * (P[i0, 1] + P[i1, 1] + P[i2, 1] + P[i3, 1])
     cz = 0.25 * (P[i0, 2] + P[i1, 2] + P[i2, 2] + P[i3, 2])
@@ -162,18 +165,16 @@ def _setup(P):
             nx, ny, nz, off = -nx, -ny, -nz, -off
         F[t, 0], F[t, 1], F[t, 2] = a, b, c
         N[t, 0], N[t, 1], N[t, 2], N[t, 3] = nx, ny, nz, off
-    return tol, F, N, 4, cx, cy, cz, (i0, i1, i2, i3)
+    return tol, F, N, vis, edges, 4, cx, cy, cz, (i0, i1, i2, i3)
 
 
 @nb.njit(cache=True)
 def hull_epsilon_3d_full(P):
     """:func:`hull_epsilon_3d` by building the whole hull (every point inserted)."""
-    tol, F, N, nf, cx, cy, cz, start = _setup(P)
+    tol, F, N, vis, edges, nf, cx, cy, cz, start = _setup(P)
     if nf == 0:
         return -1.0
     m = P.shape[0]
-    vis = np.empty(F.shape[0], dtype=np.int64)
-    edges = np.empty((3 * F.shape[0], 2), dtype=np.int64)
     # far points first: the hull grows fast and most later points test as interior
     key = np.empty(m)
     for i in range(m):
@@ -198,12 +199,10 @@ def hull_epsilon_3d(P):
 
     Returns -1 when the hull is flat or the origin is not strictly inside it.
     """
-    tol, F, N, nf, cx, cy, cz, _ = _setup(P)
+    tol, F, N, vis, edges, nf, cx, cy, cz, _ = _setup(P)
     if nf == 0:
         return -1.0
     m = P.shape[0]
-    vis = np.empty(F.shape[0], dtype=np.int64)
-    edges = np.empty((3 * F.shape[0], 2), dtype=np.int64)
     for _ in range(m + 1):  # each round adds a new vertex
         fmin = 0
         for f in range(1, nf):

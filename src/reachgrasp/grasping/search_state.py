@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 import numba as nb
 import numpy as np
 
+from reachgrasp.robots.kinematics import axis_rotation
 from reachgrasp.transforms import invert
 
 __all__ = ["SearchSpace", "SearchState", "PlanningContext", "pose_from_variables",
@@ -68,14 +69,10 @@ def pose_kernel(v, com, A_inv, out):
     ax = st * np.cos(v[4])
     ay = st * np.sin(v[4])
     az = np.cos(v[3])
-    c = np.cos(v[5])
-    s = np.sin(v[5])
-    C = 1.0 - c
     # out = [R t] @ A_inv, R the rotation about (ax, ay, az) by v[5], t = com + v[:3];
     # scalars only (no temporary array: the annealing step runs without allocations)
-    r00, r01, r02 = c + ax * ax * C, ax * ay * C - az * s, ax * az * C + ay * s
-    r10, r11, r12 = ay * ax * C + az * s, c + ay * ay * C, ay * az * C - ax * s
-    r20, r21, r22 = az * ax * C - ay * s, az * ay * C + ax * s, c + az * az * C
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = axis_rotation(
+        ax, ay, az, np.cos(v[5]), np.sin(v[5]))
     t0, t1, t2 = com[0] + v[0], com[1] + v[1], com[2] + v[2]
     for j in range(4):
         b0, b1, b2 = A_inv[0, j], A_inv[1, j], A_inv[2, j]

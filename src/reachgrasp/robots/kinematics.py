@@ -50,21 +50,21 @@ def _mul(A, B, C):
 
 
 @nb.njit(cache=True, inline="always")
+def axis_rotation(x, y, z, c, s):
+    """Rotation matrix entries (row-major, 9 scalars) about the unit axis ``(x, y, z)`` by the
+    angle whose cosine and sine are ``c`` and ``s`` (Rodrigues)."""
+    C = 1.0 - c
+    return (c + x * x * C, x * y * C - z * s, x * z * C + y * s,
+            y * x * C + z * s, c + y * y * C, y * z * C - x * s,
+            z * x * C - y * s, z * y * C + x * s, c + z * z * C)
+
+
+@nb.njit(cache=True, inline="always")
 def _joint_motion(kind, axis, value, M):
     """Motion transform of one joint: rotation about / translation along ``axis``."""
     if kind == 0:
-        x, y, z = axis[0], axis[1], axis[2]
-        c, s = np.cos(value), np.sin(value)
-        C = 1.0 - c
-        M[0, 0] = c + x * x * C
-        M[0, 1] = x * y * C - z * s
-        M[0, 2] = x * z * C + y * s
-        M[1, 0] = y * x * C + z * s
-        M[1, 1] = c + y * y * C
-        M[1, 2] = y * z * C - x * s
-        M[2, 0] = z * x * C - y * s
-        M[2, 1] = z * y * C + x * s
-        M[2, 2] = c + z * z * C
+        (M[0, 0], M[0, 1], M[0, 2], M[1, 0], M[1, 1], M[1, 2], M[2, 0], M[2, 1],
+         M[2, 2]) = axis_rotation(axis[0], axis[1], axis[2], np.cos(value), np.sin(value))
         M[0, 3] = 0.0
         M[1, 3] = 0.0
         M[2, 3] = 0.0
