@@ -143,19 +143,22 @@ def _collides_one(frames, s_frame, s_centre, s_radius, e_frame, e_kind, e_params
         for a in range(3):
             world_c[i, a] = F[a, 0] * c[0] + F[a, 1] * c[1] + F[a, 2] * c[2] + F[a, 3]
     E = e_frame.shape[0]
-    P = np.empty((4, 4))
     for e in range(E):
         F = frames[e_frame[e]]
-        for a in range(3):
-            for b in range(4):
-                P[a, b] = F[a, 0] * e_pose[e, 0, b] + F[a, 1] * e_pose[e, 1, b] \
-                    + F[a, 2] * e_pose[e, 2, b]
-            P[a, 3] += F[a, 3]
-        # inverse: R^T, -R^T t
-        for a in range(3):
-            for b in range(3):
-                inv_e[e, a, b] = P[b, a]
-            inv_e[e, a, 3] = -(P[0, a] * P[0, 3] + P[1, a] * P[1, 3] + P[2, a] * P[2, 3])
+        G = e_pose[e]
+        # element pose P = F G; its inverse (R^T, -R^T t) goes to inv_e[e] (column b of P
+        # becomes row b of the inverse), written without a temporary
+        t0 = F[0, 0] * G[0, 3] + F[0, 1] * G[1, 3] + F[0, 2] * G[2, 3] + F[0, 3]
+        t1 = F[1, 0] * G[0, 3] + F[1, 1] * G[1, 3] + F[1, 2] * G[2, 3] + F[1, 3]
+        t2 = F[2, 0] * G[0, 3] + F[2, 1] * G[1, 3] + F[2, 2] * G[2, 3] + F[2, 3]
+        for b in range(3):
+            p0 = F[0, 0] * G[0, b] + F[0, 1] * G[1, b] + F[0, 2] * G[2, b]
+            p1 = F[1, 0] * G[0, b] + F[1, 1] * G[1, b] + F[1, 2] * G[2, b]
+            p2 = F[2, 0] * G[0, b] + F[2, 1] * G[1, b] + F[2, 2] * G[2, b]
+            inv_e[e, b, 0] = p0
+            inv_e[e, b, 1] = p1
+            inv_e[e, b, 2] = p2
+            inv_e[e, b, 3] = -(p0 * t0 + p1 * t1 + p2 * t2)
     for k in range(pair_s.shape[0]):
         i = pair_s[k]
         e = pair_e[k]

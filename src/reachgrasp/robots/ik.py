@@ -83,15 +83,20 @@ def _pose_error(Tt, T, e, w):
     e[0] = Tt[0, 3] - T[0, 3]
     e[1] = Tt[1, 3] - T[1, 3]
     e[2] = Tt[2, 3] - T[2, 3]
-    # R_err = R_t R^T
-    R = np.empty((3, 3))
-    for i in range(3):
-        for j in range(3):
-            R[i, j] = Tt[i, 0] * T[j, 0] + Tt[i, 1] * T[j, 1] + Tt[i, 2] * T[j, 2]
-    c = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
+    # R_err = R_t R^T (entries as scalars: the kernel allocates nothing)
+    r00 = Tt[0, 0] * T[0, 0] + Tt[0, 1] * T[0, 1] + Tt[0, 2] * T[0, 2]
+    r11 = Tt[1, 0] * T[1, 0] + Tt[1, 1] * T[1, 1] + Tt[1, 2] * T[1, 2]
+    r22 = Tt[2, 0] * T[2, 0] + Tt[2, 1] * T[2, 1] + Tt[2, 2] * T[2, 2]
+    r01 = Tt[0, 0] * T[1, 0] + Tt[0, 1] * T[1, 1] + Tt[0, 2] * T[1, 2]
+    r10 = Tt[1, 0] * T[0, 0] + Tt[1, 1] * T[0, 1] + Tt[1, 2] * T[0, 2]
+    r02 = Tt[0, 0] * T[2, 0] + Tt[0, 1] * T[2, 1] + Tt[0, 2] * T[2, 2]
+    r20 = Tt[2, 0] * T[0, 0] + Tt[2, 1] * T[0, 1] + Tt[2, 2] * T[0, 2]
+    r12 = Tt[1, 0] * T[2, 0] + Tt[1, 1] * T[2, 1] + Tt[1, 2] * T[2, 2]
+    r21 = Tt[2, 0] * T[1, 0] + Tt[2, 1] * T[1, 1] + Tt[2, 2] * T[1, 2]
+    c = 0.5 * (r00 + r11 + r22 - 1.0)
     c = min(1.0, max(-1.0, c))
     ang = np.arccos(c)
-    vx, vy, vz = R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]
+    vx, vy, vz = r21 - r12, r02 - r20, r10 - r01
     s = np.sqrt(vx * vx + vy * vy + vz * vz)
     if ang < 1e-6:
         f = 0.5
@@ -100,12 +105,12 @@ def _pose_error(Tt, T, e, w):
     else:
         f = 0.0
     if s <= 1e-6 and ang > 1e-6:  # rotation by ~pi: axis from the diagonal
-        ax = np.sqrt(max(0.0, (R[0, 0] + 1) / 2))
-        ay = np.sqrt(max(0.0, (R[1, 1] + 1) / 2))
-        az = np.sqrt(max(0.0, (R[2, 2] + 1) / 2))
-        if R[0, 1] < 0:
+        ax = np.sqrt(max(0.0, (r00 + 1) / 2))
+        ay = np.sqrt(max(0.0, (r11 + 1) / 2))
+        az = np.sqrt(max(0.0, (r22 + 1) / 2))
+        if r01 < 0:
             ay = -ay
-        if R[0, 2] < 0:
+        if r02 < 0:
             az = -az
         vx, vy, vz = ax * ang, ay * ang, az * ang
         f = 1.0
@@ -176,28 +181,19 @@ def _chol_solve6(A, b, x):
         x[i] = v / A[i, i]
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, _nrt=False)
 def _solve_one(Tt, seed_q, has_seed, rng_state, origins, axes, kinds, var, mult, offset,
                tip_offset, lower, upper, cont, tol_p, tol_r, max_iter, restarts, col_restarts, w,
                check_col, s_frame, s_centre, s_radius, e_frame, e_kind, e_params, e_pose,
-               pair_s, pair_e, q_out):
+               pair_s, pair_e, q_out, work):
+    """Solve one target ``Tt``; returns (success, position error, rotation error, starts).
+
+    ``work`` holds the scratch arrays of :func:`_ik_work`: the solver allocates nothing and
+    runs without numba's reference counting (``_nrt=False``, enforced by the compiler).
+    """
+    frames, pre, frames_c, pre_c, T, Tc, Jac, e, ec, q, qc, A, y, world_c, inv_e, _Ft = work
     J = origins.shape[0]
     n = lower.shape[0]
-    frames = np.empty((J + 1, 4, 4))
-    pre = np.empty((J, 4, 4))
-    frames_c = np.empty((J + 1, 4, 4))
-    pre_c = np.empty((J, 4, 4))
-    T = np.empty((4, 4))
-    Tc = np.empty((4, 4))
-    Jac = np.empty((6, n))
-    e = np.empty(6)
-    ec = np.empty(6)
-    q = np.empty(n)
-    qc = np.empty(n)
-    A = np.empty((6, 6))
-    y = np.empty(6)
-    world_c = np.empty((s_frame.shape[0], 3))
-    inv_e = np.empty((e_frame.shape[0], 4, 4))
     state = rng_state
     best_p = 1e9
     best_r = 1e9
@@ -249,8 +245,13 @@ def _solve_one(Tt, seed_q, has_seed, rng_state, origins, axes, kinds, var, mult,
                     for r in range(6):
                         s += Jac[r, k] * y[r]
                     v = q[k] + s
-                    if cont[k]:
-                        v = (v + np.pi) % (2 * np.pi) - np.pi
+                    if cont[k]:  # wrap to [-pi, pi); steps are small, so one turn nearly always
+                        if v >= np.pi:
+                            v -= 2 * np.pi
+                        elif v < -np.pi:
+                            v += 2 * np.pi
+                        if v >= np.pi or v < -np.pi:
+                            v = (v + np.pi) % (2 * np.pi) - np.pi
                     elif (v > upper[k] and q[k] >= upper[k] - 1e-12) or \
                             (v < lower[k] and q[k] <= lower[k] + 1e-12):
                         if Jac[0, k] != 0.0 or Jac[3, k] != 0.0 or Jac[1, k] != 0.0 \
@@ -267,11 +268,18 @@ def _solve_one(Tt, seed_q, has_seed, rng_state, origins, axes, kinds, var, mult,
             cost_c = dpc * dpc + (w * drc) * (w * drc)
             if cost_c < cost:
                 rel = (cost - cost_c) / cost
-                q[:] = qc
-                T[:, :] = Tc
-                frames[:, :, :] = frames_c
-                pre[:, :, :] = pre_c
-                e[:] = ec
+                for k in range(n):
+                    q[k] = qc[k]
+                for k in range(6):
+                    e[k] = ec[k]
+                for a in range(4):
+                    for b in range(4):
+                        T[a, b] = Tc[a, b]
+                for j in range(J):
+                    for a in range(3):
+                        for b in range(4):
+                            frames[j + 1, a, b] = frames_c[j + 1, a, b]
+                            pre[j, a, b] = pre_c[j, a, b]
                 dp, dr, cost = dpc, drc, cost_c
                 lam = max(lam * 0.3, 1e-7)
                 stall = stall + 1 if rel < 1e-3 else 0
@@ -290,20 +298,32 @@ def _solve_one(Tt, seed_q, has_seed, rng_state, origins, axes, kinds, var, mult,
                                            inv_e, 0.0):
                 budget = max(budget, col_restarts)
                 continue
-            q_out[:] = q
+            for k in range(n):
+                q_out[k] = q[k]
             return True, dp, dr, attempt + 1
     return False, best_p, best_r, attempt + 1
 
 
-@nb.njit(cache=True, parallel=True)
-def _solve_batch(Ts, seeds, has_seed, base_seed, skip, origins, axes, kinds, var, mult, offset,
-                 tip_offset, lower, upper, cont, tol_p, tol_r, max_iter, restarts, col_restarts, w,
-                 check_col, s_frame, s_centre, s_radius, e_frame, e_kind, e_params, e_pose,
-                 pair_s, pair_e, tip_inv, e_inv, ts_s, ts_e, rs_s, rs_e, q_out, ok, perr, rerr,
-                 att):
-    for i in nb.prange(Ts.shape[0]):
-        if check_col and not skip[i] and ts_s.shape[0] + rs_s.shape[0] > 0:
-            Ft = np.empty((4, 4))
+@nb.njit(cache=True)
+def _ik_work(J, n, S, E):
+    """Scratch arrays of one solver thread (see :func:`_solve_one`)."""
+    return (np.empty((J + 1, 4, 4)), np.empty((J, 4, 4)), np.empty((J + 1, 4, 4)),
+            np.empty((J, 4, 4)), np.empty((4, 4)), np.empty((4, 4)), np.empty((6, n)),
+            np.empty(6), np.empty(6), np.empty(n), np.empty(n), np.empty((6, 6)), np.empty(6),
+            np.empty((S, 3)), np.empty((E, 4, 4)), np.empty((4, 4)))
+
+
+@nb.njit(cache=True, _nrt=False)
+def _solve_range(lo, hi, Ts, seeds, has_seed, base_seed, skip, origins, axes, kinds, var, mult,
+                 offset, tip_offset, lower, upper, cont, tol_p, tol_r, max_iter, restarts,
+                 col_restarts, w, check_col, s_frame, s_centre, s_radius, e_frame, e_kind,
+                 e_params, e_pose, pair_s, pair_e, tip_inv, e_inv, ts_s, ts_e, rs_s, rs_e, q_out,
+                 ok, perr, rerr, att, work):
+    """Targets ``lo:hi`` with one set of scratch arrays; no allocation, no reference counts."""
+    Ft = work[15]
+    for i in range(lo, hi):
+        rejected = skip[i]
+        if check_col and not rejected and ts_s.shape[0] + rs_s.shape[0] > 0:
             Tt = Ts[i]
             for a in range(3):
                 for b in range(4):
@@ -314,16 +334,9 @@ def _solve_batch(Ts, seeds, has_seed, base_seed, skip, origins, axes, kinds, var
             Ft[3, 1] = 0.0
             Ft[3, 2] = 0.0
             Ft[3, 3] = 1.0
-            if _tip_static_collides(Ft, s_centre, s_radius, e_kind, e_params, e_inv, ts_s, ts_e,
-                                    rs_s, rs_e):
-                ok[i] = False
-                perr[i] = np.inf
-                rerr[i] = np.inf
-                att[i] = 0
-                for k in range(lower.shape[0]):
-                    q_out[i, k] = np.nan
-                continue
-        if skip[i]:
+            rejected = _tip_static_collides(Ft, s_centre, s_radius, e_kind, e_params, e_inv,
+                                            ts_s, ts_e, rs_s, rs_e)
+        if rejected:
             ok[i] = False
             perr[i] = np.inf
             rerr[i] = np.inf
@@ -334,21 +347,36 @@ def _solve_batch(Ts, seeds, has_seed, base_seed, skip, origins, axes, kinds, var
         st = np.uint64(base_seed) * np.uint64(0x100000001B3) + np.uint64(i) * np.uint64(
             0x9E3779B97F4A7C15)
         st, _ = _next(st)
-        qi = np.empty(lower.shape[0])
         s, p, r, a = _solve_one(Ts[i], seeds[i], has_seed[i], st, origins, axes, kinds, var,
                                 mult, offset, tip_offset, lower, upper, cont, tol_p, tol_r,
                                 max_iter, restarts, col_restarts, w, check_col, s_frame,
                                 s_centre, s_radius, e_frame, e_kind, e_params, e_pose, pair_s,
-                                pair_e, qi)
+                                pair_e, q_out[i], work)
         ok[i] = s
         perr[i] = p
         rerr[i] = r
         att[i] = a
-        if s:
-            q_out[i] = qi
-        else:
-            for k in range(qi.shape[0]):
+        if not s:
+            for k in range(lower.shape[0]):
                 q_out[i, k] = np.nan
+
+
+@nb.njit(cache=True, parallel=True)
+def _solve_batch(Ts, seeds, has_seed, base_seed, skip, origins, axes, kinds, var, mult, offset,
+                 tip_offset, lower, upper, cont, tol_p, tol_r, max_iter, restarts, col_restarts, w,
+                 check_col, s_frame, s_centre, s_radius, e_frame, e_kind, e_params, e_pose,
+                 pair_s, pair_e, tip_inv, e_inv, ts_s, ts_e, rs_s, rs_e, q_out, ok, perr, rerr,
+                 att, chunk):
+    """All targets, in chunks of ``chunk`` over the threads; one scratch set per chunk."""
+    N = Ts.shape[0]
+    nchunks = (N + chunk - 1) // chunk
+    for c in nb.prange(nchunks):
+        work = _ik_work(origins.shape[0], lower.shape[0], s_frame.shape[0], e_frame.shape[0])
+        _solve_range(c * chunk, min(N, (c + 1) * chunk), Ts, seeds, has_seed, base_seed, skip,
+                     origins, axes, kinds, var, mult, offset, tip_offset, lower, upper, cont,
+                     tol_p, tol_r, max_iter, restarts, col_restarts, w, check_col, s_frame,
+                     s_centre, s_radius, e_frame, e_kind, e_params, e_pose, pair_s, pair_e,
+                     tip_inv, e_inv, ts_s, ts_e, rs_s, rs_e, q_out, ok, perr, rerr, att, work)
 
 
 # ------------------------------------------------------------------------ public API
@@ -459,11 +487,12 @@ class IKSolver:
                      self.model.upper, self.model.continuous, s.position_tolerance,
                      s.rotation_tolerance, s.max_iterations, s.restarts, s.collision_restarts,
                      s.rotation_weight, check, *cargs, tip_inv, e_inv, ts_s, ts_e, rs_s, rs_e, q,
-                     ok, pe, re, att)
+                     ok, pe, re, att, _CHUNK)
         return IKResult(ok, q, pe, re, att)
 
 
 _WS_CACHE: dict = {}
+_CHUNK = 64  # targets per scratch set / parallel work item
 _DIR_VOXEL = 0.1  # m, position voxel of the direction mask
 _N_POLAR, _N_AZIM = 8, 16
 

@@ -60,38 +60,44 @@ def axis_rotation(x, y, z, c, s):
 
 
 @nb.njit(cache=True, inline="always")
-def _joint_motion(kind, axis, value, M):
-    """Motion transform of one joint: rotation about / translation along ``axis``."""
+def _mul_joint(P, kind, axis, value, C):
+    """C = P @ M(value) for a joint's motion M: rotation about (kind 0) or translation along
+    ``axis`` (unit, joint frame); ``P`` and ``C`` 4x4 rigid transforms."""
     if kind == 0:
-        (M[0, 0], M[0, 1], M[0, 2], M[1, 0], M[1, 1], M[1, 2], M[2, 0], M[2, 1],
-         M[2, 2]) = axis_rotation(axis[0], axis[1], axis[2], np.cos(value), np.sin(value))
-        M[0, 3] = 0.0
-        M[1, 3] = 0.0
-        M[2, 3] = 0.0
-    else:
+        r00, r01, r02, r10, r11, r12, r20, r21, r22 = axis_rotation(
+            axis[0], axis[1], axis[2], np.cos(value), np.sin(value))
         for i in range(3):
-            for j in range(3):
-                M[i, j] = 1.0 if i == j else 0.0
-            M[i, 3] = axis[i] * value
-    M[3, 0] = 0.0
-    M[3, 1] = 0.0
-    M[3, 2] = 0.0
-    M[3, 3] = 1.0
+            a0, a1, a2 = P[i, 0], P[i, 1], P[i, 2]
+            C[i, 0] = a0 * r00 + a1 * r10 + a2 * r20
+            C[i, 1] = a0 * r01 + a1 * r11 + a2 * r21
+            C[i, 2] = a0 * r02 + a1 * r12 + a2 * r22
+            C[i, 3] = P[i, 3]
+    else:
+        tx, ty, tz = axis[0] * value, axis[1] * value, axis[2] * value
+        for i in range(3):
+            a0, a1, a2 = P[i, 0], P[i, 1], P[i, 2]
+            C[i, 0] = a0
+            C[i, 1] = a1
+            C[i, 2] = a2
+            C[i, 3] = a0 * tx + a1 * ty + a2 * tz + P[i, 3]
+    C[3, 0] = 0.0
+    C[3, 1] = 0.0
+    C[3, 2] = 0.0
+    C[3, 3] = 1.0
 
 
 @nb.njit(cache=True)
 def chain_frames(q, origins, axes, kinds, var, mult, offset, frames, pre):
     """Fill ``frames (J+1, 4, 4)`` (frame 0 = identity base) and ``pre (J, 4, 4)``
-    (pose just before each joint's motion) for one configuration ``q``."""
+    (pose just before each joint's motion) for one configuration ``q``. Allocates nothing
+    (callable from kernels compiled with ``_nrt=False``)."""
     J = origins.shape[0]
-    M = np.empty((4, 4))
     for i in range(4):
         for j in range(4):
             frames[0, i, j] = 1.0 if i == j else 0.0
     for k in range(J):
         _mul(frames[k], origins[k], pre[k])
-        _joint_motion(kinds[k], axes[k], mult[k] * q[var[k]] + offset[k], M)
-        _mul(pre[k], M, frames[k + 1])
+        _mul_joint(pre[k], kinds[k], axes[k], mult[k] * q[var[k]] + offset[k], frames[k + 1])
 
 
 @nb.njit(cache=True)
@@ -103,7 +109,9 @@ def tip_pose(q, origins, axes, kinds, var, mult, offset, tip_offset, frames, pre
 @nb.njit(cache=True)
 def tip_jacobian(T, pre, axes, kinds, var, mult, Jac):
     """Geometric Jacobian at the tip origin ``T`` given the ``pre`` joint poses."""
-    Jac[:, :] = 0.0
+    for r in range(Jac.shape[0]):
+        for c in range(Jac.shape[1]):
+            Jac[r, c] = 0.0
     px, py, pz = T[0, 3], T[1, 3], T[2, 3]
     for k in range(pre.shape[0]):
         a = axes[k]
