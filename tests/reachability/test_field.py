@@ -4,7 +4,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from reachgrasp.errors import InputError
-from reachgrasp.reachability.field import ReachabilityField, query_kernel
+from reachgrasp.reachability.field import ReachabilityField, query_kernel, query_value
 from reachgrasp.reachability.grid import preset
 from reachgrasp.reachability.sdf import compute_sdf
 from reachgrasp.transforms import matrix_to_quat, pose_from_xyz_rpy
@@ -143,6 +143,21 @@ def test_public_kernel_matches_batched_queries():
     query_kernel(P, 0, 30, *FIELD.kernel_args(), True, vals, grads)
     np.testing.assert_array_equal(vals, v_ref)
     np.testing.assert_array_equal(grads, g_ref)
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.lists(st.floats(-0.5, 1.5), min_size=6, max_size=6),
+       st.lists(st.integers(-2, 2), min_size=3, max_size=3))
+def test_scalar_query_equals_batched_value(u, turns):
+    """The allocation-free one-pose query (used by the annealing energy) gives the batched
+    value inside and outside the node box, with angles any number of turns away."""
+    p = interior_pose(np.clip(u, 0, 1))
+    p[:3] = SPEC.mins[:3] + np.asarray(u[:3]) * (np.array(SPEC.shape[:3]) - 1) * SPEC.steps[:3]
+    p[3:] += 2 * np.pi * np.asarray(turns)
+    v = query_value(*p, *FIELD.kernel_args())
+    assert v == pytest.approx(float(FIELD.value(p)), abs=1e-12)
+    if np.any(np.abs(np.asarray(u[:3]) - 0.5) > 0.5 + 1e-6):  # outside the node box
+        assert v < -FIELD.outside_cap
 
 
 def test_matches_scipy_multilinear_with_wrapped_angles():

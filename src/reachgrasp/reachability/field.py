@@ -29,7 +29,7 @@ from reachgrasp.errors import InputError
 from reachgrasp.reachability.grid import GridSpec
 from reachgrasp.transforms import matrix_to_rpy, quat_to_matrix
 
-__all__ = ["ReachabilityField", "as_xyzrpy", "query_kernel"]
+__all__ = ["ReachabilityField", "as_xyzrpy", "query_kernel", "query_value"]
 
 
 @njit(cache=True, nogil=True)
@@ -195,6 +195,85 @@ def _query(P, lo, hi, sdf, shape, strides, mins, steps, periodic, cap, want_grad
                     if ex[k] != 0.0:
                         grads[q, k] -= ex[k] * inv[k] / d
         vals[q] = v
+
+
+@njit(cache=True, nogil=True, fastmath=True, inline="always")
+def _axis(p, mn, inv, n, periodic, stride):
+    """One coordinate's cell: (offset of its lower node, offset to the upper node, fraction
+    ``t`` in [0, 1], excess outside the node range in cells), as in :func:`_query`."""
+    f = (p - mn) * inv
+    nf = float(n)
+    if periodic:
+        if f < 0.0 or f >= nf:
+            f = f % nf
+        i0 = int(f)
+        if i0 >= n:
+            i0 = n - 1
+        return i0 * stride, (stride if i0 + 1 < n else -(n - 1) * stride), f - i0, 0.0
+    if n == 1:
+        return 0, 0, 0.0, f
+    e = 0.0
+    if f < 0.0:
+        e = f
+        f = 0.0
+    elif f > nf - 1.0:
+        e = f - (nf - 1.0)
+        f = nf - 1.0
+    i0 = int(f)
+    if i0 > n - 2:
+        i0 = n - 2
+    return i0 * stride, stride, f - i0, e
+
+
+@njit(cache=True, nogil=True, fastmath=True, inline="always")
+def _l5(sdf, o, d5, t5):
+    v0 = np.float64(sdf[o])
+    return v0 + t5 * (np.float64(sdf[o + d5]) - v0)
+
+
+@njit(cache=True, nogil=True, fastmath=True, inline="always")
+def _l4(sdf, o, d4, d5, t4, t5):
+    v0 = _l5(sdf, o, d5, t5)
+    return v0 + t4 * (_l5(sdf, o + d4, d5, t5) - v0)
+
+
+@njit(cache=True, nogil=True, fastmath=True, inline="always")
+def _l3(sdf, o, d3, d4, d5, t3, t4, t5):
+    v0 = _l4(sdf, o, d4, d5, t4, t5)
+    return v0 + t3 * (_l4(sdf, o + d3, d4, d5, t4, t5) - v0)
+
+
+@njit(cache=True, nogil=True, fastmath=True, inline="always")
+def _l2(sdf, o, d2, d3, d4, d5, t2, t3, t4, t5):
+    v0 = _l3(sdf, o, d3, d4, d5, t3, t4, t5)
+    return v0 + t2 * (_l3(sdf, o + d2, d3, d4, d5, t3, t4, t5) - v0)
+
+
+@njit(cache=True, nogil=True, fastmath=True, inline="always")
+def _l1(sdf, o, d1, d2, d3, d4, d5, t1, t2, t3, t4, t5):
+    v0 = _l2(sdf, o, d2, d3, d4, d5, t2, t3, t4, t5)
+    return v0 + t1 * (_l2(sdf, o + d1, d2, d3, d4, d5, t2, t3, t4, t5) - v0)
+
+
+@njit(cache=True, nogil=True, fastmath=True)
+def query_value(x, y, z, roll, pitch, yaw, sdf, shape, strides, mins, steps, periodic, cap):
+    """Value at one pose (x, y, z in m, ZYX roll, pitch, yaw in rad; robot frame), equal to
+    :data:`query_kernel`'s; the arguments after the pose are those of
+    :meth:`ReachabilityField.kernel_args`. Scalar code that allocates nothing, for kernels
+    that query once per call (the annealing energy)."""
+    b0, d0, t0, e0 = _axis(x, mins[0], 1.0 / steps[0], shape[0], periodic[0], strides[0])
+    b1, d1, t1, e1 = _axis(y, mins[1], 1.0 / steps[1], shape[1], periodic[1], strides[1])
+    b2, d2, t2, e2 = _axis(z, mins[2], 1.0 / steps[2], shape[2], periodic[2], strides[2])
+    b3, d3, t3, e3 = _axis(roll, mins[3], 1.0 / steps[3], shape[3], periodic[3], strides[3])
+    b4, d4, t4, e4 = _axis(pitch, mins[4], 1.0 / steps[4], shape[4], periodic[4], strides[4])
+    b5, d5, t5, e5 = _axis(yaw, mins[5], 1.0 / steps[5], shape[5], periodic[5], strides[5])
+    o = b0 + b1 + b2 + b3 + b4 + b5
+    v0 = _l1(sdf, o, d1, d2, d3, d4, d5, t1, t2, t3, t4, t5)
+    v = v0 + t0 * (_l1(sdf, o + d0, d1, d2, d3, d4, d5, t1, t2, t3, t4, t5) - v0)
+    dd = e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3 + e4 * e4 + e5 * e5
+    if dd > 0.0:
+        v = min(v, -cap) - np.sqrt(dd)
+    return v
 
 
 #: Public name of the compiled per-pose kernel, for numba code that queries the field inline:

@@ -23,29 +23,48 @@ from reachgrasp.errors import InputError
 from reachgrasp.grasping.energies.base import Energy, EnergyKernel, energy_kernel, register_energy
 from reachgrasp.grasping.energies.contact import contact_energy, contact_energy_kernel
 from reachgrasp.grasping.energies.potential import potential_energy, potential_energy_kernel
-from reachgrasp.reachability.field import ReachabilityField, query_kernel
-from reachgrasp.robots.kinematics import _mul as compose
+from reachgrasp.reachability.field import ReachabilityField, query_value
 
 __all__ = ["ReachabilityEnergy"]
 
 
-@nb.njit(cache=True)
-def _xyzrpy_row(M, P):
-    """Row 0 of ``P`` = x, y, z, ZYX roll, pitch, yaw of the 4x4 pose ``M``."""
-    P[0, 0] = M[0, 3]
-    P[0, 1] = M[1, 3]
-    P[0, 2] = M[2, 3]
-    P[0, 3] = np.arctan2(M[2, 1], M[2, 2])
-    P[0, 4] = np.arctan2(-M[2, 0], np.sqrt(M[0, 0] * M[0, 0] + M[1, 0] * M[1, 0]))
-    P[0, 5] = np.arctan2(M[1, 0], M[0, 0])
+@nb.njit(cache=True, inline="always")
+def _row(W, w, T, i):
+    """Row ``i`` (4 scalars) of ``W @ T``, ``W`` a 4x4 rigid transform stored flat at
+    ``W[w:w + 16]``."""
+    a0, a1, a2, a3 = W[w + 4 * i], W[w + 4 * i + 1], W[w + 4 * i + 2], W[w + 4 * i + 3]
+    return (a0 * T[0, 0] + a1 * T[1, 0] + a2 * T[2, 0], a0 * T[0, 1] + a1 * T[1, 1] + a2 * T[2, 1],
+            a0 * T[0, 2] + a1 * T[1, 2] + a2 * T[2, 2],
+            a0 * T[0, 3] + a1 * T[1, 3] + a2 * T[2, 3] + a3)
+
+
+@nb.njit(cache=True, inline="always")
+def _link_xyzrpy(W, w, T, H, h):
+    """x, y, z, ZYX roll, pitch, yaw of ``W @ T @ H`` (``W``, ``H`` flat 4x4 at offsets
+    ``w``, ``h``; ``T`` 4x4), in scalars."""
+    a0, a1, a2, a3 = _row(W, w, T, 0)
+    b0, b1, b2, b3 = _row(W, w, T, 1)
+    c0, c1, c2, c3 = _row(W, w, T, 2)
+    m00 = a0 * H[h] + a1 * H[h + 4] + a2 * H[h + 8]
+    m10 = b0 * H[h] + b1 * H[h + 4] + b2 * H[h + 8]
+    m20 = c0 * H[h] + c1 * H[h + 4] + c2 * H[h + 8]
+    m21 = c0 * H[h + 1] + c1 * H[h + 5] + c2 * H[h + 9]
+    m22 = c0 * H[h + 2] + c1 * H[h + 6] + c2 * H[h + 10]
+    return (a0 * H[h + 3] + a1 * H[h + 7] + a2 * H[h + 11] + a3,
+            b0 * H[h + 3] + b1 * H[h + 7] + b2 * H[h + 11] + b3,
+            c0 * H[h + 3] + c1 * H[h + 7] + c2 * H[h + 11] + c3,
+            np.arctan2(m21, m22), np.arctan2(-m20, np.sqrt(m00 * m00 + m10 * m10)),
+            np.arctan2(m10, m00))
+
+
+_EYE16 = np.eye(4).ravel()
 
 
 @nb.njit(cache=True)
-def _link_sdf(Tw, H, P, flat, shape, strides, mins, steps, periodic, cap, v, g):
-    """SDF at the link pose ``Tw @ H``: ZYX rpy of the product, then the 6-D query."""
-    _xyzrpy_row(Tw @ H, P)
-    query_kernel(P, 0, 1, flat, shape, strides, mins, steps, periodic, cap, False, v, g)
-    return v[0]
+def _link_sdf(Tw, H, flat, shape, strides, mins, steps, periodic, cap):
+    """SDF at the link pose ``Tw @ H`` (``H`` flat, 16)."""
+    x, y, z, r, p, yw = _link_xyzrpy(_EYE16, 0, Tw, H, 0)
+    return query_value(x, y, z, r, p, yw, flat, shape, strides, mins, steps, periodic, cap)
 
 
 # kernel data layout: fp = [T_world_object (16), T_hand_link (16), a1, a2, a3, offset,
@@ -57,16 +76,10 @@ _STEPS = 43
 
 @energy_kernel
 def _kernel(fp, tab, ip, T, dofs, dist, cos, points, normals, mu, terms):
-    A = np.empty((4, 4))
-    M = np.empty((4, 4))
-    compose(fp[0:16].reshape((4, 4)), T, A)  # T_world_object @ T_object_hand
-    compose(A, fp[16:32].reshape((4, 4)), M)  # ... @ T_hand_link
-    P = np.empty((1, 6))
-    _xyzrpy_row(M, P)
-    v = np.empty(1)
-    query_kernel(P, 0, 1, tab, ip[0:6], ip[6:12], fp[_MINS:_MINS + 6], fp[_STEPS:_STEPS + 6],
-                 ip[12:18], fp[36], False, v, np.empty((0, 6)))
-    R = v[0] - fp[35]
+    # T_world_object @ T_object_hand @ T_hand_link, then its SDF value; no allocation
+    x, y, z, r, p, yw = _link_xyzrpy(fp, 0, T, fp, 16)
+    R = query_value(x, y, z, r, p, yw, tab, ip[0:6], ip[6:12], fp[_MINS:_MINS + 6],
+                    fp[_STEPS:_STEPS + 6], ip[12:18], fp[36]) - fp[35]
     terms[2] = R
     if R > 0:
         p = potential_energy_kernel(dist, cos, normals, mu)
@@ -109,9 +122,7 @@ class ReachabilityEnergy(Energy):
         self.a1, self.a2, self.a3 = float(a1), float(a2), float(a3)
         self.offset = float(offset)
         self._H = np.ascontiguousarray(self.hand_to_link)
-        self._P = np.empty((1, 6))
-        self._v = np.empty(1)
-        self._g = np.empty((0, 6))
+        self._Hf = self._H.ravel()
         self._kargs = field.kernel_args()
         self._T_world_object = np.eye(4)
 
@@ -135,15 +146,15 @@ class ReachabilityEnergy(Energy):
 
     def reachability(self, T_link: np.ndarray) -> float:
         """Interpolated SDF value (grid-cell units) at a link pose (4x4, robot frame)."""
-        return self._sdf(np.ascontiguousarray(T_link, float), np.eye(4))
+        return self._sdf(np.ascontiguousarray(T_link, float), _EYE16)
 
     def _sdf(self, T_world_hand: np.ndarray, H: np.ndarray) -> float:
-        return float(_link_sdf(T_world_hand, H, self._P, *self._kargs, self._v,
-                               self._g)) - self.offset
+        """``H`` flat (16,)."""
+        return float(_link_sdf(T_world_hand, H, *self._kargs)) - self.offset
 
     def evaluate(self, state) -> float:
         R = state.term("reachability",
-                       lambda s: self._sdf(np.ascontiguousarray(s.pose_world), self._H))
+                       lambda s: self._sdf(np.ascontiguousarray(s.pose_world), self._Hf))
         if R > 0:
             P = potential_energy(state)
             if P < 0:
