@@ -9,6 +9,7 @@ fraction and planning time per method and step count, and draws a plot like Fig.
 
     python benchmarks/reachable_fraction.py            # full study
     python benchmarks/reachable_fraction.py --quick    # small subset, a few minutes
+    python benchmarks/reachable_fraction.py --rows reachable_fraction.json   # redraw only
 """
 
 from __future__ import annotations
@@ -39,12 +40,16 @@ def main():
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--quick", action="store_true", help="4 scenes per robot, 10,000 steps")
     ap.add_argument("--out", default="reachable_fraction")
+    ap.add_argument("--rows", help="table and plot from a previous run's JSON, no planning")
     args = ap.parse_args()
     if args.quick:
         args.scenes, args.steps = 4, [10000]
     names = [n for n in bundled_scenes() if not n.endswith("/crowded")]
-    rows = []
-    for robot in args.robots:
+    rows = json.loads(Path(args.rows).read_text()) if args.rows else []
+    if args.rows:
+        args.robots = list(dict.fromkeys(r["robot"] for r in rows))
+        args.steps = sorted({r["steps"] for r in rows})
+    for robot in [] if args.rows else args.robots:
         mine = [n for n in names if n.startswith(robot + "/")]
         # spread the subset over objects and poses
         pick = mine if args.scenes >= len(mine) else [mine[i] for i in np.linspace(
@@ -69,7 +74,8 @@ def main():
                           f"fc {r['force_closure']:.2f} plan {r['plan_seconds']:.2f} s",
                           flush=True)
     out = Path(args.out)
-    out.with_suffix(".json").write_text(json.dumps(rows, indent=1))
+    if not args.rows:
+        out.with_suffix(".json").write_text(json.dumps(rows, indent=1))
     print(f"\n{'robot':16} {'method':18} {'steps':>6} {'scenes':>6} {'reachable':>9} "
           f"{'paper@10K':>9} {'force cl.':>9} {'plan s (median)':>15}")
     for robot in args.robots:
@@ -98,6 +104,8 @@ def main():
                            and r["method"] == label and r["steps"] == s]) for s in args.steps]
             ax.plot(args.steps, ys, "o-", label=label)
         ax.set_xscale("log")
+        ax.set_xticks(args.steps, [f"{s:,}" for s in args.steps])
+        ax.minorticks_off()
         ax.set_ylim(0, 1.02)
         ax.set_xlabel("annealing steps")
         ax.set_ylabel("fraction of returned grasps reachable (true IK)")

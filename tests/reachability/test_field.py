@@ -5,7 +5,7 @@ from hypothesis import strategies as st
 
 from reachgrasp.errors import InputError
 from reachgrasp.reachability.field import ReachabilityField, query_kernel, query_value
-from reachgrasp.reachability.grid import preset
+from reachgrasp.reachability.grid import GridSpec, preset
 from reachgrasp.reachability.sdf import compute_sdf
 from reachgrasp.transforms import matrix_to_quat, pose_from_xyz_rpy
 
@@ -145,19 +145,30 @@ def test_public_kernel_matches_batched_queries():
     np.testing.assert_array_equal(grads, g_ref)
 
 
-@settings(max_examples=80, deadline=None)
+# angle axes that are not periodic: roll a single node, pitch four nodes over [-1, 0.5] rad
+PARTIAL = GridSpec(0.0, 1.2, 0.2, -0.6, 0.6, 0.2, 0.0, 1.0, 0.2, 0.0, 0.5, 0.5, -1.0, 1.0, 0.5,
+                   -np.pi, np.pi, np.pi / 2)
+PARTIAL_FIELD = ReachabilityField(PARTIAL, RNG.normal(size=PARTIAL.shape).astype(np.float32))
+
+
+@settings(max_examples=120, deadline=None)
 @given(st.lists(st.floats(-0.5, 1.5), min_size=6, max_size=6),
-       st.lists(st.integers(-2, 2), min_size=3, max_size=3))
-def test_scalar_query_equals_batched_value(u, turns):
+       st.lists(st.integers(-2, 2), min_size=3, max_size=3), st.booleans())
+def test_scalar_query_equals_batched_value(u, turns, partial):
     """The allocation-free one-pose query (used by the annealing energy) gives the batched
-    value inside and outside the node box, with angles any number of turns away."""
-    p = interior_pose(np.clip(u, 0, 1))
-    p[:3] = SPEC.mins[:3] + np.asarray(u[:3]) * (np.array(SPEC.shape[:3]) - 1) * SPEC.steps[:3]
-    p[3:] += 2 * np.pi * np.asarray(turns)
-    v = query_value(*p, *FIELD.kernel_args())
-    assert v == pytest.approx(float(FIELD.value(p)), abs=1e-12)
-    if np.any(np.abs(np.asarray(u[:3]) - 0.5) > 0.5 + 1e-6):  # outside the node box
-        assert v < -FIELD.outside_cap
+    value inside and outside the node box, with periodic angles any number of turns away,
+    and on non-periodic and single-node angle axes."""
+    f = PARTIAL_FIELD if partial else FIELD
+    spec = f.spec
+    u = np.asarray(u)
+    p = spec.mins + u * (np.array(spec.shape) - 1) * spec.steps
+    p[3] += u[3] - 0.5  # the single-node roll axis of PARTIAL is left on both sides
+    per = np.array(spec.periodic[3:])
+    p[3:] += np.where(per, 2 * np.pi * np.asarray(turns), 0.0)
+    v = query_value(*p, *f.kernel_args())
+    assert v == pytest.approx(float(f.value(p)), abs=1e-12)
+    if np.any(np.abs(u[:3] - 0.5) > 0.5 + 1e-6):  # outside the node box
+        assert v < -f.outside_cap
 
 
 def test_matches_scipy_multilinear_with_wrapped_angles():

@@ -144,8 +144,10 @@ def propose(cur, lo, hi, jump, circ, T, max_tries, com, A_inv,
     arrays) or ``-max_tries`` when every try collided.
 
     Compiled without numba's reference counting (``_nrt=False``): the step and every kernel it
-    calls allocate nothing, which the compiler enforces, and the chain avoids ~60 atomic
-    reference-count updates per call (measured; they cost ~15% of a chain).
+    calls allocate nothing, and the chain avoids ~60 atomic reference-count updates per call
+    (measured; they cost ~15% of a chain). numba refuses an allocation in a callee only when
+    the callee is first compiled from here (it inherits the flag); one already compiled with
+    reference counting for the same types is reused as it is, so the rule is kept by review.
     """
     for t in range(max_tries):
         if T > 0.0:

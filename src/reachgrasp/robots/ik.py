@@ -188,8 +188,9 @@ def _solve_one(Tt, seed_q, has_seed, rng_state, origins, axes, kinds, var, mult,
                pair_s, pair_e, q_out, work):
     """Solve one target ``Tt``; returns (success, position error, rotation error, starts).
 
-    ``work`` holds the scratch arrays of :func:`_ik_work`: the solver allocates nothing and
-    runs without numba's reference counting (``_nrt=False``, enforced by the compiler).
+    ``work`` holds the scratch arrays of :func:`_ik_work`. The solver allocates nothing and
+    its own code runs without numba's reference counting (``_nrt=False``); the kinematics
+    and collision kernels it calls are allocation-free as well.
     """
     frames, pre, frames_c, pre_c, T, Tc, Jac, e, ec, q, qc, A, y, world_c, inv_e, _Ft = work
     J = origins.shape[0]
@@ -319,7 +320,7 @@ def _solve_range(lo, hi, Ts, seeds, has_seed, base_seed, skip, origins, axes, ki
                  col_restarts, w, check_col, s_frame, s_centre, s_radius, e_frame, e_kind,
                  e_params, e_pose, pair_s, pair_e, tip_inv, e_inv, ts_s, ts_e, rs_s, rs_e, q_out,
                  ok, perr, rerr, att, work):
-    """Targets ``lo:hi`` with one set of scratch arrays; no allocation, no reference counts."""
+    """Targets ``lo:hi`` with one set of scratch arrays (no allocation, ``_nrt=False``)."""
     Ft = work[15]
     for i in range(lo, hi):
         rejected = skip[i]
@@ -487,12 +488,19 @@ class IKSolver:
                      self.model.upper, self.model.continuous, s.position_tolerance,
                      s.rotation_tolerance, s.max_iterations, s.restarts, s.collision_restarts,
                      s.rotation_weight, check, *cargs, tip_inv, e_inv, ts_s, ts_e, rs_s, rs_e, q,
-                     ok, pe, re, att, _CHUNK)
+                     ok, pe, re, att, _chunk(N))
         return IKResult(ok, q, pe, re, att)
 
 
 _WS_CACHE: dict = {}
-_CHUNK = 64  # targets per scratch set / parallel work item
+
+
+def _chunk(n: int) -> int:
+    """Targets per parallel work item (and scratch set): up to 64, and at least four items
+    per thread so that small batches still use every thread. Results do not depend on it."""
+    return max(1, min(64, -(-n // (4 * nb.get_num_threads()))))
+
+
 _DIR_VOXEL = 0.1  # m, position voxel of the direction mask
 _N_POLAR, _N_AZIM = 8, 16
 
