@@ -21,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
+from reachgrasp.grasping.planner import PlannerConfig
 from reachgrasp.grasping.scene import bundled_scenes, load_scene
 from reachgrasp.grasping.scene_planning import plan_scene, prepare
 
@@ -41,11 +42,14 @@ def main():
     ap.add_argument("--quick", action="store_true", help="4 scenes per robot, 10,000 steps")
     ap.add_argument("--out", default="reachable_fraction")
     ap.add_argument("--rows", help="table and plot from a previous run's JSON, no planning")
+    ap.add_argument("--restarts", type=int, default=None,
+                    help="planner restart rounds (default: the planner's, 1)")
     args = ap.parse_args()
     if args.quick:
         args.scenes, args.steps = 4, [10000]
     names = [n for n in bundled_scenes() if not n.endswith("/crowded")]
     rows = json.loads(Path(args.rows).read_text()) if args.rows else []
+    cfg = None if args.restarts is None else PlannerConfig(restarts=args.restarts)
     if args.rows:
         args.robots = list(dict.fromkeys(r["robot"] for r in rows))
         args.steps = sorted({r["steps"] for r in rows})
@@ -60,7 +64,7 @@ def main():
                 for steps in args.steps:
                     t = time.perf_counter()
                     res = plan_scene(ps, energy=energy, embed=embed, steps=steps,
-                                     seed=args.seed + si, select=select)
+                                     seed=args.seed + si, select=select, config=cfg)
                     rows.append(dict(robot=robot, scene=name, method=label, steps=steps,
                                      reachable=res.extras["reachable_fraction"],
                                      n=len(res.grasps),

@@ -63,6 +63,19 @@ def test_threaded_and_speculative_chains_equal_sequential(obj):
     assert par.extras["chains_run"] == 4  # the restart round ran alongside the first
 
 
+def test_restart_rounds_run_in_pairs_with_the_same_result():
+    """With three restarts, rounds 2 and 3 run together as rounds 0 and 1 do; the grasps are
+    those of running every round one after the other."""
+    cfg = dict(steps=300, candidates=20, restarts=3)
+    seq = GraspPlanner("fetch_gripper", "sphere:0.08", config=PlannerConfig(
+        **cfg, processes=1, finalize_threads=1)).plan()
+    par = GraspPlanner("fetch_gripper", "sphere:0.08", config=PlannerConfig(
+        **cfg, processes=2, finalize_threads=2)).plan()
+    assert seq.extras["restarts_used"] == par.extras["restarts_used"] == 3  # never closure
+    assert _summary(seq) == _summary(par)
+    assert seq.extras["chains_run"] == 4 and par.extras["chains_run"] == 4
+
+
 def test_restart_runs_only_while_force_closure_is_short():
     # a sphere too big for the Fetch gripper: never force closure, so the restart runs
     big = GraspPlanner("fetch_gripper", "sphere:0.08",

@@ -112,20 +112,20 @@ class GraspPlanner:
         anneal_s = 0.0
         rounds = [[seed + 1000 * r + i for i in range(cfg.chains)]
                   for r in range(cfg.restarts + 1)]
-        # with a compiled energy and a spare core, the first restart runs alongside the first
-        # round (threads); it is used only if the first round falls short
+        # with a compiled energy and a spare core, rounds run in pairs (threads): round r + 1
+        # alongside round r, used only if round r falls short
         speculative = (cfg.restarts >= 1 and self.energy.kernel() is not None
                        and (cfg.processes or os.cpu_count() or 1) >= 2 * cfg.chains)
         ready: dict[int, list[ChainResult]] = {}
-        ran = 0  # chains run, including a speculative one left unused
+        ran = 0  # chains run, including a speculative round left unused
         for r in range(cfg.restarts + 1):
             if r in ready:
                 new = ready.pop(r)
-            elif r == 0 and speculative:
+            elif speculative and r < cfg.restarts:
                 t = time.perf_counter()
-                both = self._run_chains(steps, rounds[0] + rounds[1])
+                both = self._run_chains(steps, rounds[r] + rounds[r + 1])
                 anneal_s += time.perf_counter() - t
-                new, ready[1] = both[:cfg.chains], both[cfg.chains:]
+                new, ready[r + 1] = both[:cfg.chains], both[cfg.chains:]
                 ran += len(both)
             else:
                 t = time.perf_counter()
