@@ -42,14 +42,15 @@ def main():
     ap.add_argument("--quick", action="store_true", help="4 scenes per robot, 10,000 steps")
     ap.add_argument("--out", default="reachable_fraction")
     ap.add_argument("--rows", help="table and plot from a previous run's JSON, no planning")
-    ap.add_argument("--restarts", type=int, default=None,
-                    help="planner restart rounds (default: the planner's, 1)")
+    ap.add_argument("--restarts", type=int, default=1, help="planner restart rounds")
+    ap.add_argument("--approach-retry", action="store_true",
+                    help="the planner's approach retry (PlannerConfig.approach_retry)")
     args = ap.parse_args()
     if args.quick:
         args.scenes, args.steps = 4, [10000]
     names = [n for n in bundled_scenes() if not n.endswith("/crowded")]
     rows = json.loads(Path(args.rows).read_text()) if args.rows else []
-    cfg = None if args.restarts is None else PlannerConfig(restarts=args.restarts)
+    cfg = PlannerConfig(restarts=args.restarts, approach_retry=args.approach_retry)
     if args.rows:
         args.robots = list(dict.fromkeys(r["robot"] for r in rows))
         args.steps = sorted({r["steps"] for r in rows})

@@ -5,6 +5,7 @@ import pytest
 
 from reachgrasp.grasping.contacts import (
     CollisionWorld,
+    approach_to_contact,
     autograsp,
     is_legal,
     table_plane,
@@ -118,6 +119,27 @@ def test_barrett_wraps_a_cylinder_in_force_closure(barrett):
                    np.array([c.normal for c in ag.contacts]),
                    np.array([c.mu for c in ag.contacts]), cyl.center_of_mass, cyl.max_radius)
     assert q.epsilon > 0
+
+
+@pytest.mark.parametrize("standoff", [0.045, 0.06, 0.075])
+def test_approach_to_contact_stops_just_before_the_object(barrett, standoff):
+    cyl = load_object("cylinder:0.03:0.3")
+    world = CollisionWorld(cyl)
+    T = np.eye(4)
+    T[:3, :3] = np.column_stack([[0, 0, 1], [0, 1, 0], [-1, 0, 0]])  # palm +z toward -x
+    T[:3, 3] = [0.03 + standoff, 0, 0.15]
+    q = barrett.joint_values(np.zeros(4))
+    T2, moved = approach_to_contact(barrett, world, T, q, step=0.004, max_distance=0.1)
+    assert 0 < moved <= standoff + 1e-9  # the palm face may end touching
+    np.testing.assert_allclose(T2[:3, :3], T[:3, :3])
+    np.testing.assert_allclose(T2[:3, 3] - T[:3, 3], [-moved, 0, 0], atol=1e-12)
+    assert is_legal(barrett, world, T2, q)
+    T3 = T2.copy()
+    T3[0, 3] -= 0.004  # one more step collides
+    assert not is_legal(barrett, world, T3, q)
+    # already touching: nothing to do
+    T4, moved4 = approach_to_contact(barrett, world, T3 + 0.0, q)
+    assert moved4 == 0.0 and np.array_equal(T4, T3)
 
 
 def test_numba_obstacle_distances_match_geometry_shapes():

@@ -129,3 +129,32 @@ def test_admissible_grasps_come_first():
     keys = [("contact" not in g.terms, not g.force_closure, g.energy) for g in res.grasps]
     assert keys == sorted(keys)
     assert not keys[0][0]  # some admissible grasp exists and leads
+
+
+def test_approach_retry_closes_a_standoff_grasp():
+    """A Barrett pre-grasp 10 cm off a cylinder's surface is not in force closure when closed
+    where it is; with the approach retry the hand first moves in along its approach
+    direction (4 cm, the limit), then closes, and the grasp is in closure. Without the retry
+    the grasp is GraspIt's."""
+    from reachgrasp.grasping.search_state import SearchState
+
+    T = np.eye(4)
+    T[:3, :3] = np.column_stack([[0, 0, 1], [0, 1, 0], [-1, 0, 0]])
+    T[:3, 3] = [0.13, 0, 0.15]  # object frame: the cylinder (r 0.03) spans z 0..0.3 m
+    grasps = {}
+    for retry in (False, True):
+        planner = GraspPlanner("barrett", "cylinder:0.03:0.3",
+                               config=PlannerConfig(approach_retry=retry))
+        hand = planner.hand
+        d = np.zeros(hand.n_dofs)
+        state = SearchState(np.zeros(6), T.copy(), d, hand.joint_values(d), None,
+                            planner.context)
+        grasps[retry] = planner.finalize(0.0, state)
+    plain, retried = grasps[False], grasps[True]
+    assert not plain.force_closure and np.array_equal(plain.pose_object, T)
+    assert "approach_m" not in plain.terms
+    assert retried.force_closure
+    moved = retried.terms["approach_m"]
+    assert moved == pytest.approx(0.04)
+    np.testing.assert_allclose(retried.pose_object[:3, 3], T[:3, 3] + [-moved, 0, 0],
+                               atol=1e-12)

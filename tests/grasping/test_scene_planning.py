@@ -171,6 +171,22 @@ def test_compiled_reachability_energy_equals_evaluate(prepared, x, y, z, yaw, se
         assert v == pytest.approx(s.terms[name], rel=1e-9, abs=1e-9)
 
 
+@settings(max_examples=30, deadline=None)
+@given(st.floats(0.1, 1.1), st.floats(-0.6, 0.6), st.floats(0.1, 1.0), st.floats(-3, 3),
+       st.floats(-0.05, 0.05))
+def test_rescore_recomputes_reachability_at_the_moved_pose(prepared, x, y, z, yaw, dz):
+    """The approach retry moves the hand; ``rescore`` gives the moved pose's SDF term and
+    keeps the other terms."""
+    Tw = pose_from_xyz_rpy(np.array([x, y, z]), np.array([0.0, 0.0, yaw]))
+    e = ReachabilityEnergy(prepared.field(), prepared.hand_to_link)
+    e.bind(PlanningContext(hand=None, obj=None, world=None, object_pose_world=Tw))
+    T = pose_from_xyz_rpy(np.array([0.0, 0.0, 0.1 + dz]), np.array([0.2, -0.3, 0.5]))
+    out = e.rescore({"reachability": 123.0, "potential": -0.5}, T)
+    assert out["potential"] == -0.5
+    assert out["reachability"] == pytest.approx(
+        e.reachability(Tw @ T @ prepared.hand_to_link), abs=1e-9)
+
+
 def test_sa_ours_finds_reachable_grasps_and_truth_is_real(prepared):
     ours = plan_scene(prepared, energy="reachability", steps=3000, seed=1)
     cp = plan_scene(prepared, energy="contact_potential", steps=3000, seed=1)

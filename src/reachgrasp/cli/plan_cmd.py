@@ -68,6 +68,10 @@ def add_plan_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--restarts", type=int, default=1,
                    help="extra chains run while fewer than --best force-closure grasps "
                         "were found (default 1; 0 = one chain like GraspIt)")
+    p.add_argument("--approach-retry", action="store_true",
+                   help="move an admissible candidate that is not in force closure along the "
+                        "approach direction until just before contact and close the hand "
+                        "again (off by default: GraspIt's rule)")
     p.add_argument("--select", choices=["verified", "energy"], default="verified",
                    help="with --scene: 'verified' (default) checks twice --best grasps by "
                         "collision-aware IK and returns the reachable ones first; 'energy' "
@@ -100,7 +104,7 @@ def build_planner(args: argparse.Namespace):
     cfg = PlannerConfig(steps=args.steps, seed=args.seed, schedule=SCHEDULES[args.schedule],
                         chains=args.chains, processes=args.processes, best_size=args.best,
                         candidates=max(args.candidates, args.best),
-                        restarts=max(0, args.restarts))
+                        restarts=max(0, args.restarts), approach_retry=args.approach_retry)
     return GraspPlanner(hand, obj, args.energy, table=args.table, config=cfg)
 
 

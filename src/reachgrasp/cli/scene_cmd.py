@@ -75,7 +75,8 @@ def run_plan_scene(args) -> int:
     ps = prepare(scene, arm_rule=not args.no_arm_rule)
     cfg = PlannerConfig(steps=args.steps, seed=args.seed, schedule=SCHEDULES[args.schedule],
                         chains=args.chains, processes=args.processes, best_size=args.best,
-                        candidates=max(args.candidates, args.best))
+                        candidates=max(args.candidates, args.best),
+                        restarts=max(0, args.restarts), approach_retry=args.approach_retry)
     res = plan_scene(ps, energy=energy, embed=not args.no_embed, steps=args.steps,
                      seed=args.seed, config=cfg, select=args.select)
     d = result_dict(res, ps)

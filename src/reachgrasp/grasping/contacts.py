@@ -512,6 +512,27 @@ def is_legal(hand, world: CollisionWorld, T_hand: np.ndarray, q: np.ndarray) -> 
                              *world.prims, world.collision_tol)
 
 
+def approach_to_contact(hand, world: CollisionWorld, T_hand: np.ndarray, q: np.ndarray,
+                        step: float = 0.004, max_distance: float = 0.04) -> tuple[np.ndarray,
+                                                                                   float]:
+    """Move the hand (joint values ``q`` held) along its approach direction in steps of
+    ``step`` (m) while it stays collision-free, up to ``max_distance`` (m).
+
+    Returns the last collision-free pose (4x4, the frame of ``T_hand``) and the distance
+    moved (m; 0.0 and ``T_hand`` itself when the first step already collides).
+    """
+    T0 = np.asarray(T_hand, dtype=float)
+    d = T0[:3, :3] @ hand.approach[:3, 2]
+    best, moved = T0.copy(), 0.0
+    for k in range(1, int(round(max_distance / step)) + 1):
+        T = T0.copy()
+        T[:3, 3] += d * (k * step)
+        if not is_legal(hand, world, T, q):
+            break
+        best, moved = T, k * step
+    return best, moved
+
+
 @dataclass
 class AutograspResult:
     """Hand closed until each link touched: DOF and joint values, and the real contacts."""

@@ -22,7 +22,13 @@ from reachgrasp.grasping.annealing import (
     ChainResult,
     run_chain,
 )
-from reachgrasp.grasping.contacts import CollisionWorld, autograsp, hand_mu, table_plane
+from reachgrasp.grasping.contacts import (
+    CollisionWorld,
+    approach_to_contact,
+    autograsp,
+    hand_mu,
+    table_plane,
+)
 from reachgrasp.grasping.energies import Energy, get_energy
 from reachgrasp.grasping.hands import Hand, load_hand
 from reachgrasp.grasping.objects import GraspObject, load_object
@@ -63,6 +69,11 @@ class PlannerConfig:
     contact_points: int = 2
     #: threads that autograsp and score candidates (None: up to 4, one per core)
     finalize_threads: int | None = None
+    #: a candidate admissible to the energy but not in force closure after autograsp is
+    #: moved along the hand's approach direction until just before contact (4 mm steps, up
+    #: to 4 cm) and autograsped again; kept when that grasp is in force closure and still
+    #: admissible (off: GraspIt's rule)
+    approach_retry: bool = False
 
 
 class GraspPlanner:
@@ -238,18 +249,34 @@ class GraspPlanner:
             dofs, joints, contacts = ag.dofs, ag.joints, ag.contacts
         else:
             dofs, joints, contacts = state.dofs.copy(), state.joints.copy(), []
-        if contacts:
-            q = epsilon_6d(np.array([c.point for c in contacts]),
-                           np.array([c.normal for c in contacts]),
-                           np.array([c.mu for c in contacts]), self.obj.center_of_mass,
-                           self.obj.max_radius, self.config.n_edges)
-            eps, vol = q.epsilon, q.volume
-        else:
-            eps, vol = -1.0, 0.0
+        eps, vol = self._epsilon(contacts)
+        terms = dict(state.terms)
+        if (self.config.approach_retry and self.config.autograsp and eps <= 0
+                and self.energy.admissible(terms)):
+            T2, moved = approach_to_contact(self.hand, self.world, T, state.joints)
+            if moved > 0:
+                ag = autograsp(self.hand, self.world, T2, state.dofs,
+                               max_points_per_link=self.config.contact_points)
+                eps2, vol2 = self._epsilon(ag.contacts)
+                terms2 = self.energy.rescore(terms, T2)
+                if eps2 > 0 and self.energy.admissible(terms2):
+                    T, dofs, joints, contacts = T2, ag.dofs, ag.joints, ag.contacts
+                    eps, vol, terms = eps2, vol2, terms2
+                    terms["approach_m"] = moved
         return Grasp(pose_object=T, pose_world=self.context.object_pose_world @ T,
                      pregrasp_dofs=state.dofs.copy(), dofs=dofs, joints=joints,
                      energy=float(energy), epsilon=float(eps), volume=float(vol),
-                     contacts=contacts, terms=dict(state.terms))
+                     contacts=contacts, terms=terms)
+
+    def _epsilon(self, contacts) -> tuple[float, float]:
+        """6-D epsilon and volume of real contacts (-1, 0 without contacts)."""
+        if not contacts:
+            return -1.0, 0.0
+        q = epsilon_6d(np.array([c.point for c in contacts]),
+                       np.array([c.normal for c in contacts]),
+                       np.array([c.mu for c in contacts]), self.obj.center_of_mass,
+                       self.obj.max_radius, self.config.n_edges)
+        return q.epsilon, q.volume
 
 
 _WORKER_PLANNER: GraspPlanner | None = None

@@ -90,6 +90,12 @@ class Energy(ABC):
         energy, and restarts while fewer than ``best_size`` are admissible and in closure."""
         return True
 
+    def rescore(self, terms: dict, T_object_hand: np.ndarray) -> dict:
+        """Terms of a grasp whose hand was moved to ``T_object_hand`` (4x4, object frame, m)
+        after annealing (the planner's approach retry), for :meth:`admissible`. Default: the
+        terms unchanged; energies with pose-dependent hard requirements recompute them."""
+        return dict(terms)
+
     @abstractmethod
     def evaluate(self, state) -> float:
         """Energy of ``state`` (lower is better); may record terms in ``state.terms``."""

@@ -140,6 +140,13 @@ class ReachabilityEnergy(Energy):
         """Inside the reachable region by the map: ``R > 0`` (SDF above ``offset``)."""
         return terms.get("reachability", 0.0) > 0.0
 
+    def rescore(self, terms: dict, T_object_hand: np.ndarray) -> dict:
+        """``terms`` with ``reachability`` recomputed at the moved hand pose."""
+        out = dict(terms)
+        T = np.ascontiguousarray(self._T_world_object @ np.asarray(T_object_hand, float))
+        out["reachability"] = self._sdf(T, self._Hf)
+        return out
+
     def link_pose(self, state) -> np.ndarray:
         """Reachability link pose in the robot base frame (4x4, m) for ``state``."""
         return state.pose_world @ self.hand_to_link
