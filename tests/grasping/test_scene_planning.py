@@ -268,3 +268,5 @@ def test_plan_and_rank_cli(tmp_path, coarse_reach, capsys):
     assert "either --scene or --object" in capsys.readouterr().err
     assert main(["plan", "--object", "mug", "--no-arm-rule"]) == 2
     assert "only apply with --scene" in capsys.readouterr().err
+    assert main(["plan", "--scene", str(scene), "--table"]) == 2
+    assert "do not apply with --scene" in capsys.readouterr().err

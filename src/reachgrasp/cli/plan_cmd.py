@@ -66,8 +66,9 @@ def add_plan_arguments(p: argparse.ArgumentParser) -> None:
                         "are in force closure) before picking --best (default 80; equal to "
                         "--best for GraspIt's plain rule)")
     p.add_argument("--restarts", type=int, default=1,
-                   help="extra chains run while fewer than --best force-closure grasps "
-                        "were found (default 1; 0 = one chain like GraspIt)")
+                   help="extra annealing rounds run while fewer than --best grasps are in "
+                        "force closure (and, with a scene, inside the reachable region); "
+                        "default 1; 0 = one chain like GraspIt")
     p.add_argument("--approach-retry", action="store_true",
                    help="move an admissible candidate that is not in force closure along the "
                         "approach direction until just before contact and close the hand "

@@ -66,6 +66,9 @@ def run_plan_scene(args) -> int:
     from reachgrasp.grasping.scene_planning import plan_scene, prepare, result_dict
 
     t0 = time.perf_counter()
+    if args.table or args.material != "plastic":
+        raise InputError("--table and --material do not apply with --scene (the scene file "
+                         "gives the table and the object)")
     scene = load_scene(args.scene)
     if args.hand_given and args.hand != scene.hand:
         raise InputError(f"scene '{scene.name}' uses hand '{scene.hand}', not '{args.hand}'")

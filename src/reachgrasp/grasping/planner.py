@@ -56,8 +56,9 @@ class PlannerConfig:
     #: force-closure grasps are found, and the returned grasps are the force-closure ones
     #: first, then by energy. ``candidates == best_size`` is GraspIt's rule.
     candidates: int = 80
-    #: extra chains (seeds ``seed + 1000 i``) run one after the other while fewer than
-    #: ``best_size`` force-closure grasps were found (0 = never; GraspIt runs one chain).
+    #: extra annealing rounds (``chains`` chains each, seeds ``seed + 1000 i + j``) used while
+    #: fewer than ``best_size`` grasps are in force closure and admissible (0 = never; GraspIt
+    #: runs one chain). With a compiled energy and a spare core, rounds run in pairs.
     restarts: int = 1
     chains: int = 1
     processes: int | None = None
@@ -69,10 +70,10 @@ class PlannerConfig:
     contact_points: int = 2
     #: threads that autograsp and score candidates (None: up to 4, one per core)
     finalize_threads: int | None = None
-    #: a candidate admissible to the energy but not in force closure after autograsp is
-    #: moved along the hand's approach direction until just before contact (4 mm steps, up
-    #: to 4 cm) and autograsped again; kept when that grasp is in force closure and still
-    #: admissible (off: GraspIt's rule)
+    #: with ``autograsp``, a candidate admissible to the energy but not in force closure
+    #: after autograsp is moved along the hand's approach direction until just before
+    #: contact (4 mm steps, up to 4 cm) and autograsped again; kept when that grasp is in
+    #: force closure and still admissible (:meth:`Energy.rescore`). Off: GraspIt's rule.
     approach_retry: bool = False
 
 
