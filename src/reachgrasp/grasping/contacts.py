@@ -20,7 +20,7 @@ from reachgrasp.grasping.sdf import sdf_dist, sdf_point
 from reachgrasp.grasping.search_state import coupled_joints
 from reachgrasp.robots.geometry import Box, Capsule, Cylinder, Mesh, Shape, Sphere
 from reachgrasp.robots.kinematics import _mul as compose
-from reachgrasp.robots.kinematics import axis_rotation
+from reachgrasp.robots.kinematics import _mul_joint as mul_joint
 from reachgrasp.transforms import invert
 
 __all__ = ["CollisionWorld", "Contact", "VirtualContactGeometry", "AutograspResult",
@@ -152,19 +152,8 @@ def fk_links(T_root, q, jtype, jparent, jchild, jorigin, jaxis, out):
     for j in range(q.shape[0]):
         C = out[jchild[j]]
         compose(out[jparent[j]], jorigin[j], C)
-        ax, ay, az = jaxis[j, 0], jaxis[j, 1], jaxis[j, 2]
-        if jtype[j] == 1:
-            m00, m01, m02, m10, m11, m12, m20, m21, m22 = axis_rotation(
-                ax, ay, az, np.cos(q[j]), np.sin(q[j]))
-            for i in range(3):
-                a0, a1, a2 = C[i, 0], C[i, 1], C[i, 2]
-                C[i, 0] = a0 * m00 + a1 * m10 + a2 * m20
-                C[i, 1] = a0 * m01 + a1 * m11 + a2 * m21
-                C[i, 2] = a0 * m02 + a1 * m12 + a2 * m22
-        elif jtype[j] == 2:
-            d = q[j]
-            for i in range(3):
-                C[i, 3] += (C[i, 0] * ax + C[i, 1] * ay + C[i, 2] * az) * d
+        if jtype[j] != 0:  # in place: _mul_joint reads each row before writing it
+            mul_joint(C, 0 if jtype[j] == 1 else 1, jaxis[j], q[j], C)
 
 
 @nb.njit(cache=True, fastmath=True, inline="always")

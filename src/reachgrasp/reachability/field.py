@@ -86,6 +86,34 @@ def _lerp_level(val, g, t, half, a, want_grad):
             g[a, j] = d
 
 
+@njit(cache=True, nogil=True, fastmath=True, inline="always")
+def _axis(p, mn, inv, n, periodic, stride):
+    """One coordinate's cell: (offset of its lower node, offset to the upper node, fraction
+    ``t`` in [0, 1], excess outside the node range in cells; see the module docstring)."""
+    f = (p - mn) * inv
+    nf = float(n)
+    if periodic:
+        if f < 0.0 or f >= nf:
+            f = f % nf
+        i0 = int(f)
+        if i0 >= n:
+            i0 = n - 1
+        return i0 * stride, (stride if i0 + 1 < n else -(n - 1) * stride), f - i0, 0.0
+    if n == 1:
+        return 0, 0, 0.0, f
+    e = 0.0
+    if f < 0.0:
+        e = f
+        f = 0.0
+    elif f > nf - 1.0:
+        e = f - (nf - 1.0)
+        f = nf - 1.0
+    i0 = int(f)
+    if i0 > n - 2:
+        i0 = n - 2
+    return i0 * stride, stride, f - i0, e
+
+
 @njit(cache=True, nogil=True, fastmath=True)
 def _query(P, lo, hi, sdf, shape, strides, mins, steps, periodic, cap, want_grad, vals, grads):
     """Values (and gradients) of rows ``lo:hi`` of ``P``; see the module docstring."""
@@ -97,51 +125,19 @@ def _query(P, lo, hi, sdf, shape, strides, mins, steps, periodic, cap, want_grad
     ex = np.empty(6)
     live = np.empty(6, dtype=np.bool_)
     inv = np.empty(6)
-    nn = np.empty(6)
     for k in range(6):
         inv[k] = 1.0 / steps[k]
-        nn[k] = float(shape[k])
     for q in range(lo, hi):
         d2 = 0.0
         base = 0
         for k in range(6):
-            n = shape[k]
-            f = (P[q, k] - mins[k]) * inv[k]
-            e = 0.0
-            lv = True
-            if periodic[k]:
-                if f < 0.0 or f >= nn[k]:
-                    f = f % nn[k]
-                i0 = int(f)
-                if i0 >= n:
-                    i0 = n - 1
-                t = f - i0
-                step = strides[k] if i0 + 1 < n else -(n - 1) * strides[k]
-            elif n == 1:
-                e = f
-                i0 = 0
-                t = 0.0
-                step = 0
-                lv = False
-            else:
-                if f < 0.0:
-                    e = f
-                    f = 0.0
-                    lv = False
-                elif f > nn[k] - 1.0:
-                    e = f - (nn[k] - 1.0)
-                    f = nn[k] - 1.0
-                    lv = False
-                i0 = int(f)
-                if i0 > n - 2:
-                    i0 = n - 2
-                t = f - i0
-                step = strides[k]
-            base += i0 * strides[k]
+            b, step, t, e = _axis(P[q, k], mins[k], inv[k], shape[k], periodic[k], strides[k])
+            base += b
             d1[k] = step
             tt[k] = t
             ex[k] = e
-            live[k] = lv
+            # the derivative along a clamped or single-node axis is zero
+            live[k] = e == 0.0 and (periodic[k] or shape[k] > 1)
             d2 += e * e
         # offsets of the 32 corners of axes 0-4 (axis 0 in the highest bit); the last axis'
         # pair is read and interpolated at once
@@ -195,34 +191,6 @@ def _query(P, lo, hi, sdf, shape, strides, mins, steps, periodic, cap, want_grad
                     if ex[k] != 0.0:
                         grads[q, k] -= ex[k] * inv[k] / d
         vals[q] = v
-
-
-@njit(cache=True, nogil=True, fastmath=True, inline="always")
-def _axis(p, mn, inv, n, periodic, stride):
-    """One coordinate's cell: (offset of its lower node, offset to the upper node, fraction
-    ``t`` in [0, 1], excess outside the node range in cells), as in :func:`_query`."""
-    f = (p - mn) * inv
-    nf = float(n)
-    if periodic:
-        if f < 0.0 or f >= nf:
-            f = f % nf
-        i0 = int(f)
-        if i0 >= n:
-            i0 = n - 1
-        return i0 * stride, (stride if i0 + 1 < n else -(n - 1) * stride), f - i0, 0.0
-    if n == 1:
-        return 0, 0, 0.0, f
-    e = 0.0
-    if f < 0.0:
-        e = f
-        f = 0.0
-    elif f > nf - 1.0:
-        e = f - (nf - 1.0)
-        f = nf - 1.0
-    i0 = int(f)
-    if i0 > n - 2:
-        i0 = n - 2
-    return i0 * stride, stride, f - i0, e
 
 
 @njit(cache=True, nogil=True, fastmath=True, inline="always")

@@ -131,7 +131,7 @@ class ReachabilityEnergy(Energy):
 
     def kernel(self) -> EnergyKernel:
         flat, shape, strides, mins, steps, periodic, cap = self._kargs
-        fp = np.concatenate([self._T_world_object.ravel(), self._H.ravel(),
+        fp = np.concatenate([self._T_world_object.ravel(), self._Hf,
                              [self.a1, self.a2, self.a3, self.offset, cap], mins, steps])
         ip = np.concatenate([shape, strides, np.asarray(periodic, dtype=np.int64)])
         return EnergyKernel(_kernel, ("contact", "potential", "reachability"), fp, flat, ip)
