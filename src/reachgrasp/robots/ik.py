@@ -27,6 +27,7 @@ import numpy as np
 from reachgrasp.errors import InputError
 from reachgrasp.robots.collision import CollisionModel, _collides_one, _prim_sdf
 from reachgrasp.robots.kinematics import (
+    _mul,
     chain_arrays,
     forward_kinematics,
     jacobian,
@@ -325,16 +326,7 @@ def _solve_range(lo, hi, Ts, seeds, has_seed, base_seed, skip, origins, axes, ki
     for i in range(lo, hi):
         rejected = skip[i]
         if check_col and not rejected and ts_s.shape[0] + rs_s.shape[0] > 0:
-            Tt = Ts[i]
-            for a in range(3):
-                for b in range(4):
-                    Ft[a, b] = Tt[a, 0] * tip_inv[0, b] + Tt[a, 1] * tip_inv[1, b] \
-                        + Tt[a, 2] * tip_inv[2, b]
-                Ft[a, 3] += Tt[a, 3]
-            Ft[3, 0] = 0.0
-            Ft[3, 1] = 0.0
-            Ft[3, 2] = 0.0
-            Ft[3, 3] = 1.0
+            _mul(Ts[i], tip_inv, Ft)  # pose of the last chain frame
             rejected = _tip_static_collides(Ft, s_centre, s_radius, e_kind, e_params, e_inv,
                                             ts_s, ts_e, rs_s, rs_e)
         if rejected:
