@@ -34,3 +34,29 @@ def test_user_cache_dir_is_respected(monkeypatch):
     before = numba.config.CACHE_DIR
     assert configure() is None
     assert numba.config.CACHE_DIR == before
+
+
+def test_other_installed_copies_keep_their_kernels(tmp_path, monkeypatch):
+    """Pruning removes only older keys of the same copy (a second clone keeps its cache)."""
+    from pathlib import Path
+
+    from reachgrasp._jit_cache import copy_key
+
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    monkeypatch.setenv("REACHGRASP_CACHE", str(tmp_path))
+    before = numba.config.CACHE_DIR
+    root = Path(reachgrasp.__file__).resolve().parent
+    mine = copy_key(root)
+    base = tmp_path / "numba"
+    stale = base / f"{mine}-0000000000000000"
+    other = base / f"{'f' * 8 if mine != 'f' * 8 else 'e' * 8}-0000000000000000"
+    for d in (stale, other):
+        d.mkdir(parents=True)
+        (d / "kernel.nbi").write_text("x")
+    try:
+        d = configure()
+        assert d is not None and Path(d).parent == base and Path(d).name.startswith(mine)
+        assert not stale.exists()  # an older key of this copy is pruned
+        assert (other / "kernel.nbi").exists()  # another copy's kernels are kept
+    finally:
+        numba.config.CACHE_DIR = before

@@ -1,10 +1,12 @@
-"""Where numba keeps the compiled kernels: one directory per version of the source tree.
+"""Where numba keeps the compiled kernels: one directory per installed copy and source version.
 
 numba invalidates a cached function only when its own file changes, not when a function it
 calls from another file does; a stale kernel could then run old code. Before any kernel is
-compiled, :func:`configure` points numba's cache at ``$REACHGRASP_CACHE/numba/<key>``
-(default ``~/.cache/reachgrasp``), the key hashing the path, size and modification time of
-every module of the package, and removes the directories of older keys. A user-set
+compiled, :func:`configure` points numba's cache at
+``$REACHGRASP_CACHE/numba/<copy>-<key>`` (default ``~/.cache/reachgrasp``): ``copy`` hashes
+the package's own path (a second clone, a ``git worktree`` or a release beside a dev checkout
+each get their own), ``key`` the path, size and modification time of every module. Only the
+older keys of the same copy are removed, never another copy's kernels. A user-set
 ``NUMBA_CACHE_DIR`` is respected.
 """
 
@@ -25,6 +27,11 @@ def source_key(root: Path) -> str:
     return h.hexdigest()[:16]
 
 
+def copy_key(root: Path) -> str:
+    """Hash of the package directory's resolved path (8 hex digits): one per installed copy."""
+    return hashlib.sha1(str(root.resolve()).encode()).hexdigest()[:8]
+
+
 def configure() -> str | None:
     """Set numba's cache directory for this source tree; returns it (None if left alone)."""
     if os.environ.get("NUMBA_CACHE_DIR"):
@@ -32,12 +39,13 @@ def configure() -> str | None:
     root = Path(__file__).resolve().parent
     base = Path(os.environ.get("REACHGRASP_CACHE", Path.home() / ".cache" / "reachgrasp"))
     base = base / "numba"
-    d = base / source_key(root)
+    copy = copy_key(root)
+    d = base / f"{copy}-{source_key(root)}"
     try:
         d.mkdir(parents=True, exist_ok=True)
     except OSError:
         return None  # read-only home: numba's default (__pycache__) stays in use
-    for old in base.iterdir():
+    for old in base.glob(f"{copy}-*"):
         if old.is_dir() and old != d:
             shutil.rmtree(old, ignore_errors=True)
     import numba
