@@ -20,10 +20,10 @@ from pathlib import Path
 
 import numpy as np
 
-from reachgrasp.cli.plan_cmd import plot_energy_trace
 from reachgrasp.grasping.hands import load_hand
 from reachgrasp.grasping.objects import load_object
 from reachgrasp.grasping.planner import GraspPlanner, PlannerConfig
+from reachgrasp.viewers.plots import plot_energy_trace
 
 OBJECTS = {
     "mustard (YCB 006)": "ycb:006_mustard_bottle",
@@ -70,15 +70,15 @@ def run(args) -> dict:
                     rows.append({
                         "hand": hname, "object": oname, "spec": spec, "steps": steps,
                         "seed": seed, "anneal_s": res.anneal_seconds,
-                        "anneal_cpu_s": res.extras["anneal_cpu_seconds"], "total_s": res.seconds,
+                        "anneal_cpu_s": res.stats.anneal_cpu_seconds, "total_s": res.seconds,
                         "load_s": load_s, "steps_per_s": steps / res.anneal_seconds,
                         "evaluations": res.evaluations, "failed_steps": res.failed_steps,
                         "n_grasps": len(res.grasps), "fc": float(fc.mean()) if len(fc) else 0.0,
-                        "fc_lowest_energy": res.extras["force_closure_fraction_lowest_energy"],
+                        "fc_lowest_energy": res.stats.force_closure_fraction_lowest_energy,
                         "mean_eps_fc": float(eps[fc].mean()) if fc.any() else 0.0,
                         "mean_eps_all": float(np.where(fc, eps, 0.0).mean()) if len(eps) else 0.0,
                         "best_energy": float(res.grasps[0].energy) if res.grasps else np.nan,
-                        "restarts_used": res.extras["restarts_used"],
+                        "restarts_used": res.stats.restarts_used,
                     })
                     r = rows[-1]
                     print(f"{hname:14s} {oname:28s} {steps:6d} seed {seed}: "
@@ -109,7 +109,7 @@ def timing_only(args) -> int:
             for steps in args.steps:
                 runs = [planner.run_chain(steps, s) for s in range(args.seeds)]
                 w = [r.seconds for r in runs]
-                c = [r.extras["cpu_seconds"] for r in runs]
+                c = [r.cpu_seconds for r in runs]
                 print(f"| {hname} | {oname} | {steps} | {min(w):.3f} / {np.median(w):.3f} | "
                       f"{min(c):.3f} / {np.median(c):.3f} |", flush=True)
     return 0

@@ -16,10 +16,10 @@ import time
 
 import numpy as np
 
-from reachgrasp.grasping.ranking import rank_grasps
-from reachgrasp.grasping.scene import load_scene
-from reachgrasp.grasping.scene_planning import prepare
 from reachgrasp.transforms import pose_from_xyz_rpy
+from reachgrasp.workspace.prepare import prepare
+from reachgrasp.workspace.ranking import rank_grasps
+from reachgrasp.workspace.scene import load_scene
 
 
 def main(argv=None):
@@ -42,16 +42,16 @@ def main(argv=None):
         ts = []
         for _ in range(args.repeats):
             t = time.perf_counter()
-            ranked, info = rank_grasps(ps, gs, verify=verify)
+            ranking = rank_grasps(ps, gs, verify=verify)
             ts.append(time.perf_counter() - t)
-        return statistics.median(ts), ranked, info
+        return statistics.median(ts), ranking
 
-    t_fast, ranked, info = median_time(grasps, False)
+    t_fast, ranking = median_time(grasps, False)
     print(f"scene {args.scene}: fast mode, {args.n:,} grasps: {t_fast * 1e3:.1f} ms "
-          f"(median of {args.repeats}), {info['kept']:,} kept (SDF > threshold)")
+          f"(median of {args.repeats}), {ranking.kept:,} kept (SDF > threshold)")
     sub = grasps[:args.verify_n]
-    t_ver, ranked_v, _ = median_time(sub, True)
-    n_ik = sum(bool(r.ik_reachable) for r in ranked_v)
+    t_ver, ranking_v = median_time(sub, True)
+    n_ik = sum(bool(r.ik_reachable) for r in ranking_v.grasps)
     print(f"verified mode, {len(sub):,} grasps: {t_ver:.2f} s, {n_ik} reachable by IK")
 
 

@@ -22,8 +22,9 @@ from pathlib import Path
 import numpy as np
 
 from reachgrasp.grasping.planner import PlannerConfig
-from reachgrasp.grasping.scene import bundled_scenes, load_scene
-from reachgrasp.grasping.scene_planning import plan_scene, prepare
+from reachgrasp.workspace.planning import plan_scene
+from reachgrasp.workspace.prepare import prepare
+from reachgrasp.workspace.scene import bundled_scenes, load_scene
 
 METHODS = [("SA-C&P", "contact_potential", True, "energy"),
            ("SA-Ours", "reachability", False, "energy"),
@@ -67,12 +68,12 @@ def main():
                     res = plan_scene(ps, energy=energy, embed=embed, steps=steps,
                                      seed=args.seed + si, select=select, config=cfg)
                     rows.append(dict(robot=robot, scene=name, method=label, steps=steps,
-                                     reachable=res.extras["reachable_fraction"],
+                                     reachable=res.reachable_fraction,
                                      n=len(res.grasps),
                                      force_closure=float(np.mean([g.force_closure
                                                                   for g in res.grasps]))
                                      if res.grasps else 0.0,
-                                     plan_seconds=res.seconds,
+                                     plan_seconds=res.plan.seconds,
                                      total_seconds=time.perf_counter() - t))
                     r = rows[-1]
                     print(f"{name:28} {label:22} {steps:6d} reachable {r['reachable']:.2f} "

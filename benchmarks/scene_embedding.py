@@ -16,8 +16,8 @@ import warnings
 
 import numpy as np
 
-from reachgrasp.grasping.scene import bundled_scenes, load_scene
-from reachgrasp.grasping.scene_planning import prepare
+from reachgrasp.workspace.prepare import prepare
+from reachgrasp.workspace.scene import bundled_scenes, load_scene
 
 
 def main(argv=None) -> int:

@@ -81,9 +81,9 @@ def _rss_mib(grid: str, method: str, ratio: float) -> float:
 
 def _bench_embed(repeats: int, map_path=None, hand=None) -> None:
     """Time embed_obstacles (two obstacles, SDF regeneration included) on fetch-paper."""
+    from reachgrasp.geometry.shapes import shape_from_dict
     from reachgrasp.reachability.obstacles import embed_obstacles
     from reachgrasp.reachability.storage import ReachabilityMap, load
-    from reachgrasp.robots.geometry import shape_from_dict
 
     if map_path:
         rmap = load(map_path)

@@ -13,8 +13,9 @@ import argparse
 
 import numpy as np
 
-from reachgrasp.grasping.scene import bundled_scenes, load_scene
-from reachgrasp.grasping.scene_planning import plan_scene, prepare
+from reachgrasp.workspace.planning import plan_scene
+from reachgrasp.workspace.prepare import prepare
+from reachgrasp.workspace.scene import bundled_scenes, load_scene
 
 
 def main(argv=None):
@@ -34,7 +35,7 @@ def main(argv=None):
         for o in args.offsets:
             r = plan_scene(ps, energy="reachability", embed=True, steps=args.steps, seed=si,
                            energy_options={"offset": o})
-            reach[o].append(r.extras["reachable_fraction"])
+            reach[o].append(r.reachable_fraction)
             fc[o].append(np.mean([g.force_closure for g in r.grasps]) if r.grasps else 0.0)
         print(name, {o: round(reach[o][-1], 2) for o in args.offsets}, flush=True)
     for o in args.offsets:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 
 import pytest
+from scene_helpers import scene_file
 
 from reachgrasp.robots.collision import CollisionModel
 from reachgrasp.robots.model import RobotModel
@@ -31,3 +32,24 @@ def panda_path():
 def panda(panda_path):
     model = RobotModel.from_urdf(panda_path, base="panda_link0", tip="panda_hand", name="panda")
     return model, CollisionModel(model, margin=0.01)
+
+
+@pytest.fixture(scope="session")
+def coarse_reach(tmp_path_factory, fetch):
+    """A Fetch map on the small test-coarse grid, saved once per session."""
+    from reachgrasp.reachability.build import build_map
+    from reachgrasp.reachability.grid import preset
+    from reachgrasp.reachability.storage import save
+
+    path = tmp_path_factory.mktemp("maps") / "fetch-coarse.reach"
+    save(build_map(fetch, preset("test-coarse"), progress=False), path)
+    return path
+
+
+@pytest.fixture(scope="session")
+def prepared(tmp_path_factory, coarse_reach):
+    """That scene, prepared (embedded map with the arm rule)."""
+    from reachgrasp.workspace.prepare import prepare
+    from reachgrasp.workspace.scene import load_scene
+
+    return prepare(load_scene(str(scene_file(tmp_path_factory.mktemp("s"), coarse_reach))))

@@ -40,7 +40,7 @@ def _imports():
     try:
         from reachgrasp.workspace.planning import plan_scene
         from reachgrasp.workspace.prepare import prepare
-        from reachgrasp.workspace.scenes import load_scene
+        from reachgrasp.workspace.scene import load_scene
     except ImportError:
         from reachgrasp.grasping.scene import load_scene
         from reachgrasp.grasping.scene_planning import plan_scene, prepare

@@ -1,4 +1,4 @@
-"""Write the bundled evaluation scenes (src/reachgrasp/evaluation/scenes/ROBOT/*.yaml).
+"""Write the bundled evaluation scenes (src/reachgrasp/workspace/scenes/ROBOT/*.yaml).
 
 For each robot: 4 objects x 9 hard poses (at the edge of the workspace or very close to the
 robot), each with 2 runtime obstacles near the target, plus one crowded scene. Deterministic;
@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-OUT = Path(__file__).resolve().parents[1] / "src" / "reachgrasp" / "evaluation" / "scenes"
+OUT = Path(__file__).resolve().parents[1] / "src" / "reachgrasp" / "workspace" / "scenes"
 # Two YCB objects and the paper's two: a Pringles can and a shaving-cream bottle (stand-ins
 # from robots-and-objects.md). A mug (9.5 cm tall) was tried and dropped: on the Staubli
 # table, level with the arm's base, even IK-checked selection found <= 45% reachable grasps

@@ -50,5 +50,5 @@ def configure() -> str | None:
             shutil.rmtree(old, ignore_errors=True)
     import numba
 
-    numba.config.CACHE_DIR = str(d)
+    setattr(numba.config, "CACHE_DIR", str(d))  # noqa: B010 (untyped numba config)
     return str(d)

@@ -59,15 +59,17 @@ def test_contacts_and_potential_picks_potential_when_closure():
     v = e.evaluate(one_sided)
     assert one_sided.terms["potential"] == 1.0
     assert v == pytest.approx(one_sided.terms["contact"]) and v == pytest.approx(10.0)
-    res = e(one_sided)
-    assert res.energy == v and set(res.terms) == {"potential", "contact"}
+    assert set(one_sided.terms) == {"potential", "contact"}
 
 
 def test_registry_and_plugins():
     names = available_energies()
-    assert {"contact", "potential", "contact_potential", "sa_cp"} <= set(names)
+    # the reachability energy lives in the workspace layer and is found by its entry point
+    assert {"contact", "potential", "contact_potential", "reachability"} <= set(names)
     with pytest.raises(InputError):
         get_energy("nope")
+    with pytest.raises(InputError, match="energy .contact.: .*takes no arguments"):
+        get_energy("contact", weight=2.0)
 
     @register_energy("test_half_contact")
     class Half(Energy):
@@ -138,3 +140,27 @@ def test_energies_without_kernel_fall_back():
             return 0.0
 
     assert Plain().kernel() is None
+
+
+@pytest.mark.parametrize("alias, name", [("SA-CP", "contact_potential"),
+                                         ("sa_cp", "contact_potential"),
+                                         ("contact-potential", "contact_potential"),
+                                         ("guided_potential", "contact_potential"),
+                                         ("SA-Ours", "reachability"),
+                                         ("potential_quality", "potential")])
+def test_one_alias_table(alias, name):
+    from reachgrasp.grasping.energies import canonical_name
+
+    assert canonical_name(alias) == name
+    assert get_energy(alias).name == name
+
+
+def test_the_reachability_energy_needs_a_scene():
+    """Built by name without a field, it takes one from the planning context's scene."""
+    from reachgrasp.grasping.search_state import PlanningContext
+
+    e = get_energy("reachability")
+    with pytest.raises(InputError, match="needs a scene"):
+        e.bind(PlanningContext(None, None, None))
+    with pytest.raises(InputError, match="no field"):
+        e.kernel()

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from reachgrasp.errors import ModelError
-from reachgrasp.grasping.contacts import _poses
 from reachgrasp.grasping.hands import available_hands, load_hand
+from reachgrasp.grasping.world import hand_link_poses
 
 
 def test_shipped_hands_load():
@@ -53,7 +53,7 @@ def test_numpy_and_numba_kinematics_agree_and_spread_is_mirrored():
         T = np.eye(4)
         T[:3, 3] = rng.normal(size=3)
         q = b.joint_values(d)
-        assert np.allclose(b.link_poses(T, q), _poses(b, T, q), atol=1e-12)
+        assert np.allclose(b.link_poses(T, q), hand_link_poses(b, T, q), atol=1e-12)
     poses = b.fk(np.eye(4), np.array([0.7, 1.0, 1.0, 1.0]))
     i1, i2 = b.link_index("f1_distal"), b.link_index("f2_distal")
     p1, p2 = poses[i1, :3, 3], poses[i2, :3, 3]

@@ -1,11 +1,9 @@
-"""End-to-end planning, parallel chains and the ``reachgrasp plan`` command."""
+"""End-to-end planning: force closure, world poses, parallel chains, restarts, selection."""
 
-import json
 
 import numpy as np
 import pytest
 
-from reachgrasp.cli import main
 from reachgrasp.grasping.planner import GraspPlanner, PlannerConfig, plan_grasps
 
 
@@ -60,7 +58,7 @@ def test_threaded_and_speculative_chains_equal_sequential(obj):
         **cfg, processes=4, finalize_threads=2)).plan()
     assert _summary(seq) == _summary(par)
     assert seq.chains == par.chains and seq.attempts == par.attempts
-    assert par.extras["chains_run"] == 4  # the restart round ran alongside the first
+    assert par.stats.chains_run == 4  # the restart round ran alongside the first
 
 
 def test_restart_rounds_run_in_pairs_with_the_same_result():
@@ -71,9 +69,9 @@ def test_restart_rounds_run_in_pairs_with_the_same_result():
         **cfg, processes=1, finalize_threads=1)).plan()
     par = GraspPlanner("fetch_gripper", "sphere:0.08", config=PlannerConfig(
         **cfg, processes=2, finalize_threads=2)).plan()
-    assert seq.extras["restarts_used"] == par.extras["restarts_used"] == 3  # never closure
+    assert seq.stats.restarts_used == par.stats.restarts_used == 3  # never closure
     assert _summary(seq) == _summary(par)
-    assert seq.extras["chains_run"] == 4 and par.extras["chains_run"] == 4
+    assert seq.stats.chains_run == 4 and par.stats.chains_run == 4
 
 
 def test_restart_runs_only_while_force_closure_is_short():
@@ -81,36 +79,8 @@ def test_restart_runs_only_while_force_closure_is_short():
     big = GraspPlanner("fetch_gripper", "sphere:0.08",
                        config=PlannerConfig(steps=300, candidates=20, restarts=1))
     res = big.plan()
-    assert res.extras["restarts_used"] == 1 and res.chains == 2
+    assert res.stats.restarts_used == 1 and res.chains == 2
     assert res.force_closure_fraction == 0.0
-
-
-def test_cli_plan_writes_json(tmp_path):
-    out = tmp_path / "g.json"
-    png = tmp_path / "e.png"
-    rc = main(["plan", "--hand", "fetch_gripper", "--object", "cylinder:0.03:0.15",
-               "--steps", "600", "--seed", "2", "-o", str(out), "--plot-energy", str(png),
-               "--quiet"])
-    assert rc == 0 and png.stat().st_size > 1000
-    d = json.loads(out.read_text())
-    assert d["steps"] == 600 and d["seed"] == 2 and d["hand"] == "fetch_gripper"
-    assert set(d["object"]) >= {"name", "center_of_mass", "max_radius"}
-    assert d["seconds"] > 0
-    g = d["grasps"][0]
-    assert np.array(g["pose_object"]).shape == (4, 4)
-    assert {"dofs", "energy", "epsilon", "volume", "contacts"} <= set(g)
-    for c in g["contacts"]:
-        assert set(c) >= {"point", "normal", "link", "mu"}
-    assert not list(tmp_path.glob(".*.tmp"))  # atomic write leaves no temp file
-
-
-def test_cli_errors_are_one_line(capsys):
-    assert main(["plan", "--hand", "nope", "--object", "mug", "-o", "/tmp/x.json"]) == 2
-    err = capsys.readouterr().err
-    assert err.startswith("reachgrasp: error:") and err.count("\n") == 1
-    assert main(["plan", "--object", "cylinder:x:1", "-o", "/tmp/x.json"]) == 2
-    with pytest.raises(SystemExit):
-        main(["plan", "--object", "mug", "--steps", "0"])
 
 
 def test_admissible_grasps_come_first():

@@ -140,7 +140,7 @@ def test_public_kernel_matches_batched_queries():
     P = np.array([interior_pose(u) for u in RNG.random((30, 6))])
     v_ref, g_ref = FIELD.value_and_gradient(P)
     vals, grads = np.empty(30), np.empty((30, 6))
-    query_kernel(P, 0, 30, *FIELD.kernel_args(), True, vals, grads)
+    query_kernel(P, 0, 30, FIELD.arrays, True, vals, grads)
     np.testing.assert_array_equal(vals, v_ref)
     np.testing.assert_array_equal(grads, g_ref)
 
@@ -165,7 +165,7 @@ def test_scalar_query_equals_batched_value(u, turns, partial):
     p[3] += u[3] - 0.5  # the single-node roll axis of PARTIAL is left on both sides
     per = np.array(spec.periodic[3:])
     p[3:] += np.where(per, 2 * np.pi * np.asarray(turns), 0.0)
-    v = query_value(*p, *f.kernel_args())
+    v = query_value(*p, f.arrays)
     assert v == pytest.approx(float(f.value(p)), abs=1e-12)
     if np.any(np.abs(u[:3] - 0.5) > 0.5 + 1e-6):  # outside the node box
         assert v < -f.outside_cap

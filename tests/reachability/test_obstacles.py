@@ -2,9 +2,9 @@ import numpy as np
 import pytest
 
 from reachgrasp.errors import InputError
+from reachgrasp.geometry.shapes import Box, Sphere
 from reachgrasp.reachability.obstacles import blocked_cells, embed_obstacles
 from reachgrasp.reachability.storage import ReachabilityMap
-from reachgrasp.robots.geometry import Box, Sphere
 from reachgrasp.transforms import pose_from_xyz_rpy, rpy_to_matrix
 
 

@@ -7,49 +7,14 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
 
-from reachgrasp.robots.collision import (
-    T_BOX,
-    T_CAPSULE,
-    T_CYLINDER,
-    CollisionModel,
-    covering_spheres,
-    exact_primitive,
-)
-from reachgrasp.robots.geometry import Box, Capsule, Cylinder
+from reachgrasp.geometry.kernels import BOX
+from reachgrasp.geometry.packing import primitive_of
+from reachgrasp.geometry.shapes import Box, Capsule, Cylinder
+from reachgrasp.robots.collision import CollisionModel
 from reachgrasp.robots.kinematics import frame_poses
 
 fcl = pytest.importorskip("fcl")
-
-
-def _inside_points(kind, prm, rng, n=4000):
-    u = rng.uniform(-1, 1, (n, 3))
-    if kind == T_BOX:
-        return u * prm
-    r, hl = prm[0], prm[1]
-    ang = u[:, 0] * np.pi
-    rad = r * np.sqrt(np.abs(u[:, 1]))
-    pts = np.stack([rad * np.cos(ang), rad * np.sin(ang), u[:, 2] * hl], axis=1)
-    if kind == T_CAPSULE:
-        pts[:, 2] *= (hl + r) / hl
-        zc = np.clip(pts[:, 2], -hl, hl)
-        keep = np.hypot(np.hypot(pts[:, 0], pts[:, 1]), pts[:, 2] - zc) <= r
-        pts = pts[keep]
-    return pts
-
-
-@settings(max_examples=60, deadline=None)
-@given(st.sampled_from([T_BOX, T_CYLINDER, T_CAPSULE]),
-       st.tuples(*[st.floats(0.005, 0.5)] * 3), st.integers(0, 1000))
-def test_covering_spheres_contain_the_shape(kind, dims, seed):
-    prm = np.array(dims)
-    c, r = covering_spheres(kind, prm)
-    pts = _inside_points(kind, prm, np.random.default_rng(seed))
-    d = np.linalg.norm(pts[:, None, :] - c[None], axis=2) - r[None]
-    assert np.all(d.min(axis=1) <= 1e-9)
-    assert len(c) <= 64
 
 
 def _fcl_geom(shape):
@@ -126,8 +91,8 @@ def test_fixture_blocks_configurations(staubli):
 
 def test_mesh_links_use_bounding_boxes(panda):
     model, col = panda
-    kind, prm, pose = exact_primitive(model.link_geometry[1].shapes[0])
-    assert kind == T_BOX and np.all(prm > 0)
+    kind, prm, pose = primitive_of(model.link_geometry[1].shapes[0])
+    assert kind == BOX and np.all(prm > 0)
     Q = model.random_configurations(2000, np.random.default_rng(0))
     rate = col.in_collision(Q).mean()
     assert 0.0 < rate < 0.9

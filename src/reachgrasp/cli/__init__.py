@@ -23,13 +23,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", required=True)
     for name in COMMAND_MODULES:
-        try:
-            module = importlib.import_module(f"reachgrasp.cli.{name}")
-        except ModuleNotFoundError as exc:  # a command group not shipped yet
-            if exc.name == f"reachgrasp.cli.{name}":
-                continue
-            raise
-        module.register(sub)
+        importlib.import_module(f"reachgrasp.cli.{name}").register(sub)
     return parser
 
 

@@ -1,12 +1,14 @@
-"""``reachgrasp plan``: plan grasps of one object with one hand (GraspIt-style annealing).
+"""``reachgrasp plan``: plan grasps of an object with a hand, or in a scene.
 
-Example::
+Examples::
 
     reachgrasp plan --hand barrett --object ycb:006_mustard_bottle --steps 10000 --seed 0 \\
         -o grasps.json --plot-energy energy.png
+    reachgrasp plan --scene fetch/crowded -o grasps.json
 
-Arguments are declared in :func:`add_plan_arguments` and turned into a planner by
-:func:`build_planner`, so new options (a scene, other energies) extend those two functions.
+With ``--scene`` the planner uses the scene's robot, map, hand, object pose and obstacles,
+the reachability energy (SA-Ours) unless ``--energy`` says otherwise, and every grasp in the
+output carries ``pose_robot``, ``sdf``, ``ik_reachable``, ``q`` and ``joint_names``.
 """
 
 from __future__ import annotations
@@ -16,23 +18,13 @@ import sys
 import time
 from pathlib import Path
 
+from reachgrasp.cli.options import add_planner_arguments, planner_config
 from reachgrasp.errors import InputError
 
-__all__ = ["register", "add_plan_arguments", "build_planner", "run", "plot_energy_trace"]
+__all__ = ["register", "run"]
 
 
-def _positive_int(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not an integer: {text}") from None
-    if v < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1: {text}")
-    return v
-
-
-def add_plan_arguments(p: argparse.ArgumentParser) -> None:
-    """All ``plan`` options (one place to extend)."""
+def _add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--hand", default=None,
                    help="hand name (barrett, fetch_gripper, panda_gripper) or YAML path "
                         "(default barrett; with --scene, the scene's hand)")
@@ -47,32 +39,12 @@ def add_plan_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-arm-rule", action="store_true",
                    help="with --scene: embed obstacles by position only (the paper's rule), "
                         "not also where the stored arm configurations hit them")
-    p.add_argument("--material", default="plastic", help="object material (default plastic)")
-    p.add_argument("--steps", type=_positive_int, default=10000,
-                   help="annealing steps per chain (default 10000)")
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
-    p.add_argument("--chains", type=_positive_int, default=1,
-                   help="independent chains, seeds seed..seed+n-1 (default 1)")
-    p.add_argument("--processes", type=_positive_int, default=None,
-                   help="worker processes for the chains (default: min(chains, cpus))")
-    p.add_argument("--schedule", choices=["default", "strict", "online"], default="default",
-                   help="GraspIt annealing parameter set (default ANNEAL_DEFAULT)")
+    p.add_argument("--material", default=None, help="object material (default plastic)")
     p.add_argument("--energy", default=None,
-                   help="registered energy name: contact_potential (SA-C&P, the default "
-                        "without a scene) or reachability (SA-Ours, the default with one)")
-    p.add_argument("--best", type=_positive_int, default=20, help="grasps returned (default 20)")
-    p.add_argument("--candidates", type=_positive_int, default=80,
-                   help="annealed states kept and autograsped (in energy order, until --best "
-                        "are in force closure) before picking --best (default 80; equal to "
-                        "--best for GraspIt's plain rule)")
-    p.add_argument("--restarts", type=int, default=1,
-                   help="extra annealing rounds run while fewer than --best grasps are in "
-                        "force closure (and, with a scene, inside the reachable region); "
-                        "default 1; 0 = one chain like GraspIt")
-    p.add_argument("--approach-retry", action="store_true",
-                   help="move an admissible candidate that is not in force closure along the "
-                        "approach direction until just before contact and close the hand "
-                        "again (off by default: GraspIt's rule)")
+                   help="registered energy name or alias: contact_potential (SA-C&P, sa-cp; "
+                        "the default without a scene) or reachability (SA-Ours, sa-ours; the "
+                        "default with one)")
+    add_planner_arguments(p)
     p.add_argument("--select", choices=["verified", "energy"], default="verified",
                    help="with --scene: 'verified' (default) checks twice --best grasps by "
                         "collision-aware IK and returns the reachable ones first; 'energy' "
@@ -89,83 +61,78 @@ def add_plan_arguments(p: argparse.ArgumentParser) -> None:
 def register(subparsers) -> None:
     p = subparsers.add_parser("plan", help="plan grasps of an object with a hand",
                               description=__doc__.split("\n\n")[0])
-    add_plan_arguments(p)
+    _add_arguments(p)
     p.set_defaults(func=run)
 
 
-def build_planner(args: argparse.Namespace):
-    """A :class:`~reachgrasp.grasping.planner.GraspPlanner` from parsed arguments."""
-    from reachgrasp.grasping.annealing import SCHEDULES
-    from reachgrasp.grasping.hands import load_hand
-    from reachgrasp.grasping.objects import load_object
-    from reachgrasp.grasping.planner import GraspPlanner, PlannerConfig
-
-    hand = load_hand(args.hand)
-    obj = load_object(args.object, material=args.material)
-    cfg = PlannerConfig(steps=args.steps, seed=args.seed, schedule=SCHEDULES[args.schedule],
-                        chains=args.chains, processes=args.processes, best_size=args.best,
-                        candidates=max(args.candidates, args.best),
-                        restarts=max(0, args.restarts), approach_retry=args.approach_retry)
-    return GraspPlanner(hand, obj, args.energy, table=args.table, config=cfg)
-
-
-def plot_energy_trace(traces: dict, path: str | Path, title: str = "") -> Path:
-    """Plot energy over annealing steps: ``traces`` maps label -> (current, best) arrays."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
-
-    fig, ax = plt.subplots(figsize=(8, 4.5))
-    for i, (label, (cur, best)) in enumerate(traces.items()):
-        color = f"C{i % 10}"
-        x = np.arange(1, len(cur) + 1)
-        ax.plot(x, cur, color=color, lw=0.6, alpha=0.45)
-        ax.plot(x, best, color=color, lw=1.8, label=f"{label} (best)")
-    ax.set_xscale("log")
-    ax.set_xlabel("annealing step (log scale)")
-    ax.set_ylabel("energy (GraspIt units; < 0 = potential force closure)")
-    ax.set_yscale("symlog", linthresh=1.0)
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
-    ax.set_title(title or "simulated annealing energy (thin: current state, thick: best)")
-    fig.tight_layout()
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(p, dpi=110)
-    plt.close(fig)
-    return p
-
-
 def run(args: argparse.Namespace) -> int:
-    args.hand_given = args.hand is not None
-    args.energy_given = args.energy is not None
-    args.hand = args.hand or "barrett"
-    args.energy = args.energy or "contact_potential"
+    if args.output and Path(args.output).is_dir():
+        raise InputError(f"output {args.output} is a directory")
     if args.scene is not None:
         if args.object is not None:
             raise InputError("give either --scene or --object, not both")
-        from reachgrasp.cli.scene_cmd import run_plan_scene
-
-        return run_plan_scene(args)
+        return _run_scene(args)
     if args.object is None:
         raise InputError("plan needs --object (or --scene)")
     if args.no_embed or args.no_arm_rule:
         raise InputError("--no-embed and --no-arm-rule only apply with --scene")
+    return _run_object(args)
+
+
+def _plot(args, label: str, res) -> None:
+    if args.plot_energy:
+        from reachgrasp.viewers.plots import plot_energy_trace
+
+        plot_energy_trace({label: (res.energy_trace, res.best_trace)}, args.plot_energy)
+
+
+def _run_object(args: argparse.Namespace) -> int:
+    from reachgrasp.grasping.hands import load_hand
+    from reachgrasp.grasping.objects import load_object
+    from reachgrasp.grasping.planner import GraspPlanner
+
     t0 = time.perf_counter()
-    if args.output and Path(args.output).is_dir():
-        raise InputError(f"output {args.output} is a directory")
-    planner = build_planner(args)
+    hand = load_hand(args.hand or "barrett")
+    obj = load_object(args.object, material=args.material or "plastic")
+    planner = GraspPlanner(hand, obj, args.energy or "contact_potential", table=args.table,
+                           config=planner_config(args))
     result = planner.plan()
     result.write_json(args.output)
-    if args.plot_energy:
-        plot_energy_trace({f"{result.hand} / {result.object['name']}":
-                           (result.energy_trace, result.best_trace)}, args.plot_energy)
+    _plot(args, f"{result.hand} / {result.object['name']}", result)
     if not args.quiet:
         fc = result.force_closure_fraction
         print(f"{result.hand} on {result.object['name']}: {len(result.grasps)} grasps, "
               f"{100 * fc:.0f}% force closure, {result.steps} steps in "
               f"{result.anneal_seconds:.2f} s annealing ({time.perf_counter() - t0:.2f} s total)"
+              f" -> {args.output}", file=sys.stdout)
+    return 0
+
+
+def _run_scene(args: argparse.Namespace) -> int:
+    from reachgrasp.grasping.energies import canonical_name
+    from reachgrasp.workspace.planning import plan_scene
+    from reachgrasp.workspace.prepare import prepare
+    from reachgrasp.workspace.scene import load_scene
+
+    t0 = time.perf_counter()
+    if args.table or args.material is not None:
+        raise InputError("--table and --material do not apply with --scene (the scene file "
+                         "gives the table and the object)")
+    scene = load_scene(args.scene)
+    if args.hand is not None and args.hand != scene.hand:
+        raise InputError(f"scene '{scene.name}' uses hand '{scene.hand}', not '{args.hand}'")
+    energy = canonical_name(args.energy or "reachability")
+    ps = prepare(scene, arm_rule=not args.no_arm_rule)
+    res = plan_scene(ps, energy=energy, embed=not args.no_embed, config=planner_config(args),
+                     select=args.select)
+    res.write_json(args.output)
+    _plot(args, f"{scene.name} ({energy})", res.plan)
+    if not args.quiet:
+        n = len(res.grasps)
+        reach = sum(c.ik_reachable for c in res.checks)
+        print(f"{scene.name}: {n} grasps ({energy}{', plain field' if args.no_embed else ''}),"
+              f" {reach}/{n} reachable by IK, {100 * res.plan.force_closure_fraction:.0f}% "
+              f"force closure; planning {res.plan.seconds:.2f} s, verify "
+              f"{res.verify_seconds:.2f} s ({time.perf_counter() - t0:.1f} s total)"
               f" -> {args.output}", file=sys.stdout)
     return 0

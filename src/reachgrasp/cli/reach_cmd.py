@@ -91,7 +91,7 @@ def _cmd_query(args) -> int:
     pose = np.array(list(args.xyz) + list(args.rpy), dtype=float)
     value = float(field.value(pose))
     idx = rmap.spec.nearest_index(pose)
-    out = {"sdf": value, "reachable": bool(rmap.reachable.ravel()[idx])}
+    out: dict = {"sdf": value, "reachable": bool(rmap.reachable.ravel()[idx])}
     q = rmap.joint_solution(idx)
     if q is not None:
         out["q"] = [float(v) for v in q]
@@ -138,9 +138,9 @@ def _load_hand(path):
 
 
 def _cmd_embed(args) -> int:
+    from reachgrasp.geometry.shapes import load_shapes
     from reachgrasp.reachability.obstacles import embed_obstacles
     from reachgrasp.reachability.storage import save
-    from reachgrasp.robots.geometry import load_shapes
 
     rmap = _load(args.file)
     shapes = load_shapes(args.obstacles)

@@ -77,8 +77,8 @@ def cmd_ik(args) -> int:
         print(f"{robot.name}: {robot.model.tip} at xyz={list(xyz)} rpy={list(rpy)} -> "
               f"{'REACHABLE' if ok else 'unreachable'}")
         if ok:
-            for n, v in zip(out["joint_names"], out["q"], strict=True):
-                print(f"  {n:24} {v: .5f}")
+            for n, v in zip(robot.model.joint_names, res.q[0], strict=True):
+                print(f"  {n:24} {float(v): .5f}")
             print(f"  position error {out['position_error_m']:.2e} m, rotation error "
                   f"{out['rotation_error_rad']:.2e} rad")
     return 0

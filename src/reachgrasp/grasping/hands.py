@@ -7,7 +7,7 @@ File format (units metres and radians; see ``grasping/hands/*.yaml``)::
     approach: {xyz: [...], direction: [...]}   # approach frame in the root frame
     mount: {xyz: [...], rpy: [...]} # arm flange / wrist link in the root frame (optional)
     sample_spacing: 0.006           # collision sample spacing on link surfaces (m)
-    links:   [{name, material, collision: [shape mappings as robots.geometry],
+    links:   [{name, material, collision: [shape mappings as geometry.shapes],
               sample_spacing?}]   # per-link override
     joints:  [{name, type: revolute|prismatic|fixed, parent, child, xyz, rpy, axis,
                dof, ratio, offset, limits}]      # joint = ratio * dof + offset
@@ -27,21 +27,21 @@ from pathlib import Path
 import numpy as np
 
 from reachgrasp.errors import InputError, ModelError
+from reachgrasp.geometry.shapes import Shape, shape_from_dict
+from reachgrasp.grasping.hand_arrays import JOINT_TYPES, HandArrays, cluster_points, pack_hand
 from reachgrasp.grasping.objects import MATERIALS
-from reachgrasp.robots.geometry import Box, Capsule, Cylinder, Mesh, Shape, Sphere, shape_from_dict
+from reachgrasp.grasping.sampling import surface_points
 from reachgrasp.transforms import axis_angle_to_matrix, pose_from_xyz_rpy
 
-__all__ = ["Hand", "HandLink", "HandJoint", "load_hand", "available_hands", "HANDS_DIR",
-           "surface_points"]
+__all__ = ["Hand", "HandLink", "HandJoint", "load_hand", "available_hands", "HANDS_DIR"]
 
 HANDS_DIR = Path(__file__).parent / "hands"
-JOINT_TYPES = {"fixed": 0, "revolute": 1, "prismatic": 2}
-CLUSTER_CELL = 0.02  # m: collision samples are grouped in cells of this size
 
 
 @dataclass
 class HandLink:
-    """A rigid link: collision shapes and surface samples in the link frame (m)."""
+    """A rigid link: collision shapes and surface samples in the link frame (m); the samples
+    are in cluster order (:func:`~reachgrasp.grasping.hand_arrays.cluster_points`)."""
 
     name: str
     material: str
@@ -89,7 +89,8 @@ class Hand:
     approach: np.ndarray
     mount: np.ndarray = field(default_factory=lambda: np.eye(4))
     source: str = ""
-    arrays: dict = field(default_factory=dict, repr=False)
+    #: the kernels' view of the hand (set by :func:`load_hand`)
+    arrays: HandArrays = field(default=None, repr=False)  # type: ignore[assignment]
 
     @property
     def n_dofs(self) -> int:
@@ -118,19 +119,13 @@ class Hand:
         d = self.eg_origin + a @ self.eigengrasps
         return np.clip(d, self.dof_limits[:, 0], self.dof_limits[:, 1])
 
-    def eigen_from_dofs(self, dofs: np.ndarray) -> np.ndarray:
-        """Least-squares eigengrasp amplitudes of DOF values (clamped to amplitude limits)."""
-        d = np.asarray(dofs, dtype=float) - self.eg_origin
-        a = np.linalg.lstsq(self.eigengrasps.T, d.T, rcond=None)[0].T
-        return np.clip(a, self.eg_limits[:, 0], self.eg_limits[:, 1])
-
     def joint_values(self, dofs: np.ndarray) -> np.ndarray:
         """Joint values ``(..., nj)`` from DOF values ``(..., ndof)`` (couplings, clamped)."""
         d = np.asarray(dofs, dtype=float)
-        A = self.arrays
-        q = A["ratio"] * d[..., A["jdof_safe"]] + A["offset"]
-        q = np.where(A["jdof"] >= 0, q, 0.0)
-        return np.clip(q, A["jlim"][:, 0], A["jlim"][:, 1])
+        c = self.arrays.coupling
+        q = c.ratio * d[..., self.arrays.dof_safe] + c.offset
+        q = np.where(c.dof >= 0, q, 0.0)
+        return np.clip(q, c.limits[:, 0], c.limits[:, 1])
 
     def link_poses(self, T_root: np.ndarray, q: np.ndarray) -> np.ndarray:
         """Link frames ``(..., nl, 4, 4)`` for root poses ``(..., 4, 4)``, joints ``(..., nj)``."""
@@ -152,83 +147,6 @@ class Hand:
         """Link frames for DOF values (couplings applied)."""
         return self.link_poses(T_root, self.joint_values(dofs))
 
-    def chain_joints(self, link: int) -> list[int]:
-        """Indices of the joints from the root to ``link``."""
-        out = []
-        lj = self.arrays["link_joint"]
-        while link != 0:
-            j = int(lj[link])
-            out.append(j)
-            link = self.joints[j].parent
-        return out[::-1]
-
-
-# --------------------------------------------------------------------------- sampling
-
-def _grid_face(u: float, v: float, spacing: float) -> np.ndarray:
-    nu = max(2, int(np.ceil(u / spacing)) + 1)
-    nv = max(2, int(np.ceil(v / spacing)) + 1)
-    a, b = np.meshgrid(np.linspace(-u / 2, u / 2, nu), np.linspace(-v / 2, v / 2, nv),
-                       indexing="ij")
-    return np.stack([a.ravel(), b.ravel()], axis=1)
-
-
-def surface_points(shape: Shape, spacing: float) -> np.ndarray:
-    """Points ``(n, 3)`` on the surface of a primitive, in its parent frame, ``spacing`` m apart."""
-    if isinstance(shape, Box):
-        sx, sy, sz = np.asarray(shape.size, float)
-        pts = []
-        for ax, (u, v, w) in enumerate([(sy, sz, sx), (sx, sz, sy), (sx, sy, sz)]):
-            uv = _grid_face(u, v, spacing)
-            for sgn in (-1, 1):
-                p = np.zeros((len(uv), 3))
-                others = [i for i in range(3) if i != ax]
-                p[:, others[0]] = uv[:, 0]
-                p[:, others[1]] = uv[:, 1]
-                p[:, ax] = sgn * w / 2
-                pts.append(p)
-        local = np.unique(np.round(np.vstack(pts), 9), axis=0)
-    elif isinstance(shape, Sphere):
-        n = max(12, int(4 * np.pi * shape.radius**2 / spacing**2))
-        i = np.arange(n) + 0.5
-        phi = np.arccos(1 - 2 * i / n)
-        th = np.pi * (1 + 5**0.5) * i
-        local = shape.radius * np.stack([np.cos(th) * np.sin(phi), np.sin(th) * np.sin(phi),
-                                         np.cos(phi)], axis=1)
-    elif isinstance(shape, (Cylinder, Capsule)):
-        r, L = float(shape.radius), float(shape.length)
-        nc = max(8, int(np.ceil(2 * np.pi * r / spacing)))
-        nz = max(2, int(np.ceil(L / spacing)) + 1)
-        t = np.linspace(0, 2 * np.pi, nc, endpoint=False)
-        z = np.linspace(-L / 2, L / 2, nz)
-        T, Z = np.meshgrid(t, z, indexing="ij")
-        side = np.stack([r * np.cos(T).ravel(), r * np.sin(T).ravel(), Z.ravel()], axis=1)
-        caps = []
-        for rr in np.arange(r, 0, -spacing):
-            k = max(6, int(np.ceil(2 * np.pi * rr / spacing)))
-            tt = np.linspace(0, 2 * np.pi, k, endpoint=False)
-            ring = np.stack([rr * np.cos(tt), rr * np.sin(tt), np.zeros(k)], axis=1)
-            caps.append(ring)
-        caps.append(np.zeros((1, 3)))
-        disk = np.vstack(caps)
-        if isinstance(shape, Capsule):
-            sph = surface_points(Sphere(radius=r), spacing)
-            ends = np.vstack([sph[sph[:, 2] >= 0] + [0, 0, L / 2],
-                              sph[sph[:, 2] < 0] - [0, 0, L / 2]])
-            local = np.vstack([side, ends])
-        else:
-            local = np.vstack([side, disk + [0, 0, L / 2], disk - [0, 0, L / 2]])
-    elif isinstance(shape, Mesh):
-        import trimesh
-
-        n = int(np.clip(shape.mesh.area / spacing**2, 50, 5000))
-        local = trimesh.sample.sample_surface_even(shape.mesh, n, seed=0)[0]
-    else:  # pragma: no cover - all shape types handled above
-        raise ModelError(f"unsupported collision shape {type(shape).__name__}")
-    return local @ shape.pose[:3, :3].T + shape.pose[:3, 3]
-
-
-# --------------------------------------------------------------------------- loading
 
 def available_hands() -> list[str]:
     """Names of the hands shipped in ``grasping/hands``."""
@@ -301,6 +219,7 @@ def _build_hand(data, src: str, base: Path) -> Hand:
             raise ModelError(f"{src}: link '{n}' sample_spacing must be positive")
         pts = (np.vstack([surface_points(s, lsp) for s in shapes]) if shapes
                else np.zeros((0, 3)))
+        pts = cluster_points(pts)[0]
         if len(pts):
             c = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
             r = float(np.linalg.norm(pts - c, axis=1).max()) + 1e-4
@@ -322,8 +241,8 @@ def _build_hand(data, src: str, base: Path) -> Hand:
                      for d, (lo, _) in zip(raw_dofs, dlim, strict=True)])
     dclose = np.array([float(np.sign(float(d.get("closing", 0)))) for d in raw_dofs])
 
-    joints = []
-    child_seen = {}
+    joints: list[HandJoint] = []
+    child_seen: dict[int, int] = {}
     for jd in data["joints"]:
         jn = str(jd.get("name", ""))
         jtype = str(jd.get("type", "fixed"))
@@ -406,10 +325,10 @@ def _build_hand(data, src: str, base: Path) -> Hand:
             raise ModelError(f"{src}: virtual contact on unknown link '{v.get('link')}'")
         vl.append(lidx[str(v["link"])])
         vp.append(_vec(src, "virtual contact xyz", v.get("xyz"), 3))
-        n = _vec(src, "virtual contact normal", v.get("normal"), 3)
-        if np.linalg.norm(n) < 1e-9:
+        nv = _vec(src, "virtual contact normal", v.get("normal"), 3)
+        if np.linalg.norm(nv) < 1e-9:
             raise ModelError(f"{src}: virtual contact normal is zero")
-        vn.append(n / np.linalg.norm(n))
+        vn.append(nv / np.linalg.norm(nv))
     ap = data.get("approach", {}) or {}
     direction = _vec(src, "approach direction", ap.get("direction", [0, 0, 1]), 3)
     if np.linalg.norm(direction) < 1e-9:
@@ -425,7 +344,7 @@ def _build_hand(data, src: str, base: Path) -> Hand:
                 eg_origin=origin, eg_limits=elim, eg_max_jump=mj, eg_closing=closing,
                 vc_link=np.array(vl, dtype=np.int64), vc_point=np.array(vp),
                 vc_normal=np.array(vn), approach=A, mount=mount, source=src)
-    hand.arrays = _pack(hand)
+    hand.arrays = pack_hand(hand)
     return hand
 
 
@@ -438,62 +357,3 @@ def _frame_with_z(z: np.ndarray) -> np.ndarray:
     T = np.eye(4)
     T[:3, 0], T[:3, 1], T[:3, 2] = x, y, z
     return T
-
-
-def _pack(hand: Hand) -> dict:
-    """Contiguous arrays for the numba kernels."""
-    nj = len(hand.joints)
-    nl = len(hand.links)
-    link_joint = -np.ones(nl, dtype=np.int64)
-    for j, jt in enumerate(hand.joints):
-        link_joint[jt.child] = j
-    # points grouped into small clusters (bounding spheres) for a two-level broadphase;
-    # each link's points stay contiguous, sorted by cluster
-    pts_all, cl_start, cl_center, cl_radius, link_cl = [], [0], [], [], [0]
-    counts = []
-    for lk in hand.links:
-        P = lk.points
-        if len(P):
-            key = np.floor((P - P.min(axis=0)) / CLUSTER_CELL).astype(np.int64)
-            _, inv = np.unique(key, axis=0, return_inverse=True)
-            inv = inv.ravel()
-            order = np.argsort(inv, kind="stable")
-            P = P[order]
-            lk.points = np.ascontiguousarray(P)
-            inv = inv[order]
-            for c in range(inv.max() + 1):
-                Q = P[inv == c]
-                ctr = 0.5 * (Q.min(axis=0) + Q.max(axis=0))
-                cl_center.append(ctr)
-                cl_radius.append(float(np.linalg.norm(Q - ctr, axis=1).max()) + 1e-4)
-                cl_start.append(cl_start[-1] + len(Q))
-        link_cl.append(len(cl_center))
-        pts_all.append(P)
-        counts.append(len(P))
-    start = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
-    jdof = np.array([jt.dof for jt in hand.joints], dtype=np.int64)
-    return {
-        "jtype": np.array([JOINT_TYPES[jt.type] for jt in hand.joints], dtype=np.int64),
-        "jparent": np.array([jt.parent for jt in hand.joints], dtype=np.int64),
-        "jchild": np.array([jt.child for jt in hand.joints], dtype=np.int64),
-        "jorigin": np.ascontiguousarray(
-            np.array([jt.origin for jt in hand.joints]).reshape(nj, 4, 4)),
-        "jaxis": np.ascontiguousarray(np.array([jt.axis for jt in hand.joints]).reshape(nj, 3)),
-        "jdof": jdof,
-        "jdof_safe": np.maximum(jdof, 0),
-        "ratio": np.array([jt.ratio for jt in hand.joints], dtype=float),
-        "offset": np.array([jt.offset for jt in hand.joints], dtype=float),
-        "jlim": np.array([jt.limits for jt in hand.joints], dtype=float).reshape(nj, 2),
-        "link_joint": link_joint,
-        "pts": np.ascontiguousarray(np.vstack([lk.points for lk in hand.links])),
-        "cl_start": np.array(cl_start, dtype=np.int64),
-        "cl_center": np.ascontiguousarray(np.array(cl_center, dtype=float).reshape(-1, 3)),
-        "cl_radius": np.array(cl_radius, dtype=float),
-        "link_cl": np.array(link_cl, dtype=np.int64),
-        "pts_start": start,
-        "bs_center": np.ascontiguousarray(np.array([lk.sphere_center for lk in hand.links])),
-        "bs_radius": np.array([lk.sphere_radius for lk in hand.links], dtype=float),
-        "vc_link": hand.vc_link,
-        "vc_point": np.ascontiguousarray(hand.vc_point),
-        "vc_normal": np.ascontiguousarray(hand.vc_normal),
-    }

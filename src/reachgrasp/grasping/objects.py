@@ -17,11 +17,12 @@ import warnings
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from reachgrasp.errors import InputError, MeshError
-from reachgrasp.grasping.sdf import SDFGrid, grid_from_function
+from reachgrasp.grasping.distance_grid import DistanceGrid, grid_from_function
 
 __all__ = ["GraspObject", "load_object", "MATERIALS", "friction", "revolved_sdf"]
 
@@ -38,7 +39,7 @@ MATERIALS = sorted({m for pair in _MU for m in pair})
 
 def friction(a: str, b: str) -> float:
     """Coulomb friction coefficient between materials ``a`` and ``b``."""
-    key = tuple(sorted((a, b)))
+    key = (min(a, b), max(a, b))
     if a not in MATERIALS or b not in MATERIALS:
         raise InputError(f"unknown material '{a if a not in MATERIALS else b}' "
                          f"(known: {', '.join(MATERIALS)})")
@@ -50,24 +51,24 @@ class GraspObject:
     """A rigid object in its own frame (metres).
 
     ``center_of_mass`` (3,), ``max_radius`` = largest centre-of-mass-to-vertex distance (m),
-    ``sdf`` a signed-distance grid (negative inside) with unit outward gradients.
+    ``distance_grid`` its signed-distance grid (negative inside) with unit outward gradients.
     """
 
     name: str
-    mesh: object  # trimesh.Trimesh
+    mesh: Any  # trimesh.Trimesh
     center_of_mass: np.ndarray
     max_radius: float
-    sdf: SDFGrid
+    distance_grid: DistanceGrid
     material: str = "plastic"
     spec: str = ""
     info: dict = field(default_factory=dict)
 
     def query(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Signed distance (m) and unit outward normal at ``points (..., 3)`` (object frame)."""
-        return self.sdf.query(points)
+        return self.distance_grid.query(points)
 
     def signed_distance(self, points: np.ndarray) -> np.ndarray:
-        return self.sdf.query(points)[0]
+        return self.distance_grid.query(points)[0]
 
     def summary(self) -> dict:
         return {"name": self.name, "center_of_mass": [float(x) for x in self.center_of_mass],
@@ -102,7 +103,7 @@ def revolved_sdf(profile: np.ndarray):
     return fn
 
 
-def _mesh_grid(mesh, lo, hi, pitch: float) -> SDFGrid:
+def _mesh_grid(mesh, lo, hi, pitch: float) -> DistanceGrid:
     """Signed-distance grid of a closed mesh: distances from dense oriented surface samples
     (KD-tree), sign from a flood fill of the far-from-surface nodes connected to the lattice
     boundary (outside) and, next to the surface, from the nearest sample's normal."""
@@ -110,7 +111,7 @@ def _mesh_grid(mesh, lo, hi, pitch: float) -> SDFGrid:
     from scipy import ndimage
     from scipy.spatial import cKDTree
 
-    from reachgrasp.grasping.sdf import _unit_gradient, lattice
+    from reachgrasp.grasping.distance_grid import lattice, unit_gradient
 
     spacing = 0.5 * pitch
     count = int(np.clip(mesh.area / spacing**2, 5000, 400000))
@@ -144,7 +145,7 @@ def _mesh_grid(mesh, lo, hi, pitch: float) -> SDFGrid:
     sign = np.where(near, np.where(s >= 0, 1.0, -1.0), np.where(outside, 1.0, -1.0))
     dist = np.where(d < 3 * spacing, np.abs(s), d)
     vals = np.ascontiguousarray((sign * dist).reshape(shape))
-    return SDFGrid(lo, float(pitch), vals, np.ascontiguousarray(_unit_gradient(vals, pitch)))
+    return DistanceGrid(lo, float(pitch), vals, np.ascontiguousarray(unit_gradient(vals, pitch)))
 
 
 def _repair(mesh, name: str):
@@ -177,7 +178,7 @@ def _finish(name, spec, mesh, fn, pitch, pad, material, com=None) -> GraspObject
     if not np.isfinite(rad) or rad <= 0:
         raise MeshError(f"object {name} has no extent")
     return GraspObject(name=name, mesh=mesh, center_of_mass=np.asarray(com, float),
-                       max_radius=rad, sdf=grid, material=material, spec=spec)
+                       max_radius=rad, distance_grid=grid, material=material, spec=spec)
 
 
 def _num(spec: str, parts: list[str], n: int) -> list[float]:
@@ -228,10 +229,11 @@ def _mug(pitch, pad, material, spec):
     mesh = trimesh.util.concatenate([cup, handle])
     obj = _finish("mug", spec, mesh, fn, pitch, pad, material,
                   com=np.array([0.0, 0.0, 0.5 * H]))
-    inside = obj.sdf.values < 0
+    g = obj.distance_grid
+    inside = g.values < 0
     if inside.any():  # uniform-density centre of mass from the grid
         idx = np.argwhere(inside)
-        obj.center_of_mass = obj.sdf.lo + obj.sdf.pitch * idx.mean(axis=0)
+        obj.center_of_mass = g.lo + g.pitch * idx.mean(axis=0)
         obj.max_radius = float(np.linalg.norm(mesh.vertices - obj.center_of_mass, axis=1).max())
     return obj
 
@@ -253,31 +255,31 @@ def load_object(spec: str, material: str = "plastic", pitch: float = 0.003,
 def _load_cached(spec: str, material: str, pitch: float, pad: float) -> GraspObject:
     import trimesh
 
-    from reachgrasp.robots.geometry import Box, Cylinder, Sphere
+    from reachgrasp.geometry.shapes import Box, Cylinder, Sphere
 
     kind, _, rest = spec.partition(":")
     parts = rest.split(":") if rest else []
     kind_l = kind.lower()
     if kind_l == "cylinder":
         r, h = _num(spec, parts, 2)
-        shape = Cylinder(pose=_tz(0.5 * h), radius=r, length=h)
+        cyl = Cylinder(pose=_tz(0.5 * h), radius=r, length=h)
         mesh = trimesh.creation.cylinder(radius=r, height=h, sections=64)
         mesh.apply_translation([0, 0, 0.5 * h])
-        return _finish(f"cylinder_r{r:g}_h{h:g}", spec, mesh, shape.signed_distance, pitch, pad,
+        return _finish(f"cylinder_r{r:g}_h{h:g}", spec, mesh, cyl.signed_distance, pitch, pad,
                        material)
     if kind_l == "box":
         x, y, z = _num(spec, parts, 3)
-        shape = Box(pose=_tz(0.5 * z), size=np.array([x, y, z]))
+        box = Box(pose=_tz(0.5 * z), size=np.array([x, y, z]))
         mesh = trimesh.creation.box(extents=[x, y, z])
         mesh.apply_translation([0, 0, 0.5 * z])
-        return _finish(f"box_{x:g}x{y:g}x{z:g}", spec, mesh, shape.signed_distance, pitch, pad,
+        return _finish(f"box_{x:g}x{y:g}x{z:g}", spec, mesh, box.signed_distance, pitch, pad,
                        material)
     if kind_l == "sphere":
         (r,) = _num(spec, parts, 1)
-        shape = Sphere(pose=_tz(r), radius=r)
+        ball = Sphere(pose=_tz(r), radius=r)
         mesh = trimesh.creation.icosphere(subdivisions=3, radius=r)
         mesh.apply_translation([0, 0, r])
-        return _finish(f"sphere_r{r:g}", spec, mesh, shape.signed_distance, pitch, pad, material)
+        return _finish(f"sphere_r{r:g}", spec, mesh, ball.signed_distance, pitch, pad, material)
     if kind_l == "bottle":
         r, h = _num(spec, parts, 2) if parts else (0.035, 0.22)
         prof = _bottle_profile(r, h)

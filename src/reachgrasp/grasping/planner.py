@@ -15,27 +15,19 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from reachgrasp.errors import InputError
-from reachgrasp.grasping.annealing import (
-    ANNEAL_DEFAULT,
-    AnnealingSchedule,
-    BestList,
-    ChainResult,
-    run_chain,
-)
-from reachgrasp.grasping.contacts import (
-    CollisionWorld,
-    approach_to_contact,
-    autograsp,
-    hand_mu,
-    table_plane,
-)
+from reachgrasp.geometry.shapes import Shape
+from reachgrasp.grasping.annealing import ChainResult, run_chain
+from reachgrasp.grasping.autograsp import approach_to_contact, autograsp
+from reachgrasp.grasping.best_list import BestList
+from reachgrasp.grasping.contacts import hand_mu
 from reachgrasp.grasping.energies import Energy, get_energy
 from reachgrasp.grasping.hands import Hand, load_hand
 from reachgrasp.grasping.objects import GraspObject, load_object
 from reachgrasp.grasping.quality import epsilon_6d
-from reachgrasp.grasping.results import Grasp, PlanResult
+from reachgrasp.grasping.results import Grasp, PlanResult, PlanStats
+from reachgrasp.grasping.schedule import ANNEAL_DEFAULT, AnnealingSchedule
 from reachgrasp.grasping.search_state import PlanningContext, SearchSpace
-from reachgrasp.robots.geometry import Shape
+from reachgrasp.grasping.world import CollisionWorld, table_plane
 from reachgrasp.transforms import check_finite
 
 __all__ = ["PlannerConfig", "GraspPlanner", "plan_grasps"]
@@ -81,13 +73,15 @@ class GraspPlanner:
     """Plans grasps of ``obj`` with ``hand`` among ``obstacles`` (shapes in the object frame).
 
     ``energy`` is an :class:`Energy` instance or a registered name (default SA-C&P);
-    ``table=True`` adds a table top at the object's lowest point.
+    ``table=True`` adds a table top at the object's lowest point; ``scene`` is passed to the
+    energy through :attr:`PlanningContext.scene` (the workspace layer's binding).
     """
 
     def __init__(self, hand: Hand | str, obj: GraspObject | str, energy: Energy | str =
                  "contact_potential", obstacles: list[Shape] | None = None, table: bool = False,
                  object_pose_world: np.ndarray | None = None,
-                 config: PlannerConfig | None = None, energy_options: dict | None = None):
+                 config: PlannerConfig | None = None, energy_options: dict | None = None,
+                 scene: object | None = None):
         self.hand = load_hand(hand) if isinstance(hand, str) else hand
         self.obj = load_object(obj) if isinstance(obj, str) else obj
         self.energy = (get_energy(energy, **(energy_options or {})) if isinstance(energy, str)
@@ -103,9 +97,10 @@ class GraspPlanner:
         if Tw.shape != (4, 4):
             raise InputError("object pose must be a 4x4 matrix")
         self.context = PlanningContext(self.hand, self.obj, self.world, Tw,
-                                       mu=hand_mu(self.hand, self.obj))
+                                       mu=hand_mu(self.hand, self.obj), scene=scene)
         self.space = SearchSpace.for_hand(self.hand)
         self.config = config or PlannerConfig()
+        self.energy.bind(self.context)
 
     # ------------------------------------------------------------------ running
     def plan(self, steps: int | None = None, seed: int | None = None) -> PlanResult:
@@ -167,14 +162,12 @@ class GraspPlanner:
             anneal_seconds=anneal_s, chains=len(chains), energy=self.energy.name,
             schedule=asdict(cfg.schedule), energy_trace=first.energy_trace,
             best_trace=first.best_trace,
-            extras={"steps_per_second": len(chains) * steps / max(anneal_s, 1e-9),
-                    "restarts_used": len(chains) // cfg.chains - 1,
-                    "chains_run": ran,
-                    # CPU time per chain slot (exact for chains=1)
-                    "anneal_cpu_seconds": sum(c.extras.get("cpu_seconds", c.seconds)
-                                              for c in chains) / cfg.chains,
-                    "candidates": len(cands),
-                    "force_closure_fraction_lowest_energy": fc_plain})
+            stats=PlanStats(steps_per_second=len(chains) * steps / max(anneal_s, 1e-9),
+                            restarts_used=len(chains) // cfg.chains - 1, chains_run=ran,
+                            # CPU time per chain slot (exact for chains=1)
+                            anneal_cpu_seconds=sum(c.cpu_seconds for c in chains) / cfg.chains,
+                            candidates=len(cands),
+                            force_closure_fraction_lowest_energy=fc_plain))
 
     def _good(self, g: Grasp) -> bool:
         """In force closure and admissible to the energy (e.g. inside the reachable region)."""
@@ -288,8 +281,8 @@ def _worker_chain(steps: int, seed: int) -> ChainResult:
     assert planner is not None
     res = planner.run_chain(steps, seed)
     for e in res.best.entries:  # keep the return small: drop the shared context
-        e.state.context = None
-    res.extras = {"cpu_seconds": res.extras.get("cpu_seconds", res.seconds)}
+        e.state.context = None  # type: ignore[assignment]
+    res.final_state = None
     return res
 
 

@@ -12,7 +12,7 @@ import numpy as np
 
 from reachgrasp.grasping.contacts import Contact
 
-__all__ = ["Grasp", "PlanResult", "Contact", "write_json_atomic"]
+__all__ = ["Grasp", "PlanResult", "PlanStats", "Contact", "write_json_atomic"]
 
 
 def _mat(a: np.ndarray) -> list:
@@ -60,6 +60,29 @@ class Grasp:
         }
 
 
+@dataclass(frozen=True)
+class PlanStats:
+    """Counters of a planning run: annealing ``steps_per_second`` (all chains), restart
+    rounds used, chains run (a speculative round left unused included), the CPU seconds of
+    annealing per chain slot, candidates autograsped, and the force-closure fraction of the
+    first round's lowest-energy states (GraspIt's own rule)."""
+
+    steps_per_second: float = 0.0
+    restarts_used: int = 0
+    chains_run: int = 0
+    anneal_cpu_seconds: float = 0.0
+    candidates: int = 0
+    force_closure_fraction_lowest_energy: float = 0.0
+
+    def to_dict(self) -> dict:
+        return {"steps_per_second": float(self.steps_per_second),
+                "restarts_used": int(self.restarts_used), "chains_run": int(self.chains_run),
+                "anneal_cpu_seconds": float(self.anneal_cpu_seconds),
+                "candidates": int(self.candidates),
+                "force_closure_fraction_lowest_energy":
+                    float(self.force_closure_fraction_lowest_energy)}
+
+
 @dataclass
 class PlanResult:
     """A planning run: grasps sorted by energy plus run statistics.
@@ -67,7 +90,7 @@ class PlanResult:
     ``steps``: annealing steps per chain (k advanced); ``attempts``: steps tried including
     failed ones; ``evaluations``: neighbour states generated; ``seconds``: wall time of the
     whole run; ``anneal_seconds``: time in annealing; ``energy_trace``/``best_trace``: current and
-    best energy per step of the first chain.
+    best energy per step of the first chain; ``stats``: further counters.
     """
 
     grasps: list[Grasp]
@@ -85,7 +108,7 @@ class PlanResult:
     schedule: dict
     energy_trace: np.ndarray
     best_trace: np.ndarray
-    extras: dict = field(default_factory=dict)
+    stats: PlanStats = field(default_factory=PlanStats)
 
     @property
     def force_closure_fraction(self) -> float:
@@ -110,7 +133,7 @@ class PlanResult:
             "force_closure_fraction": self.force_closure_fraction,
             "grasps": [g.to_dict() for g in self.grasps],
         }
-        d.update({k: v for k, v in self.extras.items() if isinstance(v, (int, float, str, list))})
+        d.update(self.stats.to_dict())
         if traces:  # JSON has no infinity: steps before the first legal state become null
             d["energy_trace"] = [float(x) if np.isfinite(x) else None for x in self.energy_trace]
             d["best_trace"] = [float(x) if np.isfinite(x) else None for x in self.best_trace]

@@ -15,12 +15,19 @@ hand's limits (default [-4, 4], jump 2, default the minimum, i.e. open).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 import numba as nb
 import numpy as np
 
-from reachgrasp.robots.kinematics import axis_rotation
+from reachgrasp.geometry.rigid import axis_rotation
+from reachgrasp.grasping.hand_arrays import coupled_joints
 from reachgrasp.transforms import invert
+
+if TYPE_CHECKING:
+    from reachgrasp.grasping.hands import Hand
+    from reachgrasp.grasping.objects import GraspObject
+    from reachgrasp.grasping.world import CollisionWorld
 
 __all__ = ["SearchSpace", "SearchState", "PlanningContext", "pose_from_variables",
            "variables_from_pose"]
@@ -89,27 +96,17 @@ def pose_kernel(v, com, A_inv, out):
 
 
 @nb.njit(cache=True, fastmath=True)
-def coupled_joints(dofs, ratio, offset, jdof, jlim, out_q):
-    """Joint values from DOF values: ``ratio * dof + offset`` clamped to the joint limits,
-    0 for joints driven by no DOF (as :meth:`Hand.joint_values`)."""
-    for j in range(jdof.shape[0]):
-        if jdof[j] < 0:
-            out_q[j] = 0.0
-        else:
-            x = ratio[j] * dofs[jdof[j]] + offset[j]
-            out_q[j] = min(max(x, jlim[j, 0]), jlim[j, 1])
-
-
-@nb.njit(cache=True, fastmath=True)
-def posture_kernel(v, E, eg_origin, dlim, ratio, offset, jdof, jlim, out_dofs, out_q):
-    """DOF values and coupled joint values from the eigengrasp amplitudes ``v[6:]``."""
+def posture_kernel(v, posture, coupling, out_dofs, out_q):
+    """DOF values and coupled joint values from the eigengrasp amplitudes ``v[6:]``
+    (``posture`` a :class:`Posture`, ``coupling`` a :class:`Coupling`)."""
+    E, eg_origin, dlim = posture
     nd = eg_origin.shape[0]
     for i in range(nd):
         x = eg_origin[i]
         for e in range(E.shape[0]):
             x += v[6 + e] * E[e, i]
         out_dofs[i] = min(max(x, dlim[i, 0]), dlim[i, 1])
-    coupled_joints(out_dofs, ratio, offset, jdof, jlim, out_q)
+    coupled_joints(out_dofs, coupling, out_q)
 
 
 def pose_from_variables(v: np.ndarray, com: np.ndarray, approach: np.ndarray) -> np.ndarray:
@@ -140,14 +137,17 @@ def variables_from_pose(T_hand: np.ndarray, com: np.ndarray, approach: np.ndarra
 
 @dataclass
 class PlanningContext:
-    """What energies may need: the hand, object, collision world and the object's world pose."""
+    """What energies may need: the hand, object, collision world, the object's world pose
+    (4x4, m), the virtual contacts' friction ``mu``, and ``scene``: whatever the layer that
+    plans in a scene provides (for example :class:`reachgrasp.workspace.energy.SceneBinding`),
+    None for hand-and-object planning."""
 
-    hand: object
-    obj: object
-    world: object
+    hand: Hand
+    obj: GraspObject
+    world: CollisionWorld
     object_pose_world: np.ndarray = field(default_factory=lambda: np.eye(4))
     mu: np.ndarray | None = None
-    extras: dict = field(default_factory=dict)
+    scene: Any = None
 
 
 @dataclass
@@ -171,11 +171,6 @@ class SearchState:
     def pose_world(self) -> np.ndarray:
         """Hand root pose in the world frame (4x4, m)."""
         return self.context.object_pose_world @ self.pose_object
-
-    @property
-    def mount_pose_world(self) -> np.ndarray:
-        """Arm flange / wrist link pose in the world (4x4, m): ``pose_world @ hand.mount``."""
-        return self.pose_world @ self.context.hand.mount
 
     def term(self, name: str, fn) -> float:
         """Memoised energy term: ``fn(self)`` computed once per state."""

@@ -29,9 +29,9 @@ from typing import Protocol
 import numpy as np
 
 from reachgrasp.errors import FileFormatError, InputError
+from reachgrasp.geometry.shapes import shape_to_dict
 from reachgrasp.reachability.grid import GridSpec
 from reachgrasp.reachability.storage import ReachabilityMap
-from reachgrasp.robots.geometry import shape_to_dict
 from reachgrasp.robots.ik import IKSettings, IKSolver
 from reachgrasp.robots.registry import Robot
 
@@ -69,7 +69,7 @@ class LocalExecutor:
     def run(self, fn, chunks):
         import numba
 
-        n = numba.config.NUMBA_NUM_THREADS
+        n = getattr(numba.config, "NUMBA_NUM_THREADS")  # noqa: B009
         w = n if self.workers is None else max(1, min(int(self.workers), n))
         prev = numba.get_num_threads()
         numba.set_num_threads(w)
@@ -289,7 +289,8 @@ def build_map(robot: Robot, spec: GridSpec, *, seed: int = 0, workers: int | Non
 
     prev = numba.get_num_threads()
     if workers is not None:
-        numba.set_num_threads(max(1, min(int(workers), numba.config.NUMBA_NUM_THREADS)))
+        n_max = getattr(numba.config, "NUMBA_NUM_THREADS")  # noqa: B009 (untyped config)
+        numba.set_num_threads(max(1, min(int(workers), n_max)))
     try:
         added = propagate_xy(solver, spec, reachable, q, seed,
                              replace(settings, restarts=0, collision_restarts=2))

@@ -20,6 +20,7 @@ cell faces it is the one-sided derivative of the cell the pose falls in (the low
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numba
 import numpy as np
@@ -29,7 +30,21 @@ from reachgrasp.errors import InputError
 from reachgrasp.reachability.grid import GridSpec
 from reachgrasp.transforms import matrix_to_rpy, quat_to_matrix
 
-__all__ = ["ReachabilityField", "as_xyzrpy", "query_kernel", "query_value"]
+__all__ = ["ReachabilityField", "FieldArrays", "as_xyzrpy", "query_kernel", "query_value"]
+
+
+class FieldArrays(NamedTuple):
+    """A field for the kernels: the flat float32 ``sdf``, the grid ``shape (6,)``, element
+    ``strides (6,)``, first node ``mins (6,)`` (m, rad), ``steps (6,)``, ``periodic (6,)``
+    flags and ``cap`` (the module docstring's ``outside_cap``, SDF units)."""
+
+    sdf: np.ndarray
+    shape: np.ndarray
+    strides: np.ndarray
+    mins: np.ndarray
+    steps: np.ndarray
+    periodic: np.ndarray
+    cap: float
 
 
 @njit(cache=True, nogil=True)
@@ -115,8 +130,10 @@ def _axis(p, mn, inv, n, periodic, stride):
 
 
 @njit(cache=True, nogil=True, fastmath=True)
-def _query(P, lo, hi, sdf, shape, strides, mins, steps, periodic, cap, want_grad, vals, grads):
-    """Values (and gradients) of rows ``lo:hi`` of ``P``; see the module docstring."""
+def _query(P, lo, hi, f, want_grad, vals, grads):
+    """Values (and gradients) of rows ``lo:hi`` of ``P`` in the field ``f`` (a
+    :class:`FieldArrays`); see the module docstring."""
+    sdf, shape, strides, mins, steps, periodic, cap = f
     off = np.empty(32, dtype=np.int64)  # the 64 corners are read as 32 last-axis pairs
     val = np.empty(32)
     g = np.empty((6, 32))
@@ -224,11 +241,11 @@ def _l1(sdf, o, d1, d2, d3, d4, d5, t1, t2, t3, t4, t5):
 
 
 @njit(cache=True, nogil=True, fastmath=True)
-def query_value(x, y, z, roll, pitch, yaw, sdf, shape, strides, mins, steps, periodic, cap):
-    """Value at one pose (x, y, z in m, ZYX roll, pitch, yaw in rad; robot frame), equal to
-    :data:`query_kernel`'s; the arguments after the pose are those of
-    :meth:`ReachabilityField.kernel_args`. Scalar code that allocates nothing, for kernels
-    that query once per call (the annealing energy)."""
+def query_value(x, y, z, roll, pitch, yaw, f):
+    """Value at one pose (x, y, z in m, ZYX roll, pitch, yaw in rad; robot frame) of the field
+    ``f`` (a :class:`FieldArrays`), equal to :data:`query_kernel`'s. Scalar code that
+    allocates nothing, for kernels that query once per call (the annealing energy)."""
+    sdf, shape, strides, mins, steps, periodic, cap = f
     b0, d0, t0, e0 = _axis(x, mins[0], 1.0 / steps[0], shape[0], periodic[0], strides[0])
     b1, d1, t1, e1 = _axis(y, mins[1], 1.0 / steps[1], shape[1], periodic[1], strides[1])
     b2, d2, t2, e2 = _axis(z, mins[2], 1.0 / steps[2], shape[2], periodic[2], strides[2])
@@ -245,23 +262,20 @@ def query_value(x, y, z, roll, pitch, yaw, sdf, shape, strides, mins, steps, per
 
 
 #: Public name of the compiled per-pose kernel, for numba code that queries the field inline:
-#: ``query_kernel(P, lo, hi, *field.kernel_args(), want_grad, vals, grads)`` fills
-#: ``vals[lo:hi]`` (and ``grads[lo:hi]`` when ``want_grad``) for rows of the (N, 6) xyz+rpy
-#: array ``P``. This signature is kept stable.
+#: ``query_kernel(P, lo, hi, field.arrays, want_grad, vals, grads)`` fills ``vals[lo:hi]``
+#: (and ``grads[lo:hi]`` when ``want_grad``) for rows of the (N, 6) xyz+rpy array ``P``.
 query_kernel = _query
 
 
 @njit(cache=True, parallel=True)
-def _query_par(P, sdf, shape, strides, mins, steps, periodic, cap, want_grad, vals, grads,
-               nchunks):
+def _query_par(P, f, want_grad, vals, grads, nchunks):
     N = P.shape[0]
     per = (N + nchunks - 1) // nchunks
     for c in prange(nchunks):
         lo = c * per
         hi = min(N, lo + per)
         if lo < hi:
-            _query(P, lo, hi, sdf, shape, strides, mins, steps, periodic, cap, want_grad,
-                   vals, grads)
+            _query(P, lo, hi, f, want_grad, vals, grads)
 
 
 @dataclass
@@ -292,11 +306,11 @@ class ReachabilityField:
         self._steps = self.spec.steps
         self._periodic = np.array(self.spec.periodic, dtype=np.bool_)
 
-    def kernel_args(self) -> tuple:
-        """``(flat_sdf, shape, strides, mins, steps, periodic, outside_cap)`` for
-        :data:`query_kernel`."""
-        return (self._flat, self._shape, self._strides, self._mins, self._steps,
-                self._periodic, float(self.outside_cap))
+    @property
+    def arrays(self) -> FieldArrays:
+        """This field as a :class:`FieldArrays` bundle for :data:`query_kernel`."""
+        return FieldArrays(self._flat, self._shape, self._strides, self._mins, self._steps,
+                           self._periodic, float(self.outside_cap))
 
     def _run(self, poses, want_grad: bool):
         P, single = as_xyzrpy(poses)
@@ -304,12 +318,10 @@ class ReachabilityField:
         vals = np.empty(N)
         grads = np.empty((N, 6) if want_grad else (0, 6))
         nchunks = max(1, min(N // 4096, 4 * numba.get_num_threads()))
-        args = (P, self._flat, self._shape, self._strides, self._mins, self._steps,
-                self._periodic, float(self.outside_cap), want_grad, vals, grads)
         if nchunks == 1:
-            _query(P, 0, N, *args[1:])
+            _query(P, 0, N, self.arrays, want_grad, vals, grads)
         else:
-            _query_par(*args, nchunks)
+            _query_par(P, self.arrays, want_grad, vals, grads, nchunks)
         if single:
             return (vals[0], grads[0]) if want_grad else vals[0]
         return (vals, grads) if want_grad else vals

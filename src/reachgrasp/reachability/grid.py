@@ -85,10 +85,9 @@ class GridSpec:
 
     @property
     def shape(self) -> tuple[int, int, int, int, int, int]:
-        return tuple(
-            _count(getattr(self, f"{a}_min"), getattr(self, f"{a}_max"), getattr(self, f"{a}_step"))
-            for a in AXIS_NAMES
-        )
+        n = [_count(getattr(self, f"{a}_min"), getattr(self, f"{a}_max"),
+                    getattr(self, f"{a}_step")) for a in AXIS_NAMES]
+        return (n[0], n[1], n[2], n[3], n[4], n[5])
 
     @property
     def n_cells(self) -> int:
@@ -99,9 +98,8 @@ class GridSpec:
         """Per axis: True for angle axes whose cells cover exactly one full turn."""
         sh = self.shape
         st = self.steps
-        return tuple(
-            bool(k >= 3 and abs(sh[k] * st[k] - TWO_PI) < 1e-6) for k in range(6)
-        )
+        p = [bool(k >= 3 and abs(sh[k] * st[k] - TWO_PI) < 1e-6) for k in range(6)]
+        return (p[0], p[1], p[2], p[3], p[4], p[5])
 
     def axes(self) -> list[np.ndarray]:
         """The six axis value arrays (``min + i * step``)."""

@@ -1,7 +1,8 @@
 """Embed obstacles into a reachability map and regenerate its SDF.
 
-Obstacles are :mod:`reachgrasp.robots.geometry` shapes posed in the grid's robot frame
-(``spec.frame``, metres). Two rules, applied together:
+Obstacles are :mod:`reachgrasp.geometry.shapes` shapes posed in the grid's robot frame
+(``spec.frame``, metres), taken as their kernel primitives (a mesh as its oriented bounding
+box, as in collision checking; :mod:`reachgrasp.geometry.packing`). The rules:
 
 * (a) the paper's: every xyz cell whose position lies inside an obstacle grown by ``margin``
   (signed distance of the cell position < ``margin``) becomes unreachable for all
@@ -34,8 +35,9 @@ import numpy as np
 from numba import njit
 
 from reachgrasp.errors import InputError
+from reachgrasp.geometry.packing import primitive_bounds, primitive_distance
+from reachgrasp.geometry.shapes import Box, Shape, shape_to_dict
 from reachgrasp.reachability.storage import ReachabilityMap
-from reachgrasp.robots.geometry import Box, Shape, shape_to_dict
 from reachgrasp.transforms import rpy_to_matrix
 
 __all__ = ["embed_obstacles", "blocked_cells", "arm_blocked_cells"]
@@ -101,7 +103,8 @@ def blocked_cells(rmap: ReachabilityMap, obstacles: list[Shape], margin: float =
     P = np.stack(np.meshgrid(*ax[:3], indexing="ij"), axis=-1).reshape(-1, 3)
     n_pos = P.shape[0]
     n_rot = int(np.prod(shape[3:]))
-    sd = np.stack([o.signed_distance(P) for o in obstacles]) if obstacles else np.zeros((0, n_pos))
+    sd = (np.stack([primitive_distance(o, P) for o in obstacles]) if obstacles
+          else np.zeros((0, n_pos)))
     pos_blocked = np.any(sd < margin, axis=0) if obstacles else np.zeros(n_pos, bool)
     blocked = np.repeat(pos_blocked[:, None], n_rot, axis=1)
     if hand is not None and obstacles:
@@ -121,7 +124,7 @@ def blocked_cells(rmap: ReachabilityMap, obstacles: list[Shape], margin: float =
                 R = rpy_to_matrix(np.stack(np.meshgrid(*ax[3:], indexing="ij"), -1)
                                   .reshape(-1, 3))
                 Rc = np.ascontiguousarray(np.einsum("oij,kj->oki", R, c))  # (n_rot, K, 3)
-            lo, hi = o.bounds()
+            lo, hi = primitive_bounds(o)
             # cheap cull: sphere centre within r_k + margin of the obstacle's bounding box
             cand = _aabb_candidates(P, pi, oi, Rc, reach_k, rk_m, d_o[pi], lo, hi)
             if isinstance(o, Box) and np.allclose(o.pose[:3, :3], np.eye(3)):
@@ -134,7 +137,7 @@ def blocked_cells(rmap: ReachabilityMap, obstacles: list[Shape], margin: float =
             for s0 in range(0, len(m_idx), _CHUNK):
                 mm, kk = m_idx[s0:s0 + _CHUNK], k_idx[s0:s0 + _CHUNK]
                 W = P[pi[mm]] + Rc[oi[mm], kk]
-                h = o.signed_distance(W) < rk_m[kk]
+                h = primitive_distance(o, W) < rk_m[kk]
                 hit_pair[mm[h]] = True
             hit[pi[hit_pair], oi[hit_pair]] = True
         blocked |= hit

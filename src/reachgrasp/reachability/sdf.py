@@ -21,10 +21,8 @@ of ``binary - 0.5``: a reachable cell gets ``D_out - h`` and an unreachable one
 ``-(D_in - h)``, where ``D_out`` / ``D_in`` is the exact Euclidean distance (in the metric
 above) to the nearest unreachable / reachable cell centre and ``h = min(spacing) / 2``. Since
 every other-class cell is at least ``min(spacing)`` away, the sign always equals the map.
-On a synthetic Fetch-sized shell map (``benchmarks/sdf.py``, r = 1) the result has the same
-sign as scikit-fmm on every cell and differs by at most 0.78 cells (mean 0.24; FMM is only
-first-order accurate off the grid axes). Distances to the union of the other class's cell
-*boxes* (exact distance to the staircase boundary) were tried and matched scikit-fmm worse.
+Its agreement with scikit-fmm (same sign, sub-cell differences; FMM is only first-order
+accurate off the grid axes) is measured by ``benchmarks/sdf.py`` (figures in the README).
 
 Degenerate maps: an all-reachable map is ``+L`` everywhere and an all-unreachable one ``-L``,
 with ``L`` the grid diagonal in the same units (finite, never a crash).

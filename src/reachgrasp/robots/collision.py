@@ -18,91 +18,39 @@ from __future__ import annotations
 import copy
 import logging
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numba as nb
 import numpy as np
 
-from reachgrasp.robots.geometry import Box, Capsule, Cylinder, Mesh, Shape, Sphere
-from reachgrasp.robots.kinematics import _configs, chain_arrays, chain_frames
+from reachgrasp.geometry.covering import covering_spheres
+from reachgrasp.geometry.kernels import local_sdf
+from reachgrasp.geometry.packing import primitive_of
+from reachgrasp.geometry.shapes import Shape
+from reachgrasp.robots.kinematics import chain_arrays, chain_frames, configurations
 from reachgrasp.robots.model import RobotModel
 
-__all__ = ["CollisionModel", "covering_spheres", "exact_primitive"]
+__all__ = ["CollisionModel", "CollisionArrays", "collides"]
 
 log = logging.getLogger(__name__)
 
-T_SPHERE, T_BOX, T_CYLINDER, T_CAPSULE = 0, 1, 2, 3
 
+class CollisionArrays(NamedTuple):
+    """A checker as arrays for the kernels: covering spheres (chain frame ``s_frame (S,)``,
+    centre in that frame ``s_centre (S, 3)``, radius with margin ``s_radius (S,)``), exact
+    elements (chain frame ``e_frame (E,)``, shape code ``e_kind (E,)``, ``e_params (E, 3)``,
+    pose in the chain frame ``e_pose (E, 4, 4)``; fixtures on frame 0, the base) and the
+    checked (sphere, element) pairs ``pair_s``, ``pair_e (P,)``."""
 
-def exact_primitive(shape: Shape) -> tuple[int, np.ndarray, np.ndarray]:
-    """(type, params[3], 4x4 pose in the shape's parent frame) of a shape's exact primitive.
-
-    Meshes become their oriented bounding box (a conservative container).
-    """
-    if isinstance(shape, Sphere):
-        return T_SPHERE, np.array([shape.radius, 0, 0], float), shape.pose
-    if isinstance(shape, Box):
-        return T_BOX, 0.5 * np.asarray(shape.size, float), shape.pose
-    if isinstance(shape, Capsule):
-        return T_CAPSULE, np.array([shape.radius, 0.5 * shape.length, 0]), shape.pose
-    if isinstance(shape, Cylinder):
-        return T_CYLINDER, np.array([shape.radius, 0.5 * shape.length, 0]), shape.pose
-    if isinstance(shape, Mesh):
-        obb = shape.mesh.bounding_box_oriented
-        return T_BOX, 0.5 * np.asarray(obb.primitive.extents, float), \
-            shape.pose @ np.asarray(obb.primitive.transform, float)
-    raise TypeError(f"unsupported shape {type(shape).__name__}")
-
-
-def _grid_centres(extent: np.ndarray, n: np.ndarray) -> np.ndarray:
-    axes = [(np.arange(k) + 0.5) / k * e - 0.5 * e for e, k in zip(extent, n, strict=True)]
-    return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
-
-
-def covering_spheres(kind: int, params: np.ndarray, max_spheres: int = 48
-                     ) -> tuple[np.ndarray, np.ndarray]:
-    """Spheres (centres (K, 3) in the primitive's frame, radii (K,)) whose union contains it."""
-    if kind == T_SPHERE:
-        return np.zeros((1, 3)), np.array([params[0]])
-    if kind == T_BOX:
-        ext = 2.0 * np.asarray(params, float)
-        t = ext.min()
-        cell = t / 2.0
-        while True:
-            n = np.maximum(1, np.ceil(ext / cell - 1e-9)).astype(int)
-            n[np.argmin(ext)] = 1  # one layer across the thinnest side
-            if n.prod() <= max_spheres:
-                break
-            cell *= 1.25
-        c = _grid_centres(ext, n)
-        return c, np.full(len(c), 0.5 * np.linalg.norm(ext / n))
-    r, hl = float(params[0]), float(params[1])
-    if kind == T_CAPSULE:
-        n = min(max_spheres - 1, max(1, int(np.ceil(2 * hl / r))))
-        z = np.linspace(-hl, hl, n + 1)
-        h = 2 * hl / n  # neighbouring spheres overlap enough to cover the swept side
-        return (np.stack([np.zeros_like(z), np.zeros_like(z), z], axis=1),
-                np.full(n + 1, np.hypot(r, 0.5 * h)))
-    # cylinder
-    L = 2 * hl
-    if r <= L:
-        n = min(max_spheres, max(1, int(np.ceil(L / r))))
-        h = L / n
-        z = (np.arange(n) + 0.5) * h - hl
-        c = np.stack([np.zeros(n), np.zeros(n), z], axis=1)
-        return c, np.full(n, np.hypot(r, 0.5 * h))
-    # flat disk: square columns across the face, one layer through the height
-    m = max(1, int(np.ceil(2 * r / L)))
-    while m * m > max_spheres:
-        m -= 1
-    side = 2 * r / m
-    xy = (np.arange(m) + 0.5) * side - r
-    X, Y = np.meshgrid(xy, xy, indexing="ij")
-    pts = np.stack([X.ravel(), Y.ravel(), np.zeros(X.size)], axis=1)
-    # keep columns whose square touches the disk
-    near = np.hypot(np.maximum(np.abs(pts[:, 0]) - side / 2, 0),
-                    np.maximum(np.abs(pts[:, 1]) - side / 2, 0)) <= r
-    pts = pts[near]
-    return pts, np.full(len(pts), np.sqrt(2 * (side / 2) ** 2 + hl ** 2))
+    s_frame: np.ndarray
+    s_centre: np.ndarray
+    s_radius: np.ndarray
+    e_frame: np.ndarray
+    e_kind: np.ndarray
+    e_params: np.ndarray
+    e_pose: np.ndarray
+    pair_s: np.ndarray
+    pair_e: np.ndarray
 
 
 @dataclass
@@ -114,28 +62,15 @@ class _Elements:
     owner: list[str]  # link or fixture name
 
 
-@nb.njit(cache=True, inline="always")
-def _prim_sdf(kind, prm, x, y, z):
-    if kind == 0:
-        return np.sqrt(x * x + y * y + z * z) - prm[0]
-    if kind == 1:
-        qx, qy, qz = abs(x) - prm[0], abs(y) - prm[1], abs(z) - prm[2]
-        ox, oy, oz = max(qx, 0.0), max(qy, 0.0), max(qz, 0.0)
-        return np.sqrt(ox * ox + oy * oy + oz * oz) + min(max(qx, max(qy, qz)), 0.0)
-    if kind == 2:
-        d1 = np.sqrt(x * x + y * y) - prm[0]
-        d2 = abs(z) - prm[1]
-        o1, o2 = max(d1, 0.0), max(d2, 0.0)
-        return np.sqrt(o1 * o1 + o2 * o2) + min(max(d1, d2), 0.0)
-    zc = min(max(z, -prm[1]), prm[1])
-    dz = z - zc
-    return np.sqrt(x * x + y * y + dz * dz) - prm[0]
-
-
 @nb.njit(cache=True)
-def _collides_one(frames, s_frame, s_centre, s_radius, e_frame, e_kind, e_params, e_pose,
-                  pair_s, pair_e, world_c, inv_e, clearance):
-    """True if any checked (sphere, element) pair is closer than its radius + clearance."""
+def collides(frames, arrays, world_c, inv_e, clearance):
+    """True if any checked (sphere, element) pair of ``arrays`` (:class:`CollisionArrays`) is
+    closer than the sphere's radius + ``clearance`` (m), the chain at ``frames (F, 4, 4)``.
+    ``world_c (S, 3)`` and ``inv_e (E, 4, 4)`` are scratch arrays; allocates nothing."""
+    s_frame, s_centre, s_radius = arrays.s_frame, arrays.s_centre, arrays.s_radius
+    e_frame, e_kind, e_params, e_pose = arrays.e_frame, arrays.e_kind, arrays.e_params, \
+        arrays.e_pose
+    pair_s, pair_e = arrays.pair_s, arrays.pair_e
     S = s_frame.shape[0]
     for i in range(S):
         F = frames[s_frame[i]]
@@ -167,25 +102,23 @@ def _collides_one(frames, s_frame, s_centre, s_radius, e_frame, e_kind, e_params
         x = M[0, 0] * w[0] + M[0, 1] * w[1] + M[0, 2] * w[2] + M[0, 3]
         y = M[1, 0] * w[0] + M[1, 1] * w[1] + M[1, 2] * w[2] + M[1, 3]
         z = M[2, 0] * w[0] + M[2, 1] * w[1] + M[2, 2] * w[2] + M[2, 3]
-        if _prim_sdf(e_kind[e], e_params[e], x, y, z) < s_radius[i] + clearance:
+        if local_sdf(e_kind[e], e_params[e], x, y, z) < s_radius[i] + clearance:
             return True
     return False
 
 
 @nb.njit(cache=True, parallel=True)
-def _batch_collides(Q, origins, axes, kinds, var, mult, offset, s_frame, s_centre, s_radius,
-                    e_frame, e_kind, e_params, e_pose, pair_s, pair_e, out):
-    J = origins.shape[0]
-    S = s_frame.shape[0]
-    E = e_frame.shape[0]
+def _batch_collides(Q, chain, arrays, out):
+    J = chain.origins.shape[0]
+    S = arrays.s_frame.shape[0]
+    E = arrays.e_frame.shape[0]
     for n in nb.prange(Q.shape[0]):
         frames = np.empty((J + 1, 4, 4))
         pre = np.empty((J, 4, 4))
-        chain_frames(Q[n], origins, axes, kinds, var, mult, offset, frames, pre)
+        chain_frames(Q[n], chain, frames, pre)
         world_c = np.empty((S, 3))
         inv_e = np.empty((E, 4, 4))
-        out[n] = _collides_one(frames, s_frame, s_centre, s_radius, e_frame, e_kind, e_params,
-                               e_pose, pair_s, pair_e, world_c, inv_e, 0.0)
+        out[n] = collides(frames, arrays, world_c, inv_e, 0.0)
 
 
 class CollisionModel:
@@ -210,7 +143,7 @@ class CollisionModel:
         sp_frame, sp_centre, sp_radius, sp_owner = [], [], [], []
         for g in model.link_geometry:
             for shp in g.shapes:
-                kind, prm, pose = exact_primitive(shp)
+                kind, prm, pose = primitive_of(shp)
                 pose_f = g.offset @ pose
                 el_frame.append(g.frame)
                 el_kind.append(kind)
@@ -224,7 +157,7 @@ class CollisionModel:
                 sp_owner += [g.link] * len(c)
         n_link_el = len(el_frame)
         for i, fx in enumerate(self.fixtures):
-            kind, prm, pose = exact_primitive(fx)
+            kind, prm, pose = primitive_of(fx)
             el_frame.append(0)
             el_kind.append(kind)
             el_params.append(prm)
@@ -304,24 +237,24 @@ class CollisionModel:
         """Zero joint values clipped to the limits (the URDF's reference pose)."""
         return np.clip(np.zeros(self.model.dof), self.model.lower, self.model.upper)
 
-    def kernel_args(self) -> tuple:
-        """Arrays for :func:`_collides_one`, in order (after the frames argument)."""
-        return (self.s_frame, self.s_centre, self.s_radius, self.e.frame, self.e.kind,
-                self.e.params, self.e.pose, self.pair_s, self.pair_e)
+    def arrays(self) -> CollisionArrays:
+        """This checker's arrays for :func:`collides`."""
+        return CollisionArrays(self.s_frame, self.s_centre, self.s_radius, self.e.frame,
+                               self.e.kind, self.e.params, self.e.pose, self.pair_s,
+                               self.pair_e)
 
-    def in_collision(self, q) -> np.ndarray:
+    def in_collision(self, q) -> np.ndarray | bool:
         """Boolean ``(N,)`` (or scalar for one configuration): any checked pair collides."""
-        Q, single = _configs(self.model, q)
+        Q, single = configurations(self.model, q)
         out = np.zeros(Q.shape[0], dtype=np.bool_)
-        o, a, kd, v, m, of, _ = chain_arrays(self.model)
-        _batch_collides(Q, o, a, kd, v, m, of, *self.kernel_args(), out)
+        _batch_collides(Q, chain_arrays(self.model), self.arrays(), out)
         return bool(out[0]) if single else out
 
     def colliding_pairs(self, q) -> set[frozenset[str]]:
         """Names of the link pairs that collide for one configuration (slow path, diagnostics)."""
         from reachgrasp.robots.kinematics import frame_poses
 
-        Q, _ = _configs(self.model, q)
+        Q, _ = configurations(self.model, q)
         F = frame_poses(self.model, Q[0])
         wc = np.einsum("sij,sj->si", F[self.s_frame][:, :3, :3], self.s_centre) \
             + F[self.s_frame][:, :3, 3]
@@ -330,7 +263,7 @@ class CollisionModel:
         for k in range(len(self.pair_s)):
             i, e = self.pair_s[k], self.pair_e[k]
             p = np.linalg.solve(P[e], np.append(wc[i], 1.0))[:3]
-            d = _prim_sdf(int(self.e.kind[e]), self.e.params[e], p[0], p[1], p[2])
+            d = local_sdf(int(self.e.kind[e]), self.e.params[e], p[0], p[1], p[2])
             if d < self.s_radius[i]:
                 hits.add(frozenset(self.link_pairs[self.pair_link[k]]))
         return hits

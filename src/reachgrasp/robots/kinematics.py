@@ -13,102 +13,81 @@ Example::
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numba as nb
 import numpy as np
 
 from reachgrasp.errors import InputError
+from reachgrasp.geometry.rigid import compose, compose_joint
 from reachgrasp.robots.model import RobotModel
 
-__all__ = ["forward_kinematics", "frame_poses", "jacobian", "link_poses", "chain_arrays"]
+__all__ = ["forward_kinematics", "frame_poses", "jacobian", "link_poses", "chain_arrays",
+           "ChainArrays", "chain_frames", "tip_pose", "tip_jacobian", "configurations"]
 
 
-def chain_arrays(model: RobotModel, tip_offset: np.ndarray | None = None) -> tuple:
-    """Contiguous arrays describing the chain, in the order the kernels take them."""
+class ChainArrays(NamedTuple):
+    """The chain as arrays for the kernels: per movable joint ``origins (J, 4, 4)`` (joint
+    frame in the previous chain frame), unit ``axes (J, 3)``, ``kinds (J,)`` (0 revolute,
+    1 prismatic), the variable each joint follows ``var (J,)``, ``mult (J,)`` and
+    ``offset (J,)`` (joint value ``mult * q[var] + offset``: mimic joints), and the tip link
+    in the last chain frame ``tip_offset (4, 4)``."""
+
+    origins: np.ndarray
+    axes: np.ndarray
+    kinds: np.ndarray
+    var: np.ndarray
+    mult: np.ndarray
+    offset: np.ndarray
+    tip_offset: np.ndarray
+
+    def up_to(self, k: int, tip_offset: np.ndarray) -> ChainArrays:
+        """The first ``k`` joints, with ``tip_offset`` (4x4) in chain frame ``k``."""
+        return ChainArrays(self.origins[:k], self.axes[:k], self.kinds[:k], self.var[:k],
+                           self.mult[:k], self.offset[:k],
+                           np.ascontiguousarray(tip_offset, dtype=np.float64))
+
+
+def chain_arrays(model: RobotModel, tip_offset: np.ndarray | None = None) -> ChainArrays:
+    """Contiguous arrays describing the chain of ``model`` (see :class:`ChainArrays`)."""
     off = model.tip_offset if tip_offset is None else tip_offset
-    return (np.ascontiguousarray(model.origins, dtype=np.float64),
-            np.ascontiguousarray(model.axes, dtype=np.float64),
-            np.ascontiguousarray(model.kinds, dtype=np.int64),
-            np.ascontiguousarray(model.var, dtype=np.int64),
-            np.ascontiguousarray(model.mult, dtype=np.float64),
-            np.ascontiguousarray(model.offset, dtype=np.float64),
-            np.ascontiguousarray(off, dtype=np.float64))
-
-
-@nb.njit(cache=True, inline="always")
-def _mul(A, B, C):
-    """C = A @ B for 4x4 rigid transforms (bottom row assumed [0 0 0 1])."""
-    for i in range(3):
-        a0, a1, a2, a3 = A[i, 0], A[i, 1], A[i, 2], A[i, 3]
-        C[i, 0] = a0 * B[0, 0] + a1 * B[1, 0] + a2 * B[2, 0]
-        C[i, 1] = a0 * B[0, 1] + a1 * B[1, 1] + a2 * B[2, 1]
-        C[i, 2] = a0 * B[0, 2] + a1 * B[1, 2] + a2 * B[2, 2]
-        C[i, 3] = a0 * B[0, 3] + a1 * B[1, 3] + a2 * B[2, 3] + a3
-    C[3, 0] = 0.0
-    C[3, 1] = 0.0
-    C[3, 2] = 0.0
-    C[3, 3] = 1.0
-
-
-@nb.njit(cache=True, inline="always")
-def axis_rotation(x, y, z, c, s):
-    """Rotation matrix entries (row-major, 9 scalars) about the unit axis ``(x, y, z)`` by the
-    angle whose cosine and sine are ``c`` and ``s`` (Rodrigues)."""
-    C = 1.0 - c
-    return (c + x * x * C, x * y * C - z * s, x * z * C + y * s,
-            y * x * C + z * s, c + y * y * C, y * z * C - x * s,
-            z * x * C - y * s, z * y * C + x * s, c + z * z * C)
-
-
-@nb.njit(cache=True, inline="always")
-def _mul_joint(P, kind, axis, value, C):
-    """C = P @ M(value) for a joint's motion M: rotation about (kind 0) or translation along
-    ``axis`` (unit, joint frame); ``P`` and ``C`` 4x4 rigid transforms."""
-    if kind == 0:
-        r00, r01, r02, r10, r11, r12, r20, r21, r22 = axis_rotation(
-            axis[0], axis[1], axis[2], np.cos(value), np.sin(value))
-        for i in range(3):
-            a0, a1, a2 = P[i, 0], P[i, 1], P[i, 2]
-            C[i, 0] = a0 * r00 + a1 * r10 + a2 * r20
-            C[i, 1] = a0 * r01 + a1 * r11 + a2 * r21
-            C[i, 2] = a0 * r02 + a1 * r12 + a2 * r22
-            C[i, 3] = P[i, 3]
-    else:
-        tx, ty, tz = axis[0] * value, axis[1] * value, axis[2] * value
-        for i in range(3):
-            a0, a1, a2 = P[i, 0], P[i, 1], P[i, 2]
-            C[i, 0] = a0
-            C[i, 1] = a1
-            C[i, 2] = a2
-            C[i, 3] = a0 * tx + a1 * ty + a2 * tz + P[i, 3]
-    C[3, 0] = 0.0
-    C[3, 1] = 0.0
-    C[3, 2] = 0.0
-    C[3, 3] = 1.0
+    return ChainArrays(np.ascontiguousarray(model.origins, dtype=np.float64),
+                       np.ascontiguousarray(model.axes, dtype=np.float64),
+                       np.ascontiguousarray(model.kinds, dtype=np.int64),
+                       np.ascontiguousarray(model.var, dtype=np.int64),
+                       np.ascontiguousarray(model.mult, dtype=np.float64),
+                       np.ascontiguousarray(model.offset, dtype=np.float64),
+                       np.ascontiguousarray(off, dtype=np.float64))
 
 
 @nb.njit(cache=True)
-def chain_frames(q, origins, axes, kinds, var, mult, offset, frames, pre):
+def chain_frames(q, chain, frames, pre):
     """Fill ``frames (J+1, 4, 4)`` (frame 0 = identity base) and ``pre (J, 4, 4)``
-    (pose just before each joint's motion) for one configuration ``q``. Allocates nothing
-    (callable from kernels compiled with ``_nrt=False``)."""
-    J = origins.shape[0]
+    (pose just before each joint's motion) for one configuration ``q``; ``chain`` a
+    :class:`ChainArrays`. Allocates nothing (callable from kernels compiled with
+    ``_nrt=False``)."""
+    J = chain.origins.shape[0]
     for i in range(4):
         for j in range(4):
             frames[0, i, j] = 1.0 if i == j else 0.0
     for k in range(J):
-        _mul(frames[k], origins[k], pre[k])
-        _mul_joint(pre[k], kinds[k], axes[k], mult[k] * q[var[k]] + offset[k], frames[k + 1])
+        compose(frames[k], chain.origins[k], pre[k])
+        compose_joint(pre[k], chain.kinds[k], chain.axes[k],
+                      chain.mult[k] * q[chain.var[k]] + chain.offset[k], frames[k + 1])
 
 
 @nb.njit(cache=True)
-def tip_pose(q, origins, axes, kinds, var, mult, offset, tip_offset, frames, pre, T):
-    chain_frames(q, origins, axes, kinds, var, mult, offset, frames, pre)
-    _mul(frames[origins.shape[0]], tip_offset, T)
+def tip_pose(q, chain, frames, pre, T):
+    """Tip pose ``T (4, 4)`` (and the frames, as :func:`chain_frames`) for ``q``."""
+    chain_frames(q, chain, frames, pre)
+    compose(frames[chain.origins.shape[0]], chain.tip_offset, T)
 
 
 @nb.njit(cache=True)
-def tip_jacobian(T, pre, axes, kinds, var, mult, Jac):
-    """Geometric Jacobian at the tip origin ``T`` given the ``pre`` joint poses."""
+def tip_jacobian(T, pre, chain, Jac):
+    """Geometric Jacobian ``Jac (6, dof)`` at the tip origin ``T`` given the ``pre`` joint
+    poses (as filled by :func:`chain_frames`)."""
+    axes, kinds, var, mult = chain.axes, chain.kinds, chain.var, chain.mult
     for r in range(Jac.shape[0]):
         for c in range(Jac.shape[1]):
             Jac[r, c] = 0.0
@@ -135,34 +114,36 @@ def tip_jacobian(T, pre, axes, kinds, var, mult, Jac):
 
 
 @nb.njit(cache=True, parallel=True)
-def _batch_fk(Q, origins, axes, kinds, var, mult, offset, tip_offset, out):
-    J = origins.shape[0]
+def _batch_fk(Q, chain, out):
+    J = chain.origins.shape[0]
     for n in nb.prange(Q.shape[0]):
         frames = np.empty((J + 1, 4, 4))
         pre = np.empty((J, 4, 4))
-        tip_pose(Q[n], origins, axes, kinds, var, mult, offset, tip_offset, frames, pre, out[n])
+        tip_pose(Q[n], chain, frames, pre, out[n])
 
 
 @nb.njit(cache=True, parallel=True)
-def _batch_frames(Q, origins, axes, kinds, var, mult, offset, out):
-    J = origins.shape[0]
+def _batch_frames(Q, chain, out):
+    J = chain.origins.shape[0]
     for n in nb.prange(Q.shape[0]):
         pre = np.empty((J, 4, 4))
-        chain_frames(Q[n], origins, axes, kinds, var, mult, offset, out[n], pre)
+        chain_frames(Q[n], chain, out[n], pre)
 
 
 @nb.njit(cache=True, parallel=True)
-def _batch_jac(Q, origins, axes, kinds, var, mult, offset, tip_offset, out):
-    J = origins.shape[0]
+def _batch_jac(Q, chain, out):
+    J = chain.origins.shape[0]
     for n in nb.prange(Q.shape[0]):
         frames = np.empty((J + 1, 4, 4))
         pre = np.empty((J, 4, 4))
         T = np.empty((4, 4))
-        tip_pose(Q[n], origins, axes, kinds, var, mult, offset, tip_offset, frames, pre, T)
-        tip_jacobian(T, pre, axes, kinds, var, mult, out[n])
+        tip_pose(Q[n], chain, frames, pre, T)
+        tip_jacobian(T, pre, chain, out[n])
 
 
-def _configs(model: RobotModel, q) -> tuple[np.ndarray, bool]:
+def configurations(model: RobotModel, q) -> tuple[np.ndarray, bool]:
+    """``q (dof,)`` or ``(N, dof)`` as a checked C-contiguous ``(N, dof)`` array, and whether
+    one configuration was given; raises :class:`InputError` for a wrong shape or NaN."""
     Q = np.asarray(q, dtype=np.float64)
     single = Q.ndim == 1
     Q = np.atleast_2d(Q)
@@ -183,20 +164,18 @@ def _tip_offset(model: RobotModel, link: str | None) -> tuple[int, np.ndarray]:
 
 def forward_kinematics(model: RobotModel, q, link: str | None = None) -> np.ndarray:
     """Pose (4x4, base frame, m) of ``link`` (default: the tip) for ``q (dof,) or (N, dof)``."""
-    Q, single = _configs(model, q)
+    Q, single = configurations(model, q)
     k, off = _tip_offset(model, link)
-    o, a, kd, v, m, of, _ = chain_arrays(model)
     out = np.empty((Q.shape[0], 4, 4))
-    _batch_fk(Q, o[:k], a[:k], kd[:k], v[:k], m[:k], of[:k], np.ascontiguousarray(off), out)
+    _batch_fk(Q, chain_arrays(model).up_to(k, off), out)
     return out[0] if single else out
 
 
 def frame_poses(model: RobotModel, q) -> np.ndarray:
     """Poses of all chain frames, ``(N, n_frames, 4, 4)`` (frame 0 is the base, identity)."""
-    Q, single = _configs(model, q)
-    o, a, kd, v, m, of, _ = chain_arrays(model)
+    Q, single = configurations(model, q)
     out = np.empty((Q.shape[0], model.n_frames, 4, 4))
-    _batch_frames(Q, o, a, kd, v, m, of, out)
+    _batch_frames(Q, chain_arrays(model), out)
     return out[0] if single else out
 
 
@@ -212,9 +191,8 @@ def link_poses(model: RobotModel, q, links: list[str]) -> np.ndarray:
 
 def jacobian(model: RobotModel, q, link: str | None = None) -> np.ndarray:
     """Geometric Jacobian ``(N, 6, dof)`` of ``link``'s origin (default the tip), base frame."""
-    Q, single = _configs(model, q)
+    Q, single = configurations(model, q)
     k, off = _tip_offset(model, link)
-    o, a, kd, v, m, of, _ = chain_arrays(model)
     out = np.empty((Q.shape[0], 6, model.dof))
-    _batch_jac(Q, o[:k], a[:k], kd[:k], v[:k], m[:k], of[:k], np.ascontiguousarray(off), out)
+    _batch_jac(Q, chain_arrays(model).up_to(k, off), out)
     return out[0] if single else out

@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from reachgrasp.errors import ModelError
-from reachgrasp.robots.geometry import Box, Cylinder, Mesh, Shape, Sphere
+from reachgrasp.geometry.shapes import Box, Cylinder, Mesh, Shape, Sphere
 
 __all__ = ["JointInfo", "LinkGeometry", "RobotModel", "JOINT_REVOLUTE", "JOINT_PRISMATIC"]
 

@@ -20,8 +20,8 @@ from importlib import resources
 from pathlib import Path
 
 from reachgrasp.errors import ModelError
+from reachgrasp.geometry.shapes import Shape, shape_from_dict
 from reachgrasp.robots.collision import CollisionModel
-from reachgrasp.robots.geometry import Shape, shape_from_dict
 from reachgrasp.robots.model import RobotModel
 
 __all__ = ["RobotSpec", "Robot", "BUNDLED", "load_robot", "bundled_names"]

@@ -27,7 +27,7 @@ __all__ = ["plot_slice"]
 def _draw_obstacles(axp, rmap, zc, xs, ys, dx, dy) -> None:
     """Dashed outlines of embedded obstacles (``build["embedded_obstacles"]``) at height zc."""
     from reachgrasp.errors import ReachgraspError
-    from reachgrasp.robots.geometry import shape_from_dict
+    from reachgrasp.geometry.shapes import shape_from_dict
 
     recs = rmap.build.get("embedded_obstacles", [])
     dicts = [d for rec in recs for d in rec.get("obstacles", [])]

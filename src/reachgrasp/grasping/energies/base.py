@@ -4,7 +4,9 @@ An energy reads a :class:`~reachgrasp.grasping.search_state.SearchState` and ret
 sub-terms it computes go into ``state.terms`` through :meth:`SearchState.term` so a combined
 energy reuses them instead of recomputing (``"contact"`` = contact energy C, ``"potential"`` =
 potential quality energy P, both in GraspIt units). ``bind`` is called once per planning run
-with the :class:`~reachgrasp.grasping.search_state.PlanningContext` before any evaluation.
+with the :class:`~reachgrasp.grasping.search_state.PlanningContext` before any evaluation; an
+energy takes from it what it needs (the object pose, and from ``context.scene`` what the
+workspace layer provides, such as the reachability field).
 
 Compiled energies: an energy may also return an :class:`EnergyKernel` from :meth:`Energy.kernel`
 (a numba function of the fixed signature :data:`ENERGY_SIGNATURE` plus its data). The annealer
@@ -17,13 +19,13 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
-from typing import ClassVar
+from typing import ClassVar, NamedTuple
 
 import numba as nb
 import numpy as np
 from numba import types
 
-__all__ = ["Energy", "EnergyResult", "EnergyKernel", "ENERGY_SIGNATURE", "energy_kernel",
+__all__ = ["Energy", "EnergyKernel", "EnergyData", "ENERGY_SIGNATURE", "energy_kernel",
            "register_energy", "ENERGY_REGISTRY"]
 
 _f8v = types.float64[::1]
@@ -44,9 +46,18 @@ def energy_kernel(fn):
     return nb.njit(ENERGY_SIGNATURE, cache=True)(fn)
 
 
+class EnergyData(NamedTuple):
+    """An energy kernel's own data: ``fp`` (float64), ``tab`` (float32) and ``ip`` (int64)."""
+
+    fp: np.ndarray
+    tab: np.ndarray
+    ip: np.ndarray
+
+
 @dataclass(frozen=True)
 class EnergyKernel:
-    """A compiled energy: the function, its data arrays and the names of its term slots."""
+    """A compiled energy: the function, its data arrays and the names of its term slots
+    (slot ``i`` of the kernel's ``terms`` argument holds term ``terms[i]``)."""
 
     fn: object
     terms: tuple[str, ...]
@@ -59,23 +70,18 @@ class EnergyKernel:
         object.__setattr__(self, "tab", np.ascontiguousarray(self.tab, dtype=np.float32))
         object.__setattr__(self, "ip", np.ascontiguousarray(self.ip, dtype=np.int64))
 
-ENERGY_REGISTRY: dict[str, type] = {}
+    @property
+    def data(self) -> EnergyData:
+        return EnergyData(self.fp, self.tab, self.ip)
 
 
-@dataclass(frozen=True)
-class EnergyResult:
-    """An energy value and the terms computed on the way (name -> value)."""
-
-    energy: float
-    terms: dict = field(default_factory=dict)
+ENERGY_REGISTRY: dict[str, type[Energy]] = {}
 
 
 class Energy(ABC):
     """Base class of all energies. Subclasses implement :meth:`evaluate`."""
 
     name: ClassVar[str] = ""
-    #: True if the energy needs the potential-quality term (used only for profiling/hints).
-    uses_potential: ClassVar[bool] = False
 
     def bind(self, context) -> None:  # noqa: B027 - optional hook
         """Precompute per-run data from the planning context (optional)."""
@@ -100,21 +106,16 @@ class Energy(ABC):
     def evaluate(self, state) -> float:
         """Energy of ``state`` (lower is better); may record terms in ``state.terms``."""
 
-    def __call__(self, state) -> EnergyResult:
-        e = float(self.evaluate(state))
-        return EnergyResult(e, dict(state.terms))
 
-
-def register_energy(*names: str):
-    """Class decorator registering an :class:`Energy` under one or more names."""
+def register_energy(name: str):
+    """Class decorator registering an :class:`Energy` under its canonical ``name`` (other
+    spellings live in the one alias table, :data:`reachgrasp.grasping.energies.ALIASES`)."""
 
     def deco(cls):
         if not (isinstance(cls, type) and issubclass(cls, Energy)):
             raise TypeError("register_energy expects an Energy subclass")
-        if not cls.name:
-            cls.name = names[0]
-        for n in names:
-            ENERGY_REGISTRY[n] = cls
+        cls.name = name
+        ENERGY_REGISTRY[name] = cls
         return cls
 
     return deco

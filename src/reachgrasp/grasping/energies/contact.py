@@ -42,7 +42,7 @@ def contact_energy(state) -> float:
     return state.term("contact", _contact)
 
 
-@register_energy("contact", "contact_energy")
+@register_energy("contact")
 class ContactEnergy(Energy):
     """Contact energy: virtual contacts close to and facing the object."""
 

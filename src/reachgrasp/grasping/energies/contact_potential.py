@@ -24,11 +24,10 @@ def _kernel(fp, tab, ip, T, dofs, dist, cos, points, normals, mu, terms):
     return c
 
 
-@register_energy("contact_potential", "guided_potential", "sa_cp")
+@register_energy("contact_potential")
 class ContactPotentialEnergy(Energy):
     """SA-C&P: potential quality where it shows closure, contact energy elsewhere."""
 
-    uses_potential = True
 
     def evaluate(self, state) -> float:
         p = potential_energy(state)

@@ -146,11 +146,10 @@ def potential_energy(state) -> float:
     return state.term("potential", _potential)
 
 
-@register_energy("potential", "potential_quality")
+@register_energy("potential")
 class PotentialQualityEnergy(Energy):
     """Potential quality energy: negative when the virtual contacts could hold the object."""
 
-    uses_potential = True
 
     def evaluate(self, state) -> float:
         return potential_energy(state)

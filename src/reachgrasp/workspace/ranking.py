@@ -19,15 +19,23 @@ from dataclasses import dataclass
 import numpy as np
 
 from reachgrasp.errors import InputError
+from reachgrasp.workspace.prepare import PreparedScene
+from reachgrasp.workspace.verify import verify as verify_ik
 
-__all__ = ["RankedGrasp", "rank_grasps", "grasps_from_json"]
+__all__ = ["RankedGrasp", "Ranking", "rank_grasps", "grasps_from_json"]
 
 
 @dataclass
 class RankedGrasp:
-    index: int  # position in the input list
+    """One ranked grasp: its ``index`` in the input list, the hand pose ``pose_object``
+    (4x4, object frame), the reachability link's ``pose_robot`` (4x4, robot base frame), its
+    SDF value ``sdf`` (grid-cell units), ``epsilon``, ``score``, whether it is ``kept``
+    (SDF above the threshold), and in verified mode ``ik_reachable`` and the arm
+    configuration ``q``; ``source`` is the input entry."""
+
+    index: int
     pose_object: np.ndarray
-    pose_robot: np.ndarray  # reachability link, robot base frame
+    pose_robot: np.ndarray
     sdf: float
     epsilon: float
     score: float
@@ -35,6 +43,25 @@ class RankedGrasp:
     ik_reachable: bool | None = None
     q: list[float] | None = None
     source: dict | None = None
+
+
+@dataclass
+class Ranking:
+    """A ranked grasp list (best first) with its mode and timings (s)."""
+
+    grasps: list[RankedGrasp]
+    verified: bool
+    threshold: float
+    fast_seconds: float
+    verify_seconds: float
+
+    @property
+    def n(self) -> int:
+        return len(self.grasps)
+
+    @property
+    def kept(self) -> int:
+        return sum(g.kept for g in self.grasps)
 
 
 def grasps_from_json(data) -> list[dict]:
@@ -56,12 +83,10 @@ def grasps_from_json(data) -> list[dict]:
     return out
 
 
-def rank_grasps(ps, grasps: list[dict], verify: bool = False, embed: bool = True,
+def rank_grasps(ps: PreparedScene, grasps: list[dict], verify: bool = False, embed: bool = True,
                 threshold: float = 0.0, reach_weight: float = 0.05, reach_cap: float = 3.0,
-                seed: int = 0) -> tuple[list[RankedGrasp], dict]:
-    """Rank ``grasps`` in the prepared scene ``ps``; returns (ranked list, timings)."""
-    from reachgrasp.grasping.scene_planning import verify as verify_ik
-
+                seed: int = 0) -> Ranking:
+    """Rank ``grasps`` in the prepared scene ``ps`` (see the module docstring)."""
     t0 = time.perf_counter()
     n = len(grasps)
     P = np.array([g["pose_object"] for g in grasps], dtype=float).reshape(n, 4, 4)
@@ -90,5 +115,4 @@ def rank_grasps(ps, grasps: list[dict], verify: bool = False, embed: bool = True
     ranked = [RankedGrasp(int(i), P[i], link[i], float(R[i]), float(eps[i]), float(score[i]),
                           bool(kept[i]), bool(ik_ok[i]) if verify else None, qs[i], grasps[i])
               for i in order]
-    return ranked, {"fast_seconds": t_fast, "verify_seconds": t_verify, "n": n,
-                    "kept": int(kept.sum())}
+    return Ranking(ranked, bool(verify), float(threshold), t_fast, t_verify)

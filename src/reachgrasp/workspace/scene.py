@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from reachgrasp.errors import InputError
-from reachgrasp.robots.geometry import Shape, shape_from_dict
+from reachgrasp.geometry.shapes import Shape, shape_from_dict
 from reachgrasp.transforms import check_finite, pose_from_xyz_rpy
 
 __all__ = ["Scene", "load_scene", "bundled_scenes", "HAND_MOUNTS"]
@@ -138,7 +138,7 @@ def load_scene(name_or_path: str) -> Scene:
 
 def bundled_scenes() -> dict[str, Path]:
     """Bundled scene names (``robot/name``) to their files."""
-    root = Path(str(resources.files("reachgrasp.evaluation") / "scenes"))
+    root = Path(str(resources.files("reachgrasp.workspace") / "scenes"))
     out = {}
     if root.is_dir():
         for f in sorted(root.glob("*/*.yaml")):

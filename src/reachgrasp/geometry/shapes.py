@@ -1,9 +1,11 @@
-"""Primitive collision shapes with batched signed distance (metres).
+"""Solid shapes with batched signed distance (metres): box, sphere, cylinder, capsule, mesh.
 
 A shape is posed by ``pose`` (4x4, the shape frame in its parent frame: a link frame for
 robot geometry, the robot base frame for fixtures and obstacles). Boxes are centred on their
 frame; cylinders and capsules are centred with their axis along the frame's z; ``length`` is
-the full length. Signed distance is negative inside.
+the full length. Signed distance is negative inside; for the primitives it is the compiled
+kernel of :mod:`reachgrasp.geometry.kernels`, for a mesh a sampled grid of the mesh itself
+(the kernels use a mesh's oriented bounding box, :meth:`Shape.primitive`).
 
 Shapes are also read from plain mappings (YAML/TOML), e.g.::
 
@@ -20,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from reachgrasp.errors import InputError, MeshError
+from reachgrasp.geometry.kernels import BOX, CAPSULE, CYLINDER, SPHERE, local_sdf_batch
 from reachgrasp.transforms import check_finite, invert, pose_from_xyz_rpy, pose_to_xyz_rpy
 
 __all__ = [
@@ -55,7 +58,16 @@ class Shape:
         """Signed distance (m) of ``points (..., 3)`` in the parent frame; negative inside."""
         return self._local_sdf(self._local(points))
 
-    def _local_sdf(self, p: np.ndarray) -> np.ndarray:  # pragma: no cover - abstract
+    def _local_sdf(self, p: np.ndarray) -> np.ndarray:
+        kind, prm, _ = self.primitive()
+        flat = np.ascontiguousarray(p, dtype=np.float64).reshape(-1, 3)
+        out = np.empty(flat.shape[0])
+        local_sdf_batch(kind, prm, flat, out)
+        return out.reshape(np.shape(p)[:-1])
+
+    def primitive(self) -> tuple[int, np.ndarray, np.ndarray]:  # pragma: no cover - abstract
+        """``(shape code, params (3,), pose (4x4) of the primitive in the shape frame)`` for
+        the compiled kernels (:mod:`reachgrasp.geometry.kernels`)."""
         raise NotImplementedError
 
     def bounds(self) -> np.ndarray:
@@ -83,11 +95,8 @@ class Box(Shape):
 
     size: np.ndarray = field(default_factory=lambda: np.ones(3))
 
-    def _local_sdf(self, p):
-        q = np.abs(p) - 0.5 * np.asarray(self.size, dtype=float)
-        outside = np.linalg.norm(np.maximum(q, 0.0), axis=-1)
-        inside = np.minimum(q.max(axis=-1), 0.0)
-        return outside + inside
+    def primitive(self):
+        return BOX, 0.5 * np.asarray(self.size, dtype=float), np.eye(4)
 
     def _local_corners(self):
         return _box_corners(0.5 * np.asarray(self.size, dtype=float))
@@ -99,8 +108,8 @@ class Sphere(Shape):
 
     radius: float = 0.1
 
-    def _local_sdf(self, p):
-        return np.linalg.norm(p, axis=-1) - self.radius
+    def primitive(self):
+        return SPHERE, np.array([self.radius, 0.0, 0.0], dtype=float), np.eye(4)
 
     def _local_corners(self):
         return _box_corners(np.full(3, self.radius))
@@ -116,12 +125,8 @@ class Cylinder(Shape):
     radius: float = 0.1
     length: float = 0.2
 
-    def _local_sdf(self, p):
-        d = np.stack([np.hypot(p[..., 0], p[..., 1]) - self.radius,
-                      np.abs(p[..., 2]) - 0.5 * self.length], axis=-1)
-        outside = np.linalg.norm(np.maximum(d, 0.0), axis=-1)
-        inside = np.minimum(d.max(axis=-1), 0.0)
-        return outside + inside
+    def primitive(self):
+        return CYLINDER, np.array([self.radius, 0.5 * self.length, 0.0], dtype=float), np.eye(4)
 
     def _local_corners(self):
         return _box_corners(np.array([self.radius, self.radius, 0.5 * self.length]))
@@ -134,11 +139,8 @@ class Capsule(Shape):
     radius: float = 0.05
     length: float = 0.2
 
-    def _local_sdf(self, p):
-        z = np.clip(p[..., 2], -0.5 * self.length, 0.5 * self.length)
-        d = p.copy()
-        d[..., 2] = p[..., 2] - z
-        return np.linalg.norm(d, axis=-1) - self.radius
+    def primitive(self):
+        return CAPSULE, np.array([self.radius, 0.5 * self.length, 0.0], dtype=float), np.eye(4)
 
     def _local_corners(self):
         return _box_corners(np.array([self.radius, self.radius, 0.5 * self.length + self.radius]))
@@ -189,6 +191,12 @@ class Mesh(Shape):
         lo, hi = self.mesh.bounds
         c, h = 0.5 * (lo + hi), 0.5 * (hi - lo)
         return _box_corners(h) + c
+
+    def primitive(self):
+        """The mesh's oriented bounding box (the one rule for meshes in the kernels)."""
+        obb = self.mesh.bounding_box_oriented
+        return (BOX, 0.5 * np.asarray(obb.primitive.extents, dtype=float),
+                np.asarray(obb.primitive.transform, dtype=float))
 
     def _build_grid(self):
         import trimesh

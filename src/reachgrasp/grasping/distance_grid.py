@@ -1,5 +1,6 @@
-"""Signed-distance grids with gradients and fast (numba) trilinear point queries.
+"""The object's distance grid: a 3-D signed distance with gradients, trilinear queries (numba).
 
+Not to be confused with the 6-D reachability SDF of :mod:`reachgrasp.reachability.sdf`.
 A grid samples a signed distance field (metres, negative inside) on a regular lattice
 ``lo + h * (i, j, k)``; ``grad`` holds the unit outward gradient at each node. Queries outside
 the lattice extend the field from the nearest boundary node (distance to the implied surface
@@ -9,21 +10,38 @@ point), so far-away points still get a sensible distance and direction.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numba as nb
 import numpy as np
 
-__all__ = ["SDFGrid", "grid_from_function", "sdf_point", "sdf_query"]
+__all__ = ["DistanceGrid", "GridArrays", "grid_from_function", "lattice", "unit_gradient",
+           "grid_distance", "grid_distance_gradient", "grid_query"]
+
+
+class GridArrays(NamedTuple):
+    """A distance grid for the kernels: lattice origin ``lo (3,)`` (m), ``pitch`` (m),
+    ``values (nx, ny, nz)`` (m) and unit outward gradients ``grad (nx, ny, nz, 3)``."""
+
+    lo: np.ndarray
+    pitch: float
+    values: np.ndarray
+    grad: np.ndarray
 
 
 @dataclass
-class SDFGrid:
+class DistanceGrid:
     """Regular signed-distance lattice: ``values (nx, ny, nz)`` and ``grad (nx, ny, nz, 3)``."""
 
     lo: np.ndarray
     pitch: float
     values: np.ndarray
     grad: np.ndarray
+
+    @property
+    def arrays(self) -> GridArrays:
+        """The grid as a :class:`GridArrays` bundle for the kernels."""
+        return GridArrays(self.lo, float(self.pitch), self.values, self.grad)
 
     @property
     def shape(self) -> np.ndarray:
@@ -38,22 +56,13 @@ class SDFGrid:
         p = np.ascontiguousarray(np.asarray(points, dtype=np.float64).reshape(-1, 3))
         d = np.empty(p.shape[0])
         g = np.empty((p.shape[0], 3))
-        sdf_query(p, self.lo, self.pitch, self.values, self.grad, d, g)
+        grid_query(p, self.arrays, d, g)
         shape = np.asarray(points).shape[:-1]
         return d.reshape(shape), g.reshape(shape + (3,))
 
     def signed_distance(self, points: np.ndarray) -> np.ndarray:
         return self.query(points)[0]
 
-    @classmethod
-    def minimum(cls, grids: list[SDFGrid]) -> SDFGrid:
-        """Union (pointwise minimum) of grids sharing one lattice."""
-        vals = np.stack([g.values for g in grids])
-        k = np.argmin(vals, axis=0)
-        v = np.take_along_axis(vals, k[None], 0)[0]
-        gr = np.stack([g.grad for g in grids])
-        gsel = np.take_along_axis(gr, k[None, ..., None], 0)[0]
-        return cls(grids[0].lo.copy(), grids[0].pitch, v, gsel)
 
 
 def lattice(lo: np.ndarray, hi: np.ndarray, pitch: float) -> tuple[np.ndarray, tuple[int, ...]]:
@@ -64,19 +73,20 @@ def lattice(lo: np.ndarray, hi: np.ndarray, pitch: float) -> tuple[np.ndarray, t
     return pts, tuple(int(x) for x in n)
 
 
-def _unit_gradient(values: np.ndarray, pitch: float) -> np.ndarray:
+def unit_gradient(values: np.ndarray, pitch: float) -> np.ndarray:
+    """Unit gradients ``(..., 3)`` of grid ``values`` by central differences (zero-safe)."""
     g = np.stack(np.gradient(values, pitch), axis=-1)
     n = np.linalg.norm(g, axis=-1, keepdims=True)
     return g / np.where(n > 1e-12, n, 1.0)
 
 
-def grid_from_function(fn, lo: np.ndarray, hi: np.ndarray, pitch: float) -> SDFGrid:
+def grid_from_function(fn, lo: np.ndarray, hi: np.ndarray, pitch: float) -> DistanceGrid:
     """Sample ``fn(points (N,3)) -> signed distance (N,)`` on a lattice over ``[lo, hi]``."""
     lo = np.asarray(lo, dtype=float)
     pts, shape = lattice(lo, hi, pitch)
     vals = np.asarray(fn(pts), dtype=float).reshape(shape)
-    return SDFGrid(lo, float(pitch), np.ascontiguousarray(vals),
-                   np.ascontiguousarray(_unit_gradient(vals, pitch)))
+    return DistanceGrid(lo, float(pitch), np.ascontiguousarray(vals),
+                   np.ascontiguousarray(unit_gradient(vals, pitch)))
 
 
 @nb.njit(cache=True, fastmath=True, inline="always")
@@ -114,7 +124,7 @@ def _interp(x, y, z, lo, pitch, vals, grad):
 
 
 @nb.njit(cache=True, fastmath=True, inline="always")
-def sdf_dist(x, y, z, lo, pitch, vals):
+def grid_distance(x, y, z, lo, pitch, vals):
     """Signed distance only (no gradient) at one point.
 
     Outside the lattice it returns ``sqrt(d(c)^2 + |p - c|^2)`` with ``c`` the clamped point,
@@ -149,7 +159,7 @@ def sdf_dist(x, y, z, lo, pitch, vals):
 
 
 @nb.njit(cache=True, fastmath=True, inline="always")
-def sdf_point(x, y, z, lo, pitch, vals, grad):
+def grid_distance_gradient(x, y, z, lo, pitch, vals, grad):
     """Signed distance and unit outward gradient at one point (see module docstring)."""
     nx, ny, nz = vals.shape
     hx = lo[0] + (nx - 1) * pitch
@@ -175,9 +185,13 @@ def sdf_point(x, y, z, lo, pitch, vals, grad):
 
 
 @nb.njit(cache=True)
-def sdf_query(points, lo, pitch, vals, grad, out_d, out_g):
+def grid_query(points, grid, out_d, out_g):
+    """Distances ``out_d (N,)`` and unit gradients ``out_g (N, 3)`` at ``points (N, 3)``
+    of the :class:`GridArrays` ``grid``."""
+    lo, pitch, vals, grad = grid
     for i in range(points.shape[0]):
-        d, gx, gy, gz = sdf_point(points[i, 0], points[i, 1], points[i, 2], lo, pitch, vals, grad)
+        d, gx, gy, gz = grid_distance_gradient(points[i, 0], points[i, 1], points[i, 2], lo,
+                                               pitch, vals, grad)
         out_d[i] = d
         out_g[i, 0] = gx
         out_g[i, 1] = gy

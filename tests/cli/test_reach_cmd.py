@@ -2,9 +2,21 @@ import json
 
 import numpy as np
 import pytest
+from map_helpers import shell_map
 
 from reachgrasp.cli import main
+from reachgrasp.reachability.grid import preset
 from reachgrasp.reachability.storage import ReachabilityMap, load, save
+
+
+@pytest.fixture(scope="module")
+def spec():
+    return preset("test-coarse")
+
+
+@pytest.fixture(scope="module")
+def shell(spec):
+    return shell_map(spec)
 
 
 @pytest.fixture()

@@ -1,1 +1,0 @@
-"""reachgrasp.evaluation layer."""

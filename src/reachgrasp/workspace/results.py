@@ -1,0 +1,79 @@
+"""Typed results of planning in a scene, and their JSON form (grasps.json with a scene).
+
+Frames: ``pose_robot`` and the object pose in the robot base frame; grasp poses as in
+:class:`~reachgrasp.grasping.results.Grasp` (object and world frames); metres and radians.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from reachgrasp.grasping.results import Grasp, PlanResult, write_json_atomic
+from reachgrasp.workspace.verify import GraspCheck
+
+__all__ = ["ScenePlanResult"]
+
+
+@dataclass
+class ScenePlanResult:
+    """The planner's result in a scene with the truth check of every returned grasp.
+
+    ``checks[i]`` belongs to ``plan.grasps[i]``; ``verify_seconds`` is the time of the truth
+    IK, ``embed_seconds`` that of the scene embedding; ``selection`` is ``"energy"`` (the
+    planner's order, the paper's) or ``"verified"`` (IK-reachable grasps first);
+    ``embedded`` whether the field had the scene embedded, ``arm_rule`` whether the embedding
+    used the arm rule.
+    """
+
+    plan: PlanResult
+    checks: list[GraspCheck]
+    scene: str
+    robot: str
+    reachability_link: str
+    joint_names: list[str]
+    object_pose_robot: np.ndarray
+    selection: str
+    embedded: bool
+    arm_rule: bool
+    verify_seconds: float
+    embed_seconds: float
+
+    @property
+    def grasps(self) -> list[Grasp]:
+        return self.plan.grasps
+
+    @property
+    def reachable_fraction(self) -> float:
+        """Fraction of the returned grasps reachable by IK in the full scene."""
+        return float(np.mean([c.ik_reachable for c in self.checks])) if self.checks else 0.0
+
+    @property
+    def useful_fraction(self) -> float:
+        """Fraction of the returned grasps both reachable by IK and in force closure."""
+        if not self.checks:
+            return 0.0
+        return float(np.mean([c.ik_reachable and g.force_closure
+                              for g, c in zip(self.grasps, self.checks, strict=True)]))
+
+    def to_dict(self, traces: bool = False) -> dict:
+        """grasps.json: the planner's fields plus, per grasp, ``pose_robot``, ``sdf``,
+        ``ik_reachable``, ``q`` and ``joint_names``, and the scene's run fields."""
+        d = self.plan.to_dict(traces)
+        for g, c in zip(d["grasps"], self.checks, strict=True):
+            g.update(c.to_dict())
+            g["joint_names"] = list(self.joint_names)
+        d.update(scene=self.scene, robot=self.robot, reachability_link=self.reachability_link,
+                 object_pose_robot=np.asarray(self.object_pose_robot).tolist(),
+                 selection=self.selection, embedded=self.embedded, arm_rule=self.arm_rule,
+                 joint_names=list(self.joint_names),
+                 reachable_fraction=self.reachable_fraction,
+                 useful_fraction=self.useful_fraction,
+                 verify_seconds=float(self.verify_seconds),
+                 embed_seconds=float(self.embed_seconds))
+        return d
+
+    def write_json(self, path: str | Path, traces: bool = False) -> Path:
+        return write_json_atomic(path, self.to_dict(traces))

@@ -1,0 +1,126 @@
+"""Autograsp (with the Barrett's breakaway) and the approach to contact."""
+
+import numpy as np
+import pytest
+
+from reachgrasp.grasping.autograsp import approach_to_contact, autograsp
+from reachgrasp.grasping.hands import load_hand
+from reachgrasp.grasping.objects import load_object
+from reachgrasp.grasping.quality import epsilon_6d
+from reachgrasp.grasping.world import CollisionWorld, is_legal
+
+
+@pytest.fixture(scope="module")
+def fetch():
+    return load_hand("fetch_gripper")
+
+
+@pytest.fixture(scope="module")
+def barrett():
+    return load_hand("barrett")
+
+
+@pytest.fixture(scope="module")
+def box():
+    return load_object("box:0.06:0.05:0.12")
+
+
+def fetch_pose_over_box():
+    """Gripper approach (+x) pointing down (-z), fingers along object y; tests set the height."""
+    T = np.eye(4)
+    T[:3, :3] = np.column_stack([[0, 0, -1], [0, 1, 0], [1, 0, 0]])
+    return T
+
+
+def test_fetch_autograsp_squeezes_both_pads(fetch, box):
+    world = CollisionWorld(box)
+    T = fetch_pose_over_box()
+    T[2, 3] = 0.10
+    ag = autograsp(fetch, world, T, np.array([0.05]))
+    links = {c.link for c in ag.contacts}
+    assert links == {"r_gripper_finger_link", "l_gripper_finger_link"}
+    assert np.allclose(ag.joints, 0.025, atol=1.5e-3)
+    assert is_legal(fetch, world, T, ag.joints)
+    for c in ag.contacts:
+        assert abs(abs(c.point[1]) - 0.025) < 1.5e-3
+        if c.point[2] < 0.115:  # away from the box's top edge the normal is the side's
+            assert np.dot(c.normal, [0, -np.sign(c.point[1]), 0]) > 0.98  # pushes inward
+    q = epsilon_6d(np.array([c.point for c in ag.contacts]),
+                   np.array([c.normal for c in ag.contacts]),
+                   np.array([c.mu for c in ag.contacts]), box.center_of_mass, box.max_radius)
+    assert q.epsilon > 0
+
+
+def test_barrett_breakaway_distal_keeps_closing(barrett):
+    # a small bar in the thumb's proximal sweep, near its flexion axis
+    bar = load_object("box:0.04:0.01:0.01", pitch=0.002)
+    world = CollisionWorld(bar)
+    T = np.eye(4)
+    T[:3, 3] = [0, 0.06, -0.02]
+    ag = autograsp(barrett, world, T, np.zeros(4))
+    q = dict(zip([j.name for j in barrett.joints], ag.joints, strict=True))
+    assert {c.link for c in ag.contacts} == {"f3_proximal"}
+    assert q["f3_prox"] < np.deg2rad(60)  # blocked early
+    coupled = (q["f3_prox"] - np.deg2rad(5)) / 3 + np.deg2rad(40)
+    assert q["f3_dist"] > coupled + np.deg2rad(20)  # distal kept closing
+    assert q["f1_prox"] == pytest.approx(2.513 + np.deg2rad(5), abs=1e-6)  # free fingers close
+    assert is_legal(barrett, world, T, ag.joints)
+
+
+def test_barrett_wraps_a_cylinder_in_force_closure(barrett):
+    cyl = load_object("cylinder:0.03:0.3")
+    world = CollisionWorld(cyl)
+    T = np.eye(4)
+    T[:3, :3] = np.column_stack([[0, 0, 1], [0, 1, 0], [-1, 0, 0]])
+    T[:3, 3] = [0.032, 0, 0.15]
+    assert is_legal(barrett, world, T, barrett.joint_values(np.zeros(4)))
+    ag = autograsp(barrett, world, T, np.zeros(4))
+    links = {c.link for c in ag.contacts}
+    assert {"f1_distal", "f2_distal", "f3_distal"} <= links
+    q = epsilon_6d(np.array([c.point for c in ag.contacts]),
+                   np.array([c.normal for c in ag.contacts]),
+                   np.array([c.mu for c in ag.contacts]), cyl.center_of_mass, cyl.max_radius)
+    assert q.epsilon > 0
+
+
+@pytest.mark.parametrize("standoff", [0.045, 0.06, 0.075])
+def test_approach_to_contact_stops_just_before_the_object(barrett, standoff):
+    cyl = load_object("cylinder:0.03:0.3")
+    world = CollisionWorld(cyl)
+    T = np.eye(4)
+    T[:3, :3] = np.column_stack([[0, 0, 1], [0, 1, 0], [-1, 0, 0]])  # palm +z toward -x
+    T[:3, 3] = [0.03 + standoff, 0, 0.15]
+    q = barrett.joint_values(np.zeros(4))
+    T2, moved = approach_to_contact(barrett, world, T, q, step=0.004, max_distance=0.1)
+    assert 0 < moved <= standoff + 1e-9  # the palm face may end touching
+    np.testing.assert_allclose(T2[:3, :3], T[:3, :3])
+    np.testing.assert_allclose(T2[:3, 3] - T[:3, 3], [-moved, 0, 0], atol=1e-12)
+    assert is_legal(barrett, world, T2, q)
+    T3 = T2.copy()
+    T3[0, 3] -= 0.004  # one more step collides
+    assert not is_legal(barrett, world, T3, q)
+    # already touching: nothing to do
+    T4, moved4 = approach_to_contact(barrett, world, T3 + 0.0, q)
+    assert moved4 == 0.0 and np.array_equal(T4, T3)
+
+
+@pytest.mark.parametrize("obj_spec", ["cylinder:0.0375:0.25", "mug"])
+def test_autograsp_ends_touching_without_penetration(barrett, obj_spec):
+    obj = load_object(obj_spec)
+    world = CollisionWorld(obj)
+    rng = np.random.default_rng(6)
+    closed = 0
+    for _ in range(30):
+        T = np.eye(4)
+        T[:3, :3] = np.column_stack([[0, 0, 1], [0, 1, 0], [-1, 0, 0]])
+        T[:3, 3] = obj.center_of_mass + [rng.uniform(0.035, 0.09), rng.uniform(-0.02, 0.02),
+                                         rng.uniform(-0.05, 0.05)]
+        d0 = np.zeros(4)
+        d0[0] = rng.uniform(0, np.pi)
+        if not is_legal(barrett, world, T, barrett.joint_values(d0)):
+            continue
+        ag = autograsp(barrett, world, T, d0)
+        assert is_legal(barrett, world, T, ag.joints)
+        assert np.all(ag.dofs >= d0[:] - 1e-12)  # closing only
+        closed += bool(ag.contacts)
+    assert closed >= 5
