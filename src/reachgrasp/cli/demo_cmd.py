@@ -1,8 +1,10 @@
 """``reachgrasp demo``: the main job on the bundled Fetch, end to end.
 
 Builds (or reuses) the Fetch reachability map, answers reachability queries for a few
-end-effector poses with the map's SDF and verifies them with the collision-aware IK, and
-draws a slice of the map. Output goes to ``--out`` (default ``reachgrasp-demo/``).
+end-effector poses with the map's SDF and verifies them with the collision-aware IK, draws a
+slice of the map, plans reachable grasps in the bundled ``fetch/crowded`` scene and renders
+that scene to a PNG (headless Chromium; skipped with a note when it is not installed).
+Output goes to ``--out`` (default ``reachgrasp-demo/``).
 """
 
 from __future__ import annotations
@@ -39,9 +41,9 @@ def cmd_demo(args) -> int:
     path = out / f"fetch-{args.grid}.reach"
     if path.exists() and not args.rebuild:
         rmap = load(path, expect_model_hash=robot.model.model_hash)
-        print(f"[1/3] reusing {path} ({rmap.n_reachable:,} reachable poses)")
+        print(f"[1/4] reusing {path} ({rmap.n_reachable:,} reachable poses)")
     else:
-        print(f"[1/3] building the Fetch reachability map on grid {args.grid} "
+        print(f"[1/4] building the Fetch reachability map on grid {args.grid} "
               f"({spec.n_cells:,} poses)")
         chunks = path.with_name(path.name + ".chunks")
         rmap = build_map(robot, spec, seed=args.seed, chunk_dir=chunks)
@@ -62,12 +64,40 @@ def cmd_demo(args) -> int:
     pred = sdf > 0
     acc = float((pred == truth).mean())
     prec = float((pred & truth).sum() / max(1, pred.sum()))
-    print(f"[2/3] {n} random gripper poses: SDF sign vs true collision-aware IK: accuracy "
+    print(f"[2/4] {n} random gripper poses: SDF sign vs true collision-aware IK: accuracy "
           f"{acc:.3f}, precision {prec:.3f} ({int(truth.sum())} truly reachable)")
     png = out / "fetch-slice-z0.9.png"
     plot_slice(rmap, z=0.9, out=png)
-    print(f"[3/3] reachability slice at z = 0.9 m -> {png}")
+    print(f"[3/4] reachability slice at z = 0.9 m -> {png}")
+    scene_png = _scene_picture(rmap, out, args.seed)
     (out / "demo.json").write_text(json.dumps({"map": str(path), "reachable": rmap.n_reachable,
-                                               "sdf_accuracy": acc, "sdf_precision": prec},
-                                              indent=2))
+                                               "sdf_accuracy": acc, "sdf_precision": prec,
+                                               "scene_picture": scene_png}, indent=2))
     return 0
+
+
+def _scene_picture(rmap, out: Path, seed: int) -> str | None:
+    """Plan grasps in ``fetch/crowded`` with the demo's map and render the scene to a PNG."""
+    from reachgrasp.grasping.planner import PlannerConfig
+    from reachgrasp.grasping.scene import load_scene
+    from reachgrasp.grasping.scene_planning import plan_scene, prepare, result_dict
+    from reachgrasp.viewers.headless import find_chromium, render_png
+
+    scene = load_scene("fetch/crowded")
+    ps = prepare(scene, rmap=rmap)
+    cfg = PlannerConfig(steps=2500, seed=seed, best_size=10)
+    res = plan_scene(ps, steps=2500, seed=seed, config=cfg, select="verified")
+    d = result_dict(res, ps)
+    grasps = out / "fetch-crowded-grasps.json"
+    from reachgrasp.grasping.results import write_json_atomic
+
+    write_json_atomic(grasps, d)
+    n_ok = sum(bool(g["ik_reachable"]) for g in d["grasps"])
+    if find_chromium() is None:
+        print(f"[4/4] {scene.name}: {n_ok}/{len(d['grasps'])} grasps reachable by IK -> "
+              f"{grasps}; scene picture skipped (no Chromium: apt-get install chromium)")
+        return None
+    png = render_png(scene, d, 0, out / "fetch-crowded-scene.png")
+    print(f"[4/4] {scene.name}: {n_ok}/{len(d['grasps'])} grasps reachable by IK -> {grasps}; "
+          f"scene with grasp 0 -> {png} (reachgrasp view --grasps {grasps} for the 3-D view)")
+    return str(png)
