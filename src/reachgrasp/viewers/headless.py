@@ -27,13 +27,20 @@ from reachgrasp.transforms import matrix_to_quat
 __all__ = ["BrowserError", "find_chromium", "HeadlessBrowser", "SceneRenderer", "render_png",
            "camera_wxyz", "write_png"]
 
-#: Flags for a headless Chromium on a machine without a GPU or network (no background
-#: connections, no first-run work, software WebGL).
+#: Flags for a headless Chromium on a machine without a GPU or network: software WebGL, no
+#: first-run work, and no connections anywhere but the view's own server (background
+#: services off, and every host name but the loopback address left unresolved).
 CHROMIUM_FLAGS = ["--headless=new", "--no-sandbox", "--use-angle=swiftshader",
                   "--enable-unsafe-swiftshader", "--disable-quic", "--no-first-run",
                   "--disable-background-networking", "--disable-component-update",
-                  "--disable-sync", "--disable-extensions", "--mute-audio",
-                  "--hide-scrollbars"]
+                  "--disable-sync", "--disable-extensions", "--disable-default-apps",
+                  "--disable-domain-reliability", "--disable-breakpad", "--no-pings",
+                  "--disable-client-side-phishing-detection", "--metrics-recording-only",
+                  "--disable-features=AutofillServerCommunication,OptimizationHints,"
+                  "OptimizationGuideModelDownloading,OptimizationHintsFetching,Translate,"
+                  "MediaRouter,AccountConsistency,SigninInterception",
+                  "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1",
+                  "--mute-audio", "--hide-scrollbars"]
 
 
 class BrowserError(ReachgraspError):
@@ -161,6 +168,9 @@ class SceneRenderer:
                                    f"{self.timeout:.0f} s: {self.browser.log_tail()}")
             time.sleep(0.05)
         self.client = next(iter(self.app.server.get_clients().values()))
+        # The browser's first frame comes before its lights are set up (darker); render a
+        # small throwaway frame so that every picture shows the final scene.
+        self.capture(size=(64, 48))
 
     def show(self, view, select: int | None = 0) -> None:
         """Show ``view`` with grasp ``select`` selected (starts the browser on first use)."""
@@ -169,11 +179,14 @@ class SceneRenderer:
         else:
             self.app.load(view, select)
 
-    def capture(self, eye=None, look_at=None) -> np.ndarray:
+    def capture(self, eye=None, look_at=None, size: tuple[int, int] | None = None
+                ) -> np.ndarray:
         """The browser's rendering ``(H, W, 3)`` uint8 (transparent background -> white),
-        from ``eye`` to ``look_at`` (default: the view's camera)."""
+        from ``eye`` to ``look_at`` (default: the view's camera), ``size`` = (W, H) pixels
+        (default: the renderer's)."""
         from reachgrasp.viewers.scene_view import CAMERA_FOV
 
+        w, h = size or (self.width, self.height)
         if self.app is None:
             raise BrowserError("nothing shown yet")
         if eye is None or look_at is None:
@@ -182,7 +195,7 @@ class SceneRenderer:
         time.sleep(0.3)  # let the scene updates reach the browser before the render request
         try:
             img = self.client.get_render(
-                self.height, self.width, wxyz=camera_wxyz(eye, look_at),
+                int(h), int(w), wxyz=camera_wxyz(eye, look_at),
                 position=np.asarray(eye, float), fov=CAMERA_FOV, transport_format="png",
                 timeout=self.timeout)
         except (RuntimeError, TimeoutError) as exc:

@@ -215,12 +215,12 @@ class SceneView:
 
     def camera(self, fov: float = CAMERA_FOV) -> tuple[np.ndarray, np.ndarray]:
         """(eye, look_at), world: aimed between the object and the middle of what is shown
-        (the object, and the robot at every grasp's configuration), far enough back that
-        all of it fits a vertical field of view ``fov`` (rad). The camera looks from the
-        robot's right-front side and from above."""
-        lo, hi = self.bounds_object
-        pts = [np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
-                         for z in (lo[2], hi[2])])]
+        (the object, the hands, and the robot at every grasp's configuration), far enough
+        back that all of it fits a vertical field of view ``fov`` (rad). The camera looks
+        from the robot's right-front side and from above."""
+        pts = [_corners(*self.bounds_object)]
+        for i in range(min(self.n_grasps, 100)):
+            pts.append(transform_points(self.grasp_poses[i], self.hand_vertices[i]))
         if self.robot is not None:
             qs = [self.arm_q(i)[0] for i in range(self.n_grasps)] or [self.robot.rest]
             for q in qs[:100]:
@@ -230,7 +230,6 @@ class SceneView:
         look = 0.5 * (mid + self.target)
         r = max(float(np.linalg.norm(pts - look, axis=1).max()), 0.15)
         if self.robot is None:
-            r += 0.12  # the hands reach beyond the object
             d = np.array([0.55, -0.65, 0.52])
         else:
             u = self.target[:2].copy()
@@ -242,9 +241,15 @@ class SceneView:
         return look + d * (1.05 * r / np.sin(0.5 * fov)), look
 
 
+def _corners(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """The 8 corners ``(8, 3)`` of the box ``lo``..``hi``."""
+    return np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
+                     for z in (lo[2], hi[2])])
+
+
 def _world_bounds(T: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-    c = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
-    w = transform_points(T, c)
+    """Axis-aligned bounds ``(2, 3)`` of the box ``lo``..``hi`` posed by ``T``."""
+    w = transform_points(T, _corners(lo, hi))
     return np.stack([w.min(axis=0), w.max(axis=0)])
 
 

@@ -94,7 +94,10 @@ class ViewApp:
         sc = self.server.scene
         sc.set_up_direction("+z")
         sc.configure_default_lights(enabled=True, cast_shadow=False)
-        sc.add_light_ambient("/lights/ambient", intensity=0.8)
+        # No environment map: building one costs a software renderer tens of seconds.
+        sc.configure_environment_map(None)
+        sc.add_light_ambient("/lights/ambient", intensity=1.0)
+        sc.add_light_hemisphere("/lights/sky", intensity=1.0)
         self.load(view, select)
 
     # ------------------------------------------------------------------ lifecycle
