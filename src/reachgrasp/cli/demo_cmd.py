@@ -78,26 +78,31 @@ def cmd_demo(args) -> int:
 
 def _scene_picture(rmap, out: Path, seed: int) -> str | None:
     """Plan grasps in ``fetch/crowded`` with the demo's map and render the scene to a PNG."""
+    import time
+
     from reachgrasp.grasping.planner import PlannerConfig
+    from reachgrasp.grasping.results import write_json_atomic
     from reachgrasp.grasping.scene import load_scene
     from reachgrasp.grasping.scene_planning import plan_scene, prepare, result_dict
     from reachgrasp.viewers.headless import find_chromium, render_png
 
+    t0 = time.perf_counter()
     scene = load_scene("fetch/crowded")
     ps = prepare(scene, rmap=rmap)
     cfg = PlannerConfig(steps=2500, seed=seed, best_size=10)
     res = plan_scene(ps, steps=2500, seed=seed, config=cfg, select="verified")
     d = result_dict(res, ps)
     grasps = out / "fetch-crowded-grasps.json"
-    from reachgrasp.grasping.results import write_json_atomic
-
     write_json_atomic(grasps, d)
     n_ok = sum(bool(g["ik_reachable"]) for g in d["grasps"])
     if find_chromium() is None:
         print(f"[4/4] {scene.name}: {n_ok}/{len(d['grasps'])} grasps reachable by IK -> "
               f"{grasps}; scene picture skipped (no Chromium: apt-get install chromium)")
         return None
+    t_plan = time.perf_counter() - t0
     png = render_png(scene, d, 0, out / "fetch-crowded-scene.png")
-    print(f"[4/4] {scene.name}: {n_ok}/{len(d['grasps'])} grasps reachable by IK -> {grasps}; "
-          f"scene with grasp 0 -> {png} (reachgrasp view --grasps {grasps} for the 3-D view)")
+    print(f"[4/4] {scene.name}: {n_ok}/{len(d['grasps'])} grasps reachable by IK -> {grasps} "
+          f"({t_plan:.1f} s); scene with grasp 0 -> {png} "
+          f"({time.perf_counter() - t0 - t_plan:.1f} s; 'reachgrasp view --grasps {grasps}' "
+          "for the 3-D view)")
     return str(png)

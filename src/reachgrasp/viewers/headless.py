@@ -94,14 +94,14 @@ class HeadlessBrowser:
     """A headless Chromium showing ``url`` until :meth:`close` (a context manager)."""
 
     def __init__(self, url: str, width: int = 1024, height: int = 768,
-                 chromium: str | None = None):
+                 chromium: str | None = None, extra_flags: tuple[str, ...] = ()):
         exe = chromium or find_chromium()
         if exe is None:
             raise BrowserError("Chromium not found (install it: apt-get install chromium; or "
                                "set REACHGRASP_CHROMIUM)")
         self._profile = tempfile.mkdtemp(prefix="reachgrasp-chromium-")
         self._log = open(Path(self._profile) / "stderr.log", "w+b")  # noqa: SIM115
-        cmd = [exe, *CHROMIUM_FLAGS, f"--user-data-dir={self._profile}",
+        cmd = [exe, *CHROMIUM_FLAGS, *extra_flags, f"--user-data-dir={self._profile}",
                f"--window-size={int(width)},{int(height)}", url]
         try:
             self.proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL,
@@ -147,8 +147,10 @@ class SceneRenderer:
     writes what the browser renders from the view's camera.
     """
 
-    def __init__(self, width: int = 1024, height: int = 768, timeout: float = 90.0):
+    def __init__(self, width: int = 1024, height: int = 768, timeout: float = 90.0,
+                 extra_flags: tuple[str, ...] = ()):
         self.width, self.height, self.timeout = int(width), int(height), float(timeout)
+        self.extra_flags = tuple(extra_flags)
         self.app = None
         self.browser = None
         self.client = None
@@ -157,7 +159,8 @@ class SceneRenderer:
         from reachgrasp.viewers.viser_app import ViewApp
 
         self.app = ViewApp(view, host="127.0.0.1", port=0, select=select)
-        self.browser = HeadlessBrowser(self.app.url, self.width, self.height)
+        self.browser = HeadlessBrowser(self.app.url, self.width, self.height,
+                                       extra_flags=self.extra_flags)
         deadline = time.perf_counter() + self.timeout
         while not self.app.server.get_clients():
             if not self.browser.alive():

@@ -192,10 +192,12 @@ class SceneView:
         p, d = T[:3, 3], T[:3, 2]
         return np.stack([p - PRE_GRASP_M * d, p])
 
-    def slice_points(self, i: int | None, step: float = 0.02) -> tuple[np.ndarray, np.ndarray]:
+    def slice_points(self, i: int | None, step: float = 0.02, half: float = 0.5
+                     ) -> tuple[np.ndarray, np.ndarray]:
         """A horizontal slice of the reachability field through grasp ``i``'s reachability
-        link pose (or the object centre), at that link orientation: points ``(P, 3)`` and
-        their SDF values ``(P,)`` (grid cells; > 0 reachable)."""
+        link pose L (or the object centre), at that link orientation, within ``half`` m of L
+        in x and y (inside the grid), every ``step`` m: points ``(P, 3)`` and their SDF values
+        ``(P,)`` (grid cells; > 0 reachable)."""
         if self.field is None or self.robot is None:
             raise InputError("this view has no reachability map")
         spec = self.field.spec
@@ -204,9 +206,11 @@ class SceneView:
         else:
             L = np.eye(4)
             L[:3, 3] = self.target
-        ax = spec.axes()  # cell centres; the slice spans them
-        xs, ys = (np.linspace(a[0], a[-1], max(2, int(round((a[-1] - a[0]) / step)) + 1))
-                  for a in ax[:2])
+        ax = spec.axes()  # cell centres; the slice spans them, up to ``half`` m around L
+        lo = [max(a[0], L[k, 3] - half) for k, a in enumerate(ax[:2])]
+        hi = [min(a[-1], L[k, 3] + half) for k, a in enumerate(ax[:2])]
+        xs, ys = (np.linspace(a, b, max(2, int(round((b - a) / step)) + 1))
+                  for a, b in zip(lo, hi, strict=True))
         X, Y = np.meshgrid(xs, ys, indexing="ij")
         P = np.stack([X.ravel(), Y.ravel(), np.full(X.size, L[2, 3])], axis=1)
         T = np.broadcast_to(L, (len(P), 4, 4)).copy()
@@ -222,9 +226,10 @@ class SceneView:
         for i in range(min(self.n_grasps, 100)):
             pts.append(transform_points(self.grasp_poses[i], self.hand_vertices[i]))
         if self.robot is not None:
-            qs = [self.arm_q(i)[0] for i in range(self.n_grasps)] or [self.robot.rest]
-            for q in qs[:100]:
-                pts.append(self.robot.link_poses(q)[:, :3, 3])
+            Q = np.array([self.arm_q(i)[0] for i in range(min(self.n_grasps, 100))]
+                         or [self.robot.rest])
+            F = self.robot.frame_poses(Q)[:, self.robot.frames] @ self.robot.offsets
+            pts.append(F[..., :3, 3].reshape(-1, 3))
         pts = np.concatenate(pts)
         mid = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
         look = 0.5 * (mid + self.target)

@@ -269,7 +269,7 @@ class ViewApp:
             return
         P, v = view.slice_points(self.selected)
         self.server.scene.add_point_cloud("/reach/slice", P.astype(np.float32),
-                                          _slice_colors(v), point_size=0.012,
+                                          _slice_colors(v), point_size=0.008,
                                           point_shape="circle")
 
     def _pose_robot(self, q: np.ndarray) -> None:
