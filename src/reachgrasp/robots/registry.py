@@ -19,6 +19,8 @@ from functools import cached_property
 from importlib import resources
 from pathlib import Path
 
+import numpy as np
+
 from reachgrasp.errors import ModelError
 from reachgrasp.robots.collision import CollisionModel
 from reachgrasp.robots.geometry import Shape, shape_from_dict
@@ -40,6 +42,7 @@ class RobotSpec:
     defaults: dict[str, float] = field(default_factory=dict)
     fixtures: tuple[dict, ...] = ()
     description: str = ""
+    ready: dict[str, float] = field(default_factory=dict)  # named start pose (rad or m)
 
 
 _WALL_H = 1.5
@@ -50,7 +53,12 @@ BUNDLED: dict[str, RobotSpec] = {
         defaults={"r_gripper_finger_joint": 0.05, "l_gripper_finger_joint": 0.05},
         fixtures=({"type": "box", "name": "floor", "size": [6.0, 6.0, 0.1],
                    "xyz": [0.0, 0.0, -0.05]},),
-        description="Fetch mobile manipulator (torso + 7-DOF arm, parallel gripper)"),
+        description="Fetch mobile manipulator (torso + 7-DOF arm, parallel gripper)",
+        # arm raised beside the body, clear of any table in front (fetch_ros "disco" pose)
+        ready={"torso_lift_joint": 0.2, "shoulder_pan_joint": 1.32,
+               "shoulder_lift_joint": 0.7, "upperarm_roll_joint": 0.0,
+               "elbow_flex_joint": -2.0, "forearm_roll_joint": 0.0,
+               "wrist_flex_joint": -0.57, "wrist_roll_joint": 0.0}),
     "staubli_barrett": RobotSpec(
         name="staubli_barrett", urdf="staubli_barrett.urdf", srdf="staubli_barrett.srdf",
         base="base_link", reach_link="link_6", tool_link="bh_grasp_frame",
@@ -65,7 +73,10 @@ BUNDLED: dict[str, RobotSpec] = {
             {"type": "box", "name": "wall_right", "size": [1.5, 0.05, _WALL_H],
              "xyz": [0.3, -0.65, _WALL_H / 2]},
         ),
-        description="Staubli TX60L + Barrett BH8-282 on a table in a walled cell"),
+        description="Staubli TX60L + Barrett BH8-282 on a table in a walled cell",
+        # forearm level, palm facing down about 0.6 m above the table
+        ready={"joint_1": 0.0, "joint_2": 0.0, "joint_3": 1.57, "joint_4": 0.0,
+               "joint_5": 1.57, "joint_6": 0.0}),
 }
 
 
@@ -93,6 +104,25 @@ class Robot:
     @cached_property
     def collision(self) -> CollisionModel:
         return CollisionModel(self.model, self.fixtures, margin=self.margin)
+
+    def ready_configuration(self) -> np.ndarray:
+        """The named "ready" start pose ``(dof,)`` in ``model.joint_names`` order (rad or m).
+
+        Joints the spec does not name (and robots without a spec) take the default
+        configuration (zero clipped to the limits)."""
+        m = self.model
+        q = np.clip(np.zeros(m.dof), m.lower, m.upper)
+        ready = self.spec.ready if self.spec is not None else {}
+        unknown = sorted(set(ready) - set(m.joint_names))
+        if unknown:
+            raise ModelError(f"ready pose of '{self.name}' names joints outside the arm chain: "
+                             f"{', '.join(unknown)}")
+        for i, n in enumerate(m.joint_names):
+            if n in ready:
+                q[i] = float(ready[n])
+        if not m.within_limits(q):
+            raise ModelError(f"ready pose of '{self.name}' is outside the joint limits")
+        return q
 
 
 def load_robot(name_or_path: str, *, tip: str | None = None, base: str | None = None,

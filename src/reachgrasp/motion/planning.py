@@ -1,0 +1,173 @@
+"""Motion planning for one grasp, and plan attempts over a ranked grasp list.
+
+One attempt, within ``config.time_limit`` seconds:
+
+1. the pre-grasp pose and distinct collision-free IK solutions of it, first from the hints
+   only (the grasp's own configuration, the start configuration), then, if none of those
+   has a clear approach, from ``goal_samples`` random starts as well;
+2. the straight approach from each of them to the grasp (:mod:`reachgrasp.motion.approach`);
+   those with a clear approach become the goal states;
+3. a straight joint-space segment from the start to the nearest goal state, and where every
+   such segment is blocked, RRT-Connect to the goal states, then path simplification.
+
+The path is the transit path followed by the approach path. Every failure is a failed
+attempt with an :class:`~reachgrasp.motion.results.Outcome` and a one-line reason, never an
+exception; bad input raises :class:`~reachgrasp.errors.ReachgraspError` before planning.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from reachgrasp.motion.approach import approach_paths
+from reachgrasp.motion.config import MotionConfig
+from reachgrasp.motion.context import Checkers, MotionScene, motion_scene
+from reachgrasp.motion.goals import joint_distance, pregrasp_goals, pregrasp_pose
+from reachgrasp.motion.inputs import GraspTarget, grasp_targets
+from reachgrasp.motion.results import MotionPlan, Outcome, PlanAttempts, path_length
+from reachgrasp.motion.rrt import connect, straight
+
+__all__ = ["plan_grasp", "plan_attempts"]
+
+
+def _seed(cfg: MotionConfig, index: int) -> int:
+    return (int(cfg.seed) * 1_000_003 + int(index)) & 0x7FFFFFFF
+
+
+@dataclass
+class _Goals:
+    """Pre-grasp configurations found, and the approach paths of the clear ones."""
+
+    found: list[np.ndarray] = field(default_factory=list)
+    clear: list[np.ndarray] = field(default_factory=list)  # pre-grasp configurations
+    tails: list[np.ndarray] = field(default_factory=list)  # their approach paths
+    checkers: Checkers | None = None  # of the hand opening that gave them
+    hand_dofs: np.ndarray | None = None  # that opening (None: the robot's own hand links)
+    reason: str = ""
+    ik_seconds: float = 0.0
+    approach_seconds: float = 0.0
+
+
+def _postures(ms: MotionScene, target: GraspTarget) -> list[tuple[np.ndarray | None,
+                                                                  Checkers]]:
+    if target.hand_dofs is None:
+        return [(None, ms.checkers(None))]
+    out = []
+    for t in ms.config.approach_openings:
+        d = ms.opened(target.hand_dofs, t)
+        if not any(np.allclose(d, e) for e, _ in out):
+            out.append((d, ms.checkers(d)))
+    return out
+
+
+def _goals(ms: MotionScene, target: GraspTarget, seed: int) -> _Goals:
+    cfg = ms.config
+    model = ms.model
+    pre = pregrasp_pose(target.pose_world, ms.approach_dir, cfg.pregrasp_distance)
+    pre_link = pre @ ms.hand_to_link
+    grasp_link = target.pose_world @ ms.hand_to_link
+    hints = [h for h in (target.q, ms.start) if h is not None]
+    postures = _postures(ms, target)
+    out = _Goals()
+    for samples in (len(hints), cfg.goal_samples):
+        t = time.perf_counter()
+        Q = pregrasp_goals(ms.goal_ik, model, pre_link, hints, samples, cfg.max_goals,
+                           cfg.goal_separation, seed)
+        Q = [q for q in Q if all(joint_distance(q, f, model.continuous) >= cfg.goal_separation
+                                 for f in out.found)]
+        out.ik_seconds += time.perf_counter() - t
+        if not Q:
+            continue
+        out.found += Q
+        t = time.perf_counter()
+        for dofs, ch in postures:
+            free = [q for q, ok in zip(Q, ch.free.valid(np.array(Q)), strict=True) if ok]
+            if not free:
+                out.reason = out.reason or "hand near the object at the pre-grasp"
+                continue
+            appr = approach_paths(ms, ch, grasp_link, pre_link, np.array(free))
+            for q, p, r in zip(free, appr.paths, appr.reasons, strict=True):
+                if p is not None:
+                    out.clear.append(q)
+                    out.tails.append(p)
+                elif not out.reason:
+                    out.reason = r
+            if out.clear:
+                out.checkers, out.hand_dofs = ch, dofs
+                break
+        out.approach_seconds += time.perf_counter() - t
+        if out.clear:
+            break
+    return out
+
+
+def plan_grasp(ms: MotionScene, target: GraspTarget) -> MotionPlan:
+    """Plan from ``ms.start`` to ``target`` (see module docstring)."""
+    cfg = ms.config
+    model = ms.model
+    t0 = time.perf_counter()
+    deadline = t0 + cfg.time_limit
+    seed = _seed(cfg, target.index)
+    g = _goals(ms, target, seed)
+    info = {"goal_seconds": g.ik_seconds, "approach_seconds": g.approach_seconds,
+            "goals": len(g.found), "clear_goals": len(g.clear)}
+
+    def fail(outcome: Outcome, reason: str, **extra) -> MotionPlan:
+        return MotionPlan(target.index, False, outcome, reason, model.joint_names,
+                          np.zeros((0, model.dof)), seconds=time.perf_counter() - t0,
+                          **info, **extra)
+
+    if not g.found:
+        return fail(Outcome.NO_PREGRASP_IK, "no collision-free arm configuration reaches the "
+                    f"pre-grasp {cfg.pregrasp_distance:.3f} m back")
+    if not g.clear:
+        return fail(Outcome.APPROACH_BLOCKED, f"no clear straight approach from "
+                    f"{len(g.found)} pre-grasp configurations (first: {g.reason})")
+    if time.perf_counter() >= deadline:
+        return fail(Outcome.TIMEOUT, "time limit reached before the transit planning")
+    goals = np.array(g.clear)
+    ch = g.checkers
+    t = time.perf_counter()
+    k = straight(ch.free, ms.start, goals, cfg.check_step)
+    if k >= 0:
+        transit, simplify_s = np.array([ms.start, goals[k]]), 0.0
+    else:
+        rrt = connect(ch.free, model.lower, model.upper, ms.start, goals, cfg.check_step,
+                      deadline - time.perf_counter(), seed, cfg.simplify, cfg.planner_range)
+        transit, k, simplify_s = rrt.path, rrt.goal_index, rrt.simplify_seconds
+    rrt_s = time.perf_counter() - t - simplify_s
+    if transit is None:
+        return fail(Outcome.TIMEOUT, f"RRT-Connect found no path to {len(goals)} pre-grasp "
+                    f"configurations in {rrt_s:.3f} s", rrt_seconds=rrt_s)
+    path = np.vstack([transit, g.tails[k][1:]])
+    return MotionPlan(target.index, True, Outcome.PLANNED, "", model.joint_names, path,
+                      approach_index=len(transit) - 1, length=path_length(path),
+                      hand_dofs=g.hand_dofs,
+                      seconds=time.perf_counter() - t0, rrt_seconds=rrt_s,
+                      simplify_seconds=simplify_s, **info)
+
+
+def plan_attempts(ps, grasps, config: MotionConfig | None = None,
+                  start: np.ndarray | None = None, max_attempts: int | None = None,
+                  scene: MotionScene | None = None) -> PlanAttempts:
+    """Try ``grasps`` in order until one yields a full path (the paper's plan attempts).
+
+    ``ps``: the :class:`~reachgrasp.grasping.scene_planning.PreparedScene` the grasps were
+    planned in; ``grasps``: anything :func:`~reachgrasp.motion.inputs.grasp_targets` reads;
+    ``start`` defaults to the robot's ready pose; ``scene`` reuses a built
+    :class:`MotionScene` (then ``config`` and ``start`` are its own).
+    """
+    targets = grasp_targets(grasps, ps)
+    ms = scene if scene is not None else motion_scene(ps, config, start)
+    out = PlanAttempts()
+    t0 = time.perf_counter()
+    for tg in targets[:max_attempts]:
+        plan = plan_grasp(ms, tg)
+        out.tried.append(plan)
+        if plan.success:
+            break
+    out.seconds = time.perf_counter() - t0
+    return out
