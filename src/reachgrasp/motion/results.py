@@ -33,8 +33,9 @@ def interpolate_path(path: np.ndarray, step: float) -> np.ndarray:
     out = [P[:1]]
     for a, b in zip(P[:-1], P[1:], strict=True):
         n = max(1, int(np.ceil(np.linalg.norm(b - a) / step - 1e-9)))
-        t = (np.arange(1, n + 1) / n)[:, None]
+        t = (np.arange(1, n) / n)[:, None]
         out.append(a + t * (b - a))
+        out.append(b[None])
     return np.vstack(out)
 
 
