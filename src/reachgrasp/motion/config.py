@@ -23,7 +23,8 @@ class MotionConfig:
     check_step: float = 0.02  # rad between checked states
     approach_step: float = 0.005  # m between approach waypoints
     max_joint_step: float = 0.15  # rad: a larger jump between approach waypoints breaks it
-    goal_samples: int = 12  # IK starts for the pre-grasp pose
+    goal_samples: int = 8  # IK starts for the pre-grasp pose (after the hints)
+    goal_collision_restarts: int = 32  # IK starts allowed once a pre-grasp solve hit something
     max_goals: int = 6  # distinct pre-grasp configurations kept as goal states
     goal_separation: float = 0.2  # rad: closer IK solutions count as one
     planner_range: float = 0.0  # RRT-Connect step (rad); 0 = OMPL's default

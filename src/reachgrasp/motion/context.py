@@ -223,7 +223,7 @@ def motion_scene(ps: PreparedScene, config: MotionConfig | None = None,
         raise InputError(f"{name} start configuration of '{robot.name}' is in collision in "
                          f"scene '{ps.scene.name}': {what}"
                          + (f" (and {len(pairs) - 1} more pairs)" if len(pairs) > 1 else ""))
-    goal_ik = IKSolver(model, col)
+    goal_ik = IKSolver(model, col, IKSettings(collision_restarts=cfg.goal_collision_restarts))
     track_ik = IKSolver(model, None, IKSettings(restarts=0, collision_restarts=0,
                                                 check_collision=False,
                                                 workspace_prefilter=False))

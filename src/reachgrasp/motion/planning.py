@@ -2,9 +2,9 @@
 
 One attempt, within ``config.time_limit`` seconds:
 
-1. the pre-grasp pose and distinct collision-free IK solutions of it, first from the hints
-   only (the grasp's own configuration, the start configuration), then, if none of those
-   has a clear approach, from ``goal_samples`` random starts as well;
+1. the pre-grasp pose and distinct collision-free IK solutions of it, first seeded by the
+   hints only (the grasp's own configuration, the start configuration), then, if none of
+   those has a clear approach, by ``goal_samples`` random starts as well;
 2. the straight approach from each of them to the grasp (:mod:`reachgrasp.motion.approach`);
    those with a clear approach become the goal states;
 3. a straight joint-space segment from the start to the nearest goal state, and where every
@@ -51,16 +51,23 @@ class _Goals:
     approach_seconds: float = 0.0
 
 
-def _postures(ms: MotionScene, target: GraspTarget) -> list[tuple[np.ndarray | None,
-                                                                  Checkers]]:
-    if target.hand_dofs is None:
-        return [(None, ms.checkers(None))]
-    out = []
-    for t in ms.config.approach_openings:
-        d = ms.opened(target.hand_dofs, t)
-        if not any(np.allclose(d, e) for e, _ in out):
-            out.append((d, ms.checkers(d)))
-    return out
+class _Postures:
+    """(hand DOF values or None, their checkers) per approach opening, each built when first
+    needed and kept for the second IK stage."""
+
+    def __init__(self, ms: MotionScene, target: GraspTarget) -> None:
+        self._made: list = []
+        self._todo = iter([None] if target.hand_dofs is None else
+                          [ms.opened(target.hand_dofs, t) for t in ms.config.approach_openings])
+        self._ms = ms
+
+    def __iter__(self):
+        yield from self._made
+        for d in self._todo:
+            if d is not None and any(np.allclose(d, e) for e, _ in self._made):
+                continue
+            self._made.append((d, self._ms.checkers(d)))
+            yield self._made[-1]
 
 
 def _goals(ms: MotionScene, target: GraspTarget, seed: int) -> _Goals:
@@ -69,10 +76,12 @@ def _goals(ms: MotionScene, target: GraspTarget, seed: int) -> _Goals:
     pre = pregrasp_pose(target.pose_world, ms.approach_dir, cfg.pregrasp_distance)
     pre_link = pre @ ms.hand_to_link
     grasp_link = target.pose_world @ ms.hand_to_link
+    # stage 1: IK seeded by the hints alone; stage 2: the hints and random starts
     hints = [h for h in (target.q, ms.start) if h is not None]
-    postures = _postures(ms, target)
+    stages = [(hints, len(hints)), (hints, len(hints) + cfg.goal_samples)]
+    postures = _Postures(ms, target)
     out = _Goals()
-    for samples in (len(hints), cfg.goal_samples):
+    for hints, samples in stages:
         t = time.perf_counter()
         Q = pregrasp_goals(ms.goal_ik, model, pre_link, hints, samples, cfg.max_goals,
                            cfg.goal_separation, seed)
