@@ -231,5 +231,25 @@ def motion_scene(ps: PreparedScene, config: MotionConfig | None = None,
     d = np.asarray(hand.approach[:3, 2], float)
     _, off_h = model.frame_of(ps.scene.hand_link)
     parts = HandParts.from_points([lk.points for lk in hand.links])
-    return MotionScene(ps, cfg, q0, name, col, robot_hand, goal_ik, track_ik,
-                       d / np.linalg.norm(d), np.asarray(off_h, float), parts)
+    ms = MotionScene(ps, cfg, q0, name, col, robot_hand, goal_ik, track_ik,
+                     d / np.linalg.norm(d), np.asarray(off_h, float), parts)
+    _warm_up(ms)
+    return ms
+
+
+def _warm_up(ms: MotionScene) -> None:
+    """Run every compiled kernel once, so that compiling (or loading) them is never counted
+    against an attempt's time limit."""
+    from reachgrasp.motion.approach import approach_paths
+    from reachgrasp.motion.rrt import _lib
+    from reachgrasp.robots.kinematics import forward_kinematics
+
+    _lib()
+    q = ms.start
+    T = forward_kinematics(ms.model, q)
+    ms.goal_ik.solve(T[None], seeds=q[None])
+    ch = ms.robot_hand
+    ch.free.valid(q[None])
+    ch.free.valid_one(np.ascontiguousarray(q))
+    ch.free.segment_valid(q, q, ms.config.check_step)
+    approach_paths(ms, ch, T, T, q[None])
