@@ -102,10 +102,13 @@ def test_goal_inside_an_obstacle_fails_cleanly(prepared, ms, good):
     assert not first.success and first.path.shape == (0, prepared.robot.model.dof)
     assert first.outcome in (Outcome.NO_PREGRASP_IK, Outcome.APPROACH_BLOCKED)
     assert first.reason and "\n" not in first.reason
+    # the hand alone already collides there: rejected before any IK
+    assert "the hand collides" in first.reason and first.goals == 0
     assert res.attempts == 2 and res.first_valid == 1 and res.plan is res.tried[1]
     d = json.loads(json.dumps(res.to_dict()))
     assert d["attempts"] == 2 and d["first_valid"] == 1
     assert [t["planned"] for t in d["tried"]] == [False, True]
+    assert [t["attempt"] for t in d["tried"]] == [1, 2]
     assert len(d["tried"][1]["path"]) == len(res.plan.path)
 
 

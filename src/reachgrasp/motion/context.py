@@ -252,4 +252,5 @@ def _warm_up(ms: MotionScene) -> None:
     ch.free.valid(q[None])
     ch.free.valid_one(np.ascontiguousarray(q))
     ch.free.segment_valid(q, q, ms.config.check_step)
+    ch.free.hand_pose_valid(T[None] @ invert(ms.model.tip_offset))
     approach_paths(ms, ch, T, T, q[None])

@@ -2,17 +2,22 @@
 
 One attempt, within ``config.time_limit`` seconds:
 
+0. the hand openings to try (``approach_openings``: fully open first, then half, then the
+   grasp's own pre-grasp DOF values) are screened by the hand alone: its pose at the
+   pre-grasp, along the approach line and at the grasp does not depend on the arm, so an
+   opening whose hand collides there is dropped before any IK;
 1. the pre-grasp pose and distinct collision-free IK solutions of it, first seeded by the
    hints only (the grasp's own configuration, the start configuration), then, if none of
    those has a clear approach, by ``goal_samples`` random starts as well;
-2. the straight approach from each of them to the grasp (:mod:`reachgrasp.motion.approach`);
-   those with a clear approach become the goal states;
+2. the straight approach from each of them to the grasp (:mod:`reachgrasp.motion.approach`),
+   opening by opening; those with a clear approach become the goal states;
 3. a straight joint-space segment from the start to the nearest goal state, and where every
    such segment is blocked, RRT-Connect to the goal states, then path simplification.
 
-The path is the transit path followed by the approach path. Every failure is a failed
-attempt with an :class:`~reachgrasp.motion.results.Outcome` and a one-line reason, never an
-exception; bad input raises :class:`~reachgrasp.errors.ReachgraspError` before planning.
+The path is the transit path followed by the approach path, with the hand held at the
+opening that gave it (``MotionPlan.hand_dofs``). Every failure is a failed attempt with an
+:class:`~reachgrasp.motion.results.Outcome` and a one-line reason, never an exception; bad
+input raises :class:`~reachgrasp.errors.ReachgraspError` before planning.
 """
 
 from __future__ import annotations
@@ -22,13 +27,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from reachgrasp.motion.approach import approach_paths
+from reachgrasp.motion.approach import approach_paths, line_targets
 from reachgrasp.motion.config import MotionConfig
 from reachgrasp.motion.context import Checkers, MotionScene, motion_scene
 from reachgrasp.motion.goals import joint_distance, pregrasp_goals, pregrasp_pose
 from reachgrasp.motion.inputs import GraspTarget, grasp_targets
 from reachgrasp.motion.results import MotionPlan, Outcome, PlanAttempts, path_length
 from reachgrasp.motion.rrt import connect, straight
+from reachgrasp.transforms import invert
 
 __all__ = ["plan_grasp", "plan_attempts"]
 
@@ -47,26 +53,49 @@ class _Goals:
     checkers: Checkers | None = None  # of the hand opening that gave them
     hand_dofs: np.ndarray | None = None  # that opening (None: the robot's own hand links)
     reason: str = ""
+    hand_blocked: Outcome | None = None  # every opening's hand collides along the line
     ik_seconds: float = 0.0
     approach_seconds: float = 0.0
 
 
-class _Postures:
-    """(hand DOF values or None, their checkers) per approach opening, each built when first
-    needed and kept for the second IK stage."""
+def _sweep(ch: Checkers, F: np.ndarray, step: float) -> tuple[Outcome | None, str]:
+    """The hand alone (no arm) along the approach: last-frame poses ``F (n + 1, 4, 4)`` from
+    the pre-grasp to the grasp. Returns (None, "") when clear."""
+    if not ch.free.hand_pose_valid(F[:1])[0]:
+        return Outcome.NO_PREGRASP_IK, "the hand collides at the pre-grasp pose"
+    ok = ch.approach.hand_pose_valid(F[1:-1])
+    if not ok.all():
+        k = int(np.argmin(ok)) + 1
+        return Outcome.APPROACH_BLOCKED, f"the hand collides {k * step:.3f} m along the approach"
+    if not ch.arrive.hand_pose_valid(F[-1:])[0]:
+        return Outcome.APPROACH_BLOCKED, "the hand collides at the grasp pose"
+    return None, ""
 
-    def __init__(self, ms: MotionScene, target: GraspTarget) -> None:
+
+class _Postures:
+    """(hand DOF values or None, their checkers) per approach opening whose hand alone sweeps
+    the approach line clear; each built when first needed and kept for the second IK stage."""
+
+    def __init__(self, ms: MotionScene, target: GraspTarget, F: np.ndarray) -> None:
         self._made: list = []
         self._todo = iter([None] if target.hand_dofs is None else
                           [ms.opened(target.hand_dofs, t) for t in ms.config.approach_openings])
-        self._ms = ms
+        self._ms, self._F = ms, F
+        self._tried: list[np.ndarray] = []
+        self.blocked: list[tuple[Outcome, str]] = []
 
     def __iter__(self):
         yield from self._made
         for d in self._todo:
-            if d is not None and any(np.allclose(d, e) for e, _ in self._made):
+            if d is not None and any(np.allclose(d, e) for e in self._tried):
                 continue
-            self._made.append((d, self._ms.checkers(d)))
+            self._tried.append(d)
+            ch = self._ms.checkers(d)
+            outcome, why = _sweep(ch, self._F, self._ms.config.approach_step)
+            if outcome is not None:
+                self.blocked.append((outcome, why))
+                continue
+            self._made.append((d, ch))
             yield self._made[-1]
 
 
@@ -76,11 +105,21 @@ def _goals(ms: MotionScene, target: GraspTarget, seed: int) -> _Goals:
     pre = pregrasp_pose(target.pose_world, ms.approach_dir, cfg.pregrasp_distance)
     pre_link = pre @ ms.hand_to_link
     grasp_link = target.pose_world @ ms.hand_to_link
+    line = np.concatenate([pre_link[None], line_targets(pre_link, grasp_link,
+                                                        cfg.approach_step)])
+    postures = _Postures(ms, target, line @ invert(model.tip_offset))
+    out = _Goals()
+    t = time.perf_counter()
+    if next(iter(postures), None) is None:  # no opening sweeps clear: no IK can help
+        out.approach_seconds = time.perf_counter() - t
+        out.hand_blocked = max((o for o, _ in postures.blocked),
+                               key=lambda o: o is Outcome.APPROACH_BLOCKED)
+        out.reason = next(w for o, w in postures.blocked if o is out.hand_blocked)
+        return out
+    out.approach_seconds = time.perf_counter() - t
     # stage 1: IK seeded by the hints alone; stage 2: the hints and random starts
     hints = [h for h in (target.q, ms.start) if h is not None]
     stages = [(hints, len(hints)), (hints, len(hints) + cfg.goal_samples)]
-    postures = _Postures(ms, target)
-    out = _Goals()
     for hints, samples in stages:
         t = time.perf_counter()
         Q = pregrasp_goals(ms.goal_ik, model, pre_link, hints, samples, cfg.max_goals,
@@ -95,7 +134,7 @@ def _goals(ms: MotionScene, target: GraspTarget, seed: int) -> _Goals:
         for dofs, ch in postures:
             free = [q for q, ok in zip(Q, ch.free.valid(np.array(Q)), strict=True) if ok]
             if not free:
-                out.reason = out.reason or "hand near the object at the pre-grasp"
+                out.reason = out.reason or "the arm collides at the pre-grasp"
                 continue
             appr = approach_paths(ms, ch, grasp_link, pre_link, np.array(free))
             for q, p, r in zip(free, appr.paths, appr.reasons, strict=True):
@@ -129,6 +168,8 @@ def plan_grasp(ms: MotionScene, target: GraspTarget) -> MotionPlan:
                           np.zeros((0, model.dof)), seconds=time.perf_counter() - t0,
                           **info, **extra)
 
+    if g.hand_blocked is not None:
+        return fail(g.hand_blocked, g.reason)
     if not g.found:
         return fail(Outcome.NO_PREGRASP_IK, "no collision-free arm configuration reaches the "
                     f"pre-grasp {cfg.pregrasp_distance:.3f} m back")

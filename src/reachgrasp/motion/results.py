@@ -102,4 +102,5 @@ class PlanAttempts:
 
     def to_dict(self) -> dict:
         return {"attempts": self.attempts, "first_valid": self.first_valid,
-                "seconds": self.seconds, "tried": [p.to_dict() for p in self.tried]}
+                "seconds": self.seconds,
+                "tried": [{"attempt": i + 1, **p.to_dict()} for i, p in enumerate(self.tried)]}

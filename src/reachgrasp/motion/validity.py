@@ -232,6 +232,39 @@ def _segment_call(q0, q1, step, include_end, o, a, kd, v, m, of, s_frame, s_cent
                       obj_inv, lo, pitch, vals, min_clear, frames, pre, inv_e)
 
 
+@nb.njit(cache=True)
+def _hand_poses_ok(F, n_frames, s_frame, s_centre, s_radius, e_frame, e_kind, e_params, e_pose,
+                   g_frame, g_centre, g_radius, g_elem, g_start, ent_s, use_hand, pts, h_start,
+                   h_centre, h_radius, obj_inv, lo, pitch, vals, min_clear, out):
+    """Last-frame poses ``F (N, 4, 4)`` against the base-frame elements (groups given) and,
+    with ``use_hand``, the object: the checks that depend on the hand's pose alone."""
+    frames = np.zeros((n_frames, 4, 4))
+    for k in range(n_frames):
+        for i in range(4):
+            frames[k, i, i] = 1.0
+    inv_e = np.empty((e_frame.shape[0], 4, 4))
+    for n in range(F.shape[0]):
+        frames[n_frames - 1] = F[n]
+        ok = not _robot_collides(frames, s_frame, s_centre, s_radius, e_frame, e_kind,
+                                 e_params, e_pose, g_frame, g_centre, g_radius, g_elem,
+                                 g_start, ent_s, inv_e)
+        if ok and use_hand:
+            ok = _hand_clear(F[n], pts, h_start, h_centre, h_radius, obj_inv, lo, pitch, vals,
+                             min_clear)
+        out[n] = ok
+
+
+def _hand_groups(groups: tuple, e_frame: np.ndarray, last: int) -> tuple:
+    """The groups of spheres on the last frame against elements on the base frame."""
+    g_frame, C, R, g_elem, starts, ent_s = groups
+    keep = np.flatnonzero((g_frame == last) & (e_frame[g_elem] == 0))
+    parts = [ent_s[starts[g]:starts[g + 1]] for g in keep]
+    st = np.cumsum([0] + [len(x) for x in parts]).astype(np.int64)
+    ent = np.concatenate(parts).astype(np.int64) if parts else np.zeros(0, dtype=np.int64)
+    return (np.ascontiguousarray(g_frame[keep]), np.ascontiguousarray(C[keep]),
+            np.ascontiguousarray(R[keep]), np.ascontiguousarray(g_elem[keep]), st, ent)
+
+
 def _pair_groups(col: CollisionModel) -> tuple:
     """The model's pair entries regrouped by (link pair, element), with bounding spheres."""
     key = col.pair_link.astype(np.int64) * (len(col.e.kind) + 1) + col.pair_e
@@ -268,8 +301,11 @@ class Checker:
         self.model = collision.model
         o, a, kd, v, m, of, _ = chain_arrays(self.model)
         c = collision
-        self._robot = (o, a, kd, v, m, of, c.s_frame, c.s_centre, c.s_radius, c.e.frame,
-                       c.e.kind, c.e.params, c.e.pose, *_pair_groups(c))
+        groups = _pair_groups(c)
+        geom = (c.s_frame, c.s_centre, c.s_radius, c.e.frame, c.e.kind, c.e.params, c.e.pose)
+        self._robot = (o, a, kd, v, m, of, *geom, *groups)
+        last = self.model.n_frames - 1
+        self._pose = (self.model.n_frames, *geom, *_hand_groups(groups, c.e.frame, last))
         self._set_hand(hand, min_clearance)
 
     def _set_hand(self, hand: HandSurface | None, min_clearance: float) -> None:
@@ -286,6 +322,7 @@ class Checker:
                  np.ascontiguousarray(hand.lo, dtype=float), float(hand.pitch),
                  np.ascontiguousarray(hand.values, dtype=float))
         self.args = (*self._robot, hand is not None, *h, self.min_clearance)
+        self._pose_args = (*self._pose, hand is not None, *h, self.min_clearance)
 
     def with_hand(self, hand: HandSurface | None, min_clearance: float) -> Checker:
         """The same robot checks with another hand-object check (shares the arrays)."""
@@ -313,6 +350,16 @@ class Checker:
         return bool(_segment_call(np.ascontiguousarray(q0, dtype=float),
                                   np.ascontiguousarray(q1, dtype=float), float(step),
                                   bool(include_end), *self.args))
+
+    def hand_pose_valid(self, F: np.ndarray) -> np.ndarray:
+        """Boolean ``(N,)``: the checks that depend on the hand's pose alone, for poses of the
+        chain's last frame ``F (N, 4, 4)`` (base frame): links carried by that frame against
+        the base frame's elements (fixtures, table, obstacles, the robot's fixed links) and
+        the hand against the object. A necessary condition of :meth:`valid`."""
+        F = np.ascontiguousarray(np.asarray(F, dtype=float).reshape(-1, 4, 4))
+        out = np.zeros(len(F), dtype=np.bool_)
+        _hand_poses_ok(F, *self._pose_args, out)
+        return out
 
     def path_valid(self, path: np.ndarray, step: float) -> bool:
         """The start state and every segment of ``path (M, dof)``."""
