@@ -63,6 +63,8 @@ def test_plan_result_input_uses_truth_q_and_pregrasp_dofs(prepared, good):
     ([{"pose_world": np.eye(4).tolist(), "joint_names": ["a"]}], FileFormatError,
      "joint_names"),
     ([3], InputError, "grasp 0 is a int"),
+    ([{"pose_world": np.eye(4).tolist(), "pregrasp_dofs": [0.1, 0.2]}], InputError,
+     "pregrasp_dofs needs 1 values"),
 ])
 def test_bad_grasps_are_one_line_errors(prepared, grasps, error, match):
     with pytest.raises(error, match=match) as e:

@@ -88,6 +88,16 @@ def grasp_targets(grasps, ps) -> list[GraspTarget]:
     ``robot`` / ``scene`` / ``hand`` fields, when present, must match ``ps``), or a sequence
     of :class:`GraspTarget`, planner ``Grasp`` objects or grasps.json grasp mappings.
     """
+    out = _targets(grasps, ps)
+    n = ps.loaded_hand().n_dofs
+    for t in out:
+        if t.hand_dofs is not None and t.hand_dofs.shape != (n,):
+            raise InputError(f"grasp {t.index}: pregrasp_dofs needs {n} values for hand "
+                             f"'{ps.scene.hand}', got {t.hand_dofs.size}")
+    return out
+
+
+def _targets(grasps, ps) -> list[GraspTarget]:
     model = ps.robot.model
     if hasattr(grasps, "grasps") and hasattr(grasps, "extras"):  # PlanResult
         truth = plan_truth(grasps)
