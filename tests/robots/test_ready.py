@@ -42,9 +42,9 @@ def test_ready_pose_defaults_and_errors(fetch):
     bare = Robot(fetch.model, [], None)
     np.testing.assert_array_equal(bare.ready_configuration(),
                                   np.clip(0.0, fetch.model.lower, fetch.model.upper))
-    bad = Robot(fetch.model, [], replace(fetch.spec, ready={"head_pan_joint": 0.0}))
-    with pytest.raises(ModelError, match="outside the arm chain: head_pan_joint"):
-        bad.ready_configuration()
+    short = load_robot("fetch", tip="shoulder_lift_link")  # a shorter chain: its joints only
+    np.testing.assert_array_equal(short.ready_configuration(),
+                                  [fetch.spec.ready[n] for n in short.model.joint_names])
     far = Robot(fetch.model, [], replace(fetch.spec, ready={"torso_lift_joint": 2.0}))
     with pytest.raises(ModelError, match="outside the joint limits"):
         far.ready_configuration()

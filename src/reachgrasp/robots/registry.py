@@ -109,14 +109,11 @@ class Robot:
         """The named "ready" start pose ``(dof,)`` in ``model.joint_names`` order (rad or m).
 
         Joints the spec does not name (and robots without a spec) take the default
-        configuration (zero clipped to the limits)."""
+        configuration (zero clipped to the limits); named joints outside this chain (a model
+        loaded with a nearer tip) are left out."""
         m = self.model
         q = np.clip(np.zeros(m.dof), m.lower, m.upper)
         ready = self.spec.ready if self.spec is not None else {}
-        unknown = sorted(set(ready) - set(m.joint_names))
-        if unknown:
-            raise ModelError(f"ready pose of '{self.name}' names joints outside the arm chain: "
-                             f"{', '.join(unknown)}")
         for i, n in enumerate(m.joint_names):
             if n in ready:
                 q[i] = float(ready[n])
