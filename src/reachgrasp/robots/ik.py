@@ -25,8 +25,15 @@ import numba as nb
 import numpy as np
 
 from reachgrasp.errors import InputError
-from reachgrasp.robots.collision import CollisionArrays, CollisionModel
-from reachgrasp.robots.ik_kernels import IKOutput, IKParams, JointLimits, TipChecks, solve_batch
+from reachgrasp.robots.collision import CollisionModel
+from reachgrasp.robots.ik_kernels import (
+    EMPTY_COLLISION,
+    IKOutput,
+    IKParams,
+    JointLimits,
+    TipChecks,
+    solve_batch,
+)
 from reachgrasp.robots.kinematics import chain_arrays
 from reachgrasp.robots.model import RobotModel
 from reachgrasp.robots.reach_prefilter import ReachPrefilter
@@ -115,7 +122,7 @@ class IKSolver:
             np.zeros(N, dtype=bool)
         col = self.collision
         check = bool(s.check_collision and col is not None and len(col.pair_s) > 0)
-        arrays = col.arrays() if col is not None else _EMPTY_COLLISION
+        arrays = col.arrays() if col is not None else EMPTY_COLLISION
         tip_inv = np.ascontiguousarray(invert(self.model.tip_offset))
         if col is not None:
             ts_s, ts_e, rs_s, rs_e, e_inv = col.tip_static_pairs()
@@ -139,10 +146,3 @@ def _chunk(n: int) -> int:
     """Targets per parallel work item (and scratch set): up to 64, and at least four items
     per thread so that small batches still use every thread. Results do not depend on it."""
     return max(1, min(64, -(-n // (4 * nb.get_num_threads()))))
-
-
-
-_EMPTY_COLLISION = CollisionArrays(
-    np.zeros(0, np.int64), np.zeros((0, 3)), np.zeros(0), np.zeros(0, np.int64),
-    np.zeros(0, np.int64), np.zeros((0, 3)), np.zeros((0, 4, 4)), np.zeros(0, np.int64),
-    np.zeros(0, np.int64))

@@ -16,10 +16,11 @@ import numpy as np
 from reachgrasp.geometry.kernels import posed_sdf
 from reachgrasp.geometry.rigid import compose
 from reachgrasp.jit import njit_nrt_free
-from reachgrasp.robots.collision import collides
+from reachgrasp.robots.collision import CollisionArrays, collides
 from reachgrasp.robots.kinematics import tip_jacobian, tip_pose
 
-__all__ = ["TipChecks", "IKParams", "JointLimits", "IKOutput", "IKWork", "solve_batch"]
+__all__ = ["TipChecks", "IKParams", "JointLimits", "IKOutput", "IKWork", "ik_work", "solve_one",
+           "solve_batch", "EMPTY_COLLISION"]
 
 @nb.njit(cache=True, inline="always")
 def _next(state):
@@ -199,7 +200,7 @@ def _chol_solve6(A, b, x):
 
 
 @njit_nrt_free(cache=True)
-def _solve_one(Tt, seed_q, has_seed, rng_state, chain, lim, prm, col, q_out, work):
+def solve_one(Tt, seed_q, has_seed, rng_state, chain, lim, prm, col, q_out, work):
     """Solve one target ``Tt``; returns (success, position error, rotation error, starts).
 
     ``chain`` the :class:`ChainArrays`, ``lim`` the :class:`JointLimits`, ``prm`` the
@@ -320,7 +321,7 @@ def _solve_one(Tt, seed_q, has_seed, rng_state, chain, lim, prm, col, q_out, wor
 
 
 @nb.njit(cache=True)
-def _ik_work(J, n, S, E):
+def ik_work(J, n, S, E):
     """Scratch arrays of one solver work item (an :class:`IKWork`)."""
     return IKWork(np.empty((J + 1, 4, 4)), np.empty((J, 4, 4)), np.empty((J + 1, 4, 4)),
                   np.empty((J, 4, 4)), np.empty((4, 4)), np.empty((4, 4)), np.empty((6, n)),
@@ -353,7 +354,7 @@ def _solve_range(lo, hi, Ts, seeds, has_seed, base_seed, skip, chain, lim, prm, 
         st = np.uint64(base_seed) * np.uint64(0x100000001B3) + np.uint64(i) * np.uint64(
             0x9E3779B97F4A7C15)
         st, _ = _next(st)
-        s, p, r, a = _solve_one(Ts[i], seeds[i], has_seed[i], st, chain, lim, prm, col,
+        s, p, r, a = solve_one(Ts[i], seeds[i], has_seed[i], st, chain, lim, prm, col,
                                 q_out[i], work)
         ok[i] = s
         perr[i] = p
@@ -370,7 +371,14 @@ def solve_batch(Ts, seeds, has_seed, base_seed, skip, chain, lim, prm, col, tip,
     N = Ts.shape[0]
     nchunks = (N + chunk - 1) // chunk
     for c in nb.prange(nchunks):
-        work = _ik_work(chain.origins.shape[0], lim.lower.shape[0], col.s_frame.shape[0],
+        work = ik_work(chain.origins.shape[0], lim.lower.shape[0], col.s_frame.shape[0],
                         col.e_frame.shape[0])
         _solve_range(c * chunk, min(N, (c + 1) * chunk), Ts, seeds, has_seed, base_seed, skip,
                      chain, lim, prm, col, tip, out, work)
+
+
+#: A checker with no spheres, elements or pairs (IK without collision checks).
+EMPTY_COLLISION = CollisionArrays(
+    np.zeros(0, np.int64), np.zeros((0, 3)), np.zeros(0), np.zeros(0, np.int64),
+    np.zeros(0, np.int64), np.zeros((0, 3)), np.zeros((0, 4, 4)), np.zeros(0, np.int64),
+    np.zeros(0, np.int64))

@@ -198,7 +198,9 @@ class ViewApp:
         self._show_all.on_update(lambda _ev: self._refresh_grasps())
         if view.execution is not None:
             play = gui.add_button("play arm path")
-            play.on_click(lambda _ev: self.play())
+            @play.on_click
+            def _play(_ev) -> None:
+                self.play()
         if view.field is not None:
             self._show_slice = gui.add_checkbox("reachability slice", True)
             self._show_slice.on_update(lambda _ev: self._refresh_slice())
@@ -212,7 +214,7 @@ class ViewApp:
             return
         i = ((self.selected or 0) + d) % self.view.n_grasps
         if self._slider is not None:
-            self._slider.value = i  # fires select through on_update
+            self._slider.value = i  # type: ignore[misc]  # fires select through on_update
         self.select(i)
 
     def select(self, i: int | None) -> None:
