@@ -1,0 +1,144 @@
+"""Level (a), the paper's lift test: the hand alone, placed at the grasp pose, closes and lifts.
+
+The hand root is a free body welded to a mocap target (a floating base with finite stiffness,
+gravity-compensated). Protocol (``params.protocol``): place the hand and the object, hold
+still for ``settle_s`` (the placement check), ramp the DOF command to the closed limits over
+``close_s``, squeeze for ``squeeze_s``, raise the target ``lift_height_m`` straight up
+(world +z, minimum-jerk) in ``lift_s``, hold ``hold_s``. Success: the object's centre of mass
+moved less than ``success_drop_m`` in the hand frame between the start of the lift and the
+end. An object that no static shape supports floats (gravity compensated) until the lift.
+
+    test = HandLiftTest("fetch_gripper", "cylinder:0.0375:0.25")
+    result = test.run(grasp)            # a planner Grasp or a grasps.json entry
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from reachgrasp.errors import InputError
+from reachgrasp.physics.decomposition import convex_parts
+from reachgrasp.physics.hand_mjcf import add_hand, handles
+from reachgrasp.physics.inputs import grasp_spec
+from reachgrasp.physics.mjcf import MJCF
+from reachgrasp.physics.params import ContactModel, PhysicsParams, load_params
+from reachgrasp.physics.results import LiftResult
+from reachgrasp.physics.sim import PhaseLog, Rig, close_and_lift, wall_clock
+from reachgrasp.robots.geometry import Shape
+from reachgrasp.transforms import check_finite, matrix_to_quat
+
+__all__ = ["HandLiftTest", "lift_grasps", "is_supported"]
+
+SUPPORT_PROBE_M = 0.003  # a static shape within this distance below the object supports it
+
+
+def is_supported(obj, T_world: np.ndarray, shapes: list[Shape]) -> bool:
+    """Whether a static shape lies just under the object's lowest vertex (world z down)."""
+    V = np.asarray(obj.mesh.vertices) @ T_world[:3, :3].T + T_world[:3, 3]
+    low = V[np.argmin(V[:, 2])] - [0.0, 0.0, SUPPORT_PROBE_M]
+    return any(float(s.signed_distance(low[None])[0]) < 0 for s in shapes)
+
+
+def _load(hand, obj):
+    from reachgrasp.grasping.hands import load_hand
+    from reachgrasp.grasping.objects import load_object
+
+    return (load_hand(hand) if isinstance(hand, str) else hand,
+            load_object(obj) if isinstance(obj, str) else obj)
+
+
+class HandLiftTest:
+    """A compiled hand-object model for one contact model; :meth:`run` tests one grasp.
+
+    ``object_pose``: object frame in the world (4x4, default identity: the planner's object
+    frame, z up); ``static``: fixed shapes in the world (table, floor); ``supported``:
+    whether the object rests on them (None: decided by :func:`is_supported`).
+    """
+
+    def __init__(self, hand, obj, contact: ContactModel | None = None,
+                 params: PhysicsParams | None = None, object_pose: np.ndarray | None = None,
+                 static: list[Shape] | None = None, supported: bool | None = None):
+        self.params = params or load_params()
+        self.contact = contact or self.params.default_contact()
+        self.hand, self.obj = _load(hand, obj)
+        self.object_pose = (np.eye(4) if object_pose is None
+                            else check_finite("object pose", object_pose))
+        if self.object_pose.shape != (4, 4):
+            raise InputError("object pose must be a 4x4 matrix")
+        self.static = list(static or [])
+        self.supported = (is_supported(self.obj, self.object_pose, self.static)
+                          if supported is None else bool(supported))
+        self.parts = convex_parts(self.obj.mesh, self.params.decomposition)
+        doc = MJCF(self.params, self.contact)
+        doc.static(self.static)
+        mass = doc.object_body(self.obj, self.parts, self.object_pose)
+        away = np.eye(4)
+        away[:3, 3] = self.object_pose[:3, 3] + [0.0, 0.0, 1.0]
+        doc.world += add_hand(doc, self.hand, away, floating=True)
+        hh = handles(self.hand, True, self.params.hand.for_hand(self.hand.name).coupling)
+        self.rig = Rig(doc.xml(f"lift_{self.hand.name}"), self.hand, hh, self.params,
+                       self.contact, mass)
+        m = self.rig.model
+        self._mocap = int(m.body_mocapid[self.rig.mj.mj_name2id(
+            m, self.rig.mj.mjtObj.mjOBJ_BODY, "hand_target")])
+        self._free = int(m.jnt_qposadr[self.rig.mj.mj_name2id(
+            m, self.rig.mj.mjtObj.mjOBJ_JOINT, "hand_free")])
+
+    def _place(self, T_hand: np.ndarray, dofs: np.ndarray) -> None:
+        rig = self.rig
+        d = rig.data
+        rig.mj.mj_resetData(rig.model, d)
+        x, y, z, w = matrix_to_quat(T_hand[:3, :3])
+        d.mocap_pos[self._mocap] = T_hand[:3, 3]
+        d.mocap_quat[self._mocap] = [w, x, y, z]
+        d.qpos[self._free:self._free + 7] = [*T_hand[:3, 3], w, x, y, z]
+        rig.set_hand_joints(dofs)
+        rig.hand_ctrl(dofs)
+        rig.set_object_pose(self.object_pose)
+        rig.set_object_floating(not self.supported)
+        rig.mj.mj_forward(rig.model, d)
+
+    def run(self, grasp) -> LiftResult:
+        """Lift test of ``grasp`` (Grasp, grasps.json entry or GraspSpec; object frame)."""
+        spec = grasp_spec(grasp, self.hand)
+        t0 = wall_clock()
+        T_hand = self.object_pose @ spec.pose_object
+        self._place(T_hand, spec.start_dofs)
+        rig, p = self.rig, self.params.protocol
+        log = PhaseLog(rig)
+        rig.run(p.settle_s)
+        log.end("settle")
+        placement = log.phases[-1].object_world_shift_m
+        z0 = T_hand[2, 3]
+        mocap = self._mocap
+
+        def lift(s: float) -> None:
+            rig.data.mocap_pos[mocap, 2] = z0 + p.lift_height_m * s
+
+        out = close_and_lift(rig, log, spec.start_dofs, lift)
+        unstable = rig.unstable()
+        c = self.params.contact
+        return LiftResult(
+            success=bool(out["drop"] < p.success_drop_m and not unstable),
+            object_drop_m=out["drop"], object_rotation_rad=out["rotation"],
+            object_lift_m=out["lift"], placement_shift_m=placement,
+            contact_model=self.contact.name, friction=self.contact.friction,
+            condim=self.contact.condim(c), level="hand", sim_seconds=float(rig.data.time),
+            wall_seconds=wall_clock() - t0, object_mass_kg=rig.object_mass,
+            phases=tuple(log.phases), early_stop=out["early_stop"], unstable=unstable,
+            extras={"supported": self.supported, "convex_parts": len(self.parts),
+                    "decomposition": self.parts.method})
+
+
+def lift_grasps(hand, obj, grasps, contacts: list[ContactModel] | None = None,
+                params: PhysicsParams | None = None, **kwargs) -> dict[str, list[LiftResult]]:
+    """Lift every grasp under every contact model (default: the four of
+    :func:`~reachgrasp.physics.params.contact_models`); results keyed by model label."""
+    from reachgrasp.physics.params import contact_models
+
+    hand, obj = _load(hand, obj)
+    out = {}
+    for cm in contacts or contact_models():
+        test = HandLiftTest(hand, obj, cm, params, **kwargs)
+        out[cm.label] = [test.run(g) for g in grasps]
+    return out

@@ -1,0 +1,69 @@
+"""Typed results of the lift tests (metres, seconds, radians)."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+__all__ = ["PhaseInfo", "LiftResult"]
+
+
+@dataclass(frozen=True)
+class PhaseInfo:
+    """One phase of a lift test.
+
+    ``object_shift_m``: how far the object's centre of mass moved in the hand root frame
+    during the phase; ``object_world_shift_m``: how far it moved in the world;
+    ``object_rotation_rad``: its rotation in the hand frame; ``hand_links_in_contact``: hand
+    links touching the object at the end of the phase.
+    """
+
+    name: str
+    seconds: float
+    object_shift_m: float
+    object_world_shift_m: float
+    object_rotation_rad: float
+    hand_links_in_contact: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class LiftResult:
+    """Outcome of one lift test.
+
+    ``success``: the object stayed within ``success_drop_m`` of its grip; ``object_drop_m``:
+    displacement of the object's centre of mass in the hand root frame from the start of the
+    lift to the end of the hold (or to the early stop, once it exceeds ``early_stop_m``);
+    ``object_lift_m``: how far the object rose in the world; ``placement_shift_m``: how far
+    the object moved (world) while the hand was placed and held still, before closing;
+    ``level``: ``hand`` (floating hand) or ``arm`` (robot follows a path);
+    ``sim_seconds``/``wall_seconds``: simulated and wall-clock time of the run;
+    ``unstable``: MuJoCo reported a numerical failure (the result is then a failure).
+    """
+
+    success: bool
+    object_drop_m: float
+    object_rotation_rad: float
+    object_lift_m: float
+    placement_shift_m: float
+    contact_model: str
+    friction: float
+    condim: int
+    level: str
+    sim_seconds: float
+    wall_seconds: float
+    object_mass_kg: float
+    phases: tuple[PhaseInfo, ...]
+    early_stop: bool = False
+    unstable: bool = False
+    extras: dict = field(default_factory=dict)
+
+    def phase(self, name: str) -> PhaseInfo:
+        for p in self.phases:
+            if p.name == name:
+                return p
+        raise KeyError(name)
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["phases"] = [asdict(p) | {"hand_links_in_contact": list(p.hand_links_in_contact)}
+                       for p in self.phases]
+        return d
