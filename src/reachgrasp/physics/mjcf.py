@@ -151,7 +151,7 @@ class MJCF:
     def xml(self, name: str = "reachgrasp") -> str:
         p = self.params
         s = p.solver
-        flag = '<flag multiccd="enable"/>' if s.multiccd else ""
+        flag = f'<flag multiccd="{"enable" if s.multiccd else "disable"}"/>'
         parts = [
             f'<mujoco model="{name}">',
             '<compiler angle="radian" autolimits="true"/>',

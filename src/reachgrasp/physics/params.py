@@ -27,7 +27,7 @@ class SolverParams:
     iterations: int = 100
     tolerance: float = 1e-8
     noslip_iterations: int = 0
-    multiccd: bool = False
+    multiccd: bool = True
 
 
 @dataclass(frozen=True)

@@ -12,12 +12,17 @@ solver:
   iterations: 100          # main solver iterations per step
   tolerance: 1.0e-8
   noslip_iterations: 0     # MuJoCo's post-solve no-slip pass (0 = off)
-  multiccd: false          # several contact points per convex pair (false: one point)
+  # multiccd: several contact points per convex pair (MuJoCo 4's default), so a flat pad on a
+  # flat face or along a cylinder's side touches over a patch, as in other rigid-body
+  # simulators' contact manifolds. false: one point per pair; flat-on-flat contacts then
+  # push at arbitrary corners and twist the object even in a centred grasp.
+  multiccd: true
 
 # --- contacts ------------------------------------------------------------------------------
 # Two contact models between hand and object, each run at a sliding friction coefficient mu:
-#   rigid: condim 3, a point contact with Coulomb friction only (no torsional friction), so a
-#          two-finger grasp can swivel about the line between the fingers;
+#   rigid: condim 3, Coulomb friction at each contact point and no torsional friction: where
+#          a finger touches at a single point (curved surfaces, edges) a two-finger grasp can
+#          swivel about the line between the fingers;
 #   soft:  a soft-finger patch, condim 4 (torsional friction) or 6 (plus rolling). The
 #          torsional coefficient (m) is (3 pi / 16) * mu * patch_radius: the largest friction
 #          moment per newton of normal force of a circular patch with Hertzian pressure.

@@ -1,0 +1,173 @@
+"""Lift success of planned grasps in MuJoCo (script, not a test).
+
+Objects mode (default): grasps planned with ``grasping.planner.plan_grasps`` (SA-C&P energy)
+for the Barrett hand and the Fetch gripper on the four objects of benchmarks/planner.py; the
+first ``--grasps`` returned grasps of each plan are lifted by the floating hand (level a,
+``physics.lift``) under the four contact models (rigid / soft finger, friction 1.0 / 0.5).
+The object floats (gravity compensated) until the lift, as the planner had no table.
+
+Scenes mode (``--scenes N``): SA-Ours (``plan_scene``, IK-verified selection) on the first N
+bundled scenes of each robot; the first IK-reachable grasp is lifted by the floating hand with
+the scene's table (level a) and executed by the arm (level b: a straight 10 cm approach along
+the hand's approach direction from the pre-grasp to the IK solution, then close and lift).
+
+Peer: the paper's lift success in Klamp't (section V-B): Fetch 0.95 (SA-C&P) / 0.93 (SA-Ours),
+Barrett 0.75 / 0.95. Prints Markdown tables; writes JSON under --out.
+
+    python benchmarks/lift.py --grasps 10 --out out/bench_lift
+    python benchmarks/lift.py --scenes 9 --out out/bench_lift_scenes
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from reachgrasp.grasping.planner import plan_grasps
+from reachgrasp.physics.lift import HandLiftTest
+from reachgrasp.physics.params import contact_models, load_params
+
+OBJECTS = {
+    "mustard (YCB 006)": "ycb:006_mustard_bottle",
+    "bleach (YCB 021)": "ycb:021_bleach_cleanser",
+    "pringles cylinder r37.5x250": "cylinder:0.0375:0.25",
+    "mug": "mug",
+}
+HANDS = ["barrett", "fetch_gripper"]
+PAPER = {"fetch_gripper": "0.95 / 0.93", "barrett": "0.75 / 0.95"}
+
+
+def objects_mode(args, params) -> list[dict]:
+    rows = []
+    for oname, spec in OBJECTS.items():
+        for hand in args.hands:
+            t = time.perf_counter()
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                res = plan_grasps(hand, spec, steps=args.steps, seed=args.seed)
+            plan_s = time.perf_counter() - t
+            grasps = res.grasps[:args.grasps]
+            fc = [g.force_closure for g in grasps]
+            for cm in contact_models():
+                t = time.perf_counter()
+                test = HandLiftTest(hand, spec, cm, params)
+                build_s = time.perf_counter() - t
+                for i, g in enumerate(grasps):
+                    r = test.run(g)
+                    rows.append({"hand": hand, "object": oname, "model": cm.label, "grasp": i,
+                                 "force_closure": bool(fc[i]), "success": r.success,
+                                 "drop_m": r.object_drop_m, "wall_s": r.wall_seconds,
+                                 "sim_s": r.sim_seconds, "build_s": build_s,
+                                 "plan_s": plan_s, "mass_kg": r.object_mass_kg,
+                                 "parts": r.extras["convex_parts"],
+                                 "placement_m": r.placement_shift_m})
+            print(f"  {hand} / {oname}: planned in {plan_s:.1f} s, "
+                  f"{sum(fc)}/{len(fc)} in force closure", flush=True)
+    return rows
+
+
+def _first_reachable(res):
+    truth = res.extras.get("truth", [])
+    for g, t in zip(res.grasps, truth, strict=True):
+        if t["ik_reachable"]:
+            return g, np.asarray(t["q"])
+    return None, None
+
+
+def scenes_mode(args, params) -> list[dict]:
+    from reachgrasp.grasping.scene import bundled_scenes, load_scene
+    from reachgrasp.grasping.scene_planning import plan_scene, prepare
+    from reachgrasp.physics.execute import ArmExecution
+
+    rows = []
+    names = sorted(bundled_scenes())
+    for robot in ("fetch", "staubli_barrett"):
+        chosen = [n for n in names if n.startswith(robot + "/") and "crowded" not in n]
+        for name in chosen[:args.scenes]:
+            scene = load_scene(name)
+            t = time.perf_counter()
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                ps = prepare(scene)
+                res = plan_scene(ps, steps=args.steps, seed=args.seed, select="verified")
+            plan_s = time.perf_counter() - t
+            g, q = _first_reachable(res)
+            if g is None:
+                print(f"  {name}: no IK-reachable grasp", flush=True)
+                continue
+            static = list(ps.robot.fixtures) + ([scene.table] if scene.table else [])
+            for cm in contact_models():
+                hand_test = HandLiftTest(ps.loaded_hand(), ps.obj, cm, params,
+                                         object_pose=scene.object_pose, static=static)
+                ra = hand_test.run(g)
+                ex = ArmExecution.from_scene(scene, cm, params, robot=ps.robot)
+                path = ex.straight_approach(q)
+                rb = ex.run(path, g)
+                for level, r in (("hand", ra), ("arm", rb)):
+                    rows.append({"robot": robot, "scene": name, "model": cm.label,
+                                 "level": level, "success": r.success,
+                                 "drop_m": r.object_drop_m, "wall_s": r.wall_seconds,
+                                 "placement_m": r.placement_shift_m, "plan_s": plan_s,
+                                 "force_closure": bool(g.force_closure),
+                                 "hand_error_m": r.extras.get("hand_position_error_m")})
+            print(f"  {name}: planned in {plan_s:.1f} s", flush=True)
+    return rows
+
+
+def _table(rows, keys, title) -> str:
+    groups: dict[tuple, list[dict]] = {}
+    for r in rows:
+        groups.setdefault(tuple(r[k] for k in keys), []).append(r)
+    head = "| " + " | ".join(keys) + " | lifts | success | median drop mm | wall s/lift |"
+    lines = [f"\n**{title}**\n", head, "|" + "---|" * (len(keys) + 4)]
+    for k, rs in groups.items():
+        ok = sum(r["success"] for r in rs)
+        lines.append("| " + " | ".join(str(v) for v in k) + f" | {len(rs)} | "
+                     f"{ok / len(rs):.2f} ({ok}/{len(rs)}) | "
+                     f"{1000 * np.median([r['drop_m'] for r in rs]):.1f} | "
+                     f"{np.mean([r['wall_s'] for r in rs]):.3f} |")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--hands", nargs="+", default=HANDS)
+    ap.add_argument("--steps", type=int, default=10000)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--grasps", type=int, default=10, help="grasps lifted per plan")
+    ap.add_argument("--scenes", type=int, default=0, help="bundled scenes per robot")
+    ap.add_argument("--params", default=None, help="physics parameter file")
+    ap.add_argument("--single-point", action="store_true",
+                    help="one contact point per convex pair (solver.multiccd off)")
+    ap.add_argument("--out", default="out/bench_lift")
+    args = ap.parse_args()
+    params = load_params(args.params)
+    if args.single_point:
+        params = load_params(args.params, solver={"multiccd": False})
+    t0 = time.perf_counter()
+    if args.scenes:
+        rows = scenes_mode(args, params)
+        text = (_table(rows, ["robot", "level", "model"], "Lift success, first reachable grasp")
+                + _table(rows, ["level", "model"], "All scenes"))
+    else:
+        rows = objects_mode(args, params)
+        text = (_table(rows, ["hand", "model"], "Per hand and contact model")
+                + _table(rows, ["hand", "object", "model"], "Per hand, object, contact model"))
+    walls = np.array([r["wall_s"] for r in rows]) if rows else np.zeros(1)
+    text += (f"\n\nwall time per lift: median {np.median(walls):.3f} s, max {walls.max():.3f} s"
+             f"; total {time.perf_counter() - t0:.0f} s. Paper (Klamp't, SA-C&P / SA-Ours): "
+             + ", ".join(f"{h} {v}" for h, v in PAPER.items()))
+    print(text)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "lift.json").write_text(json.dumps(rows, indent=1))
+    (out / "lift.md").write_text(text + "\n")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,34 @@
+"""Fixtures of the physics tests: hand-made grasps of an upright cylinder (object frame)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+pytest.importorskip("mujoco")
+
+CYLINDER = "cylinder:0.0375:0.25"  # r 37.5 mm, 250 mm tall, stands on z = 0
+
+
+def frame(x_axis, y_axis, xyz) -> np.ndarray:
+    """4x4 pose with the given x and y axes (z = x cross y) and origin."""
+    T = np.eye(4)
+    T[:3, 0], T[:3, 1] = x_axis, y_axis
+    T[:3, 2] = np.cross(x_axis, y_axis)
+    T[:3, 3] = xyz
+    return T
+
+
+@pytest.fixture(scope="session")
+def side_grasp() -> dict:
+    """Fetch gripper, open, pads either side of the cylinder at 15 cm height, approaching
+    along +x: the gripper_link origin (pad centre) 1 cm before the axis, so the palm face
+    is 4.5 mm from the surface and the object is centred between the pads."""
+    return {"pose_object": frame([1, 0, 0], [0, 1, 0], [-0.01, 0.0, 0.15]), "dofs": [0.05]}
+
+
+@pytest.fixture(scope="session")
+def params():
+    from reachgrasp.physics.params import load_params
+
+    return load_params()
