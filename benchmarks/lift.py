@@ -100,12 +100,12 @@ def scenes_mode(args, params) -> list[dict]:
             if g is None:
                 print(f"  {name}: no IK-reachable grasp", flush=True)
                 continue
-            static = list(ps.robot.fixtures) + ([scene.table] if scene.table else [])
+            hand = ps.loaded_hand()
             for cm in contact_models():
-                hand_test = HandLiftTest(ps.loaded_hand(), ps.obj, cm, params,
-                                         object_pose=scene.object_pose, static=static)
-                ra = hand_test.run(g)
-                ex = ArmExecution.from_scene(scene, cm, params, robot=ps.robot)
+                ra = HandLiftTest.from_scene(scene, cm, params, ps.robot, hand=hand,
+                                             obj=ps.obj).run(g)
+                ex = ArmExecution.from_scene(scene, cm, params, robot=ps.robot, hand=hand,
+                                             obj=ps.obj)
                 path = ex.straight_approach(q)
                 rb = ex.run(path, g)
                 for level, r in (("hand", ra), ("arm", rb)):

@@ -145,3 +145,28 @@ def test_lift_wall_time_is_under_a_second_warm(tests_by_model, side_grasp):
     test.run(side_grasp)
     r = test.run(side_grasp)
     assert r.wall_seconds < 1.0
+
+
+@pytest.mark.parametrize("name", ["fetch/mustard_0", "staubli_barrett/pringles_0"])
+def test_scene_models_stand_the_object_on_its_table(name):
+    """A bundled scene's object rests on the scene table (Fetch) or the cell's table
+    fixture (Staubli); the hand-alone test leaves the runtime obstacles out."""
+    from reachgrasp.grasping.scene import load_scene
+
+    scene = load_scene(name)
+    test = HandLiftTest.from_scene(scene)
+    assert test.supported and test.hand.name == scene.hand
+    assert np.allclose(test.object_pose, scene.object_pose)
+    names = [test.rig.model.geom(i).name for i in range(test.rig.model.ngeom)]
+    assert not any(o.name in n for o in scene.obstacles for n in names)
+    with_obstacles = HandLiftTest.from_scene(scene, obstacles=True)
+    assert with_obstacles.rig.model.ngeom == test.rig.model.ngeom + len(scene.obstacles)
+
+
+def test_results_serialise_to_json(tests_by_model, side_grasp):
+    import json
+
+    r = tests_by_model["rigid mu=1"].run(side_grasp)
+    d = json.loads(json.dumps(r.to_dict()))
+    assert d["success"] is True and d["object_drop_m"] == r.object_drop_m
+    assert [p["name"] for p in d["phases"]] == ["settle", "close", "squeeze", "lift", "hold"]

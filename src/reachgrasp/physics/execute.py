@@ -122,16 +122,17 @@ class ArmExecution:
     @classmethod
     def from_scene(cls, scene, contact: ContactModel | None = None,
                    params: PhysicsParams | None = None, obstacles: bool = True,
-                   robot=None) -> ArmExecution:
-        """Robot, hand, object pose, table, fixtures and (optionally) obstacles of a scene."""
+                   robot=None, hand=None, obj=None) -> ArmExecution:
+        """Robot, hand, object pose, table, fixtures and (optionally) obstacles of a scene;
+        ``robot``/``hand``/``obj``: already loaded ones to reuse."""
         from reachgrasp.robots.registry import load_robot
 
         robot = robot or load_robot(scene.robot)
         static = list(robot.fixtures) + ([scene.table] if scene.table is not None else [])
         if obstacles:
             static += list(scene.obstacles)
-        return cls(robot, scene.hand, scene.object_spec, scene.object_pose, scene.hand_link,
-                   static, contact, params)
+        return cls(robot, hand or scene.hand, obj or scene.object_spec, scene.object_pose,
+                   scene.hand_link, static, contact, params)
 
     def _set_arm(self, d, q: np.ndarray) -> None:
         d.qpos[self._qadr] = self._off + self._mult * np.asarray(q)[self._var]

@@ -84,6 +84,22 @@ class HandLiftTest:
         self._free = int(m.jnt_qposadr[self.rig.mj.mj_name2id(
             m, self.rig.mj.mjtObj.mjOBJ_JOINT, "hand_free")])
 
+    @classmethod
+    def from_scene(cls, scene, contact: ContactModel | None = None,
+                   params: PhysicsParams | None = None, robot=None, obstacles: bool = False,
+                   hand=None, obj=None) -> HandLiftTest:
+        """The scene's hand and object at its object pose (robot base frame), on its table
+        and the robot's fixtures; ``obstacles`` adds the runtime obstacles (off: the paper's
+        hand-alone test). ``robot``/``hand``/``obj``: already loaded ones to reuse."""
+        from reachgrasp.robots.registry import load_robot
+
+        robot = robot or load_robot(scene.robot)
+        static = list(robot.fixtures) + ([scene.table] if scene.table is not None else [])
+        if obstacles:
+            static += list(scene.obstacles)
+        return cls(hand or scene.hand, obj or scene.object_spec, contact, params,
+                   object_pose=scene.object_pose, static=static)
+
     def _place(self, T_hand: np.ndarray, dofs: np.ndarray) -> None:
         rig = self.rig
         d = rig.data
