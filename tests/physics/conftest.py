@@ -5,8 +5,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-pytest.importorskip("mujoco")
-
 CYLINDER = "cylinder:0.0375:0.25"  # r 37.5 mm, 250 mm tall, stands on z = 0
 
 
