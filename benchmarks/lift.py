@@ -62,7 +62,7 @@ def objects_mode(args, params) -> list[dict]:
                     rows.append({"hand": hand, "object": oname, "model": cm.label, "grasp": i,
                                  "force_closure": bool(fc[i]), "success": r.success,
                                  "drop_m": r.object_drop_m, "wall_s": r.wall_seconds,
-                                 "sim_s": r.sim_seconds, "build_s": build_s,
+                                 "cpu_s": r.cpu_seconds, "sim_s": r.sim_seconds, "build_s": build_s,
                                  "plan_s": plan_s, "mass_kg": r.object_mass_kg,
                                  "parts": r.extras["convex_parts"],
                                  "placement_m": r.placement_shift_m})
@@ -112,6 +112,7 @@ def scenes_mode(args, params) -> list[dict]:
                     rows.append({"robot": robot, "scene": name, "model": cm.label,
                                  "level": level, "success": r.success,
                                  "drop_m": r.object_drop_m, "wall_s": r.wall_seconds,
+                                 "cpu_s": r.cpu_seconds,
                                  "placement_m": r.placement_shift_m, "plan_s": plan_s,
                                  "force_closure": bool(g.force_closure),
                                  "hand_error_m": r.extras.get("hand_position_error_m")})
@@ -123,14 +124,16 @@ def _table(rows, keys, title) -> str:
     groups: dict[tuple, list[dict]] = {}
     for r in rows:
         groups.setdefault(tuple(r[k] for k in keys), []).append(r)
-    head = "| " + " | ".join(keys) + " | lifts | success | median drop mm | wall s/lift |"
-    lines = [f"\n**{title}**\n", head, "|" + "---|" * (len(keys) + 4)]
+    head = ("| " + " | ".join(keys)
+            + " | lifts | success | median drop mm | wall s/lift | CPU s/lift |")
+    lines = [f"\n**{title}**\n", head, "|" + "---|" * (len(keys) + 5)]
     for k, rs in groups.items():
         ok = sum(r["success"] for r in rs)
         lines.append("| " + " | ".join(str(v) for v in k) + f" | {len(rs)} | "
                      f"{ok / len(rs):.2f} ({ok}/{len(rs)}) | "
                      f"{1000 * np.median([r['drop_m'] for r in rs]):.1f} | "
-                     f"{np.mean([r['wall_s'] for r in rs]):.3f} |")
+                     f"{np.mean([r['wall_s'] for r in rs]):.3f} | "
+                     f"{np.mean([r['cpu_s'] for r in rs]):.3f} |")
     return "\n".join(lines)
 
 
@@ -159,7 +162,9 @@ def main() -> None:
         text = (_table(rows, ["hand", "model"], "Per hand and contact model")
                 + _table(rows, ["hand", "object", "model"], "Per hand, object, contact model"))
     walls = np.array([r["wall_s"] for r in rows]) if rows else np.zeros(1)
-    text += (f"\n\nwall time per lift: median {np.median(walls):.3f} s, max {walls.max():.3f} s"
+    cpus = np.array([r["cpu_s"] for r in rows]) if rows else np.zeros(1)
+    text += (f"\n\nper lift: wall median {np.median(walls):.3f} s (max {walls.max():.3f} s), "
+             f"CPU median {np.median(cpus):.3f} s (max {cpus.max():.3f} s)"
              f"; total {time.perf_counter() - t0:.0f} s. Paper (Klamp't, SA-C&P / SA-Ours): "
              + ", ".join(f"{h} {v}" for h, v in PAPER.items()))
     print(text)

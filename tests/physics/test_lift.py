@@ -170,3 +170,25 @@ def test_results_serialise_to_json(tests_by_model, side_grasp):
     d = json.loads(json.dumps(r.to_dict()))
     assert d["success"] is True and d["object_drop_m"] == r.object_drop_m
     assert [p["name"] for p in d["phases"]] == ["settle", "close", "squeeze", "lift", "hold"]
+
+
+def test_fingers_hold_their_posture_instead_of_drifting_at_the_force_limit():
+    """A lying cylinder pinched across its middle from 40 degrees off vertical: part of the
+    weight pushes along the closing axis. Two independent servos both at their force limit
+    let the object and both fingers slide that way together; the mechanical coupling and the
+    posture hold of the default parameters keep it in place."""
+    from reachgrasp.physics.params import load_params
+    from reachgrasp.transforms import rpy_to_matrix
+
+    lying = pose_from_xyz_rpy([0, 0, 0], [0, np.pi / 2, 0])  # cylinder axis along world x
+    R = rpy_to_matrix(np.array([np.radians(40), 0, 0]))
+    approach, closing = R @ [0, 0, -1], R @ [0, 1, 0]
+    T_world = frame(approach, closing, np.array([0.125, 0, 0]) - 0.01 * approach)
+    g = {"pose_object": np.linalg.inv(lying) @ T_world, "dofs": [0.05]}
+    loose = load_params(hand={"hold_fraction": 0.0,
+                              "per_hand": {"fetch_gripper": {"coupling": "per_joint"}}})
+    cm = ContactModel("soft", 1.0)
+    drift = HandLiftTest("fetch_gripper", CYLINDER, cm, loose, object_pose=lying).run(g)
+    held = HandLiftTest("fetch_gripper", CYLINDER, cm, object_pose=lying).run(g)
+    assert drift.object_drop_m > 0.01
+    assert held.success and held.object_drop_m < 0.003

@@ -26,7 +26,7 @@ from reachgrasp.physics.lift import _load, is_supported
 from reachgrasp.physics.mjcf import MJCF
 from reachgrasp.physics.params import ContactModel, PhysicsParams, load_params
 from reachgrasp.physics.results import LiftResult
-from reachgrasp.physics.sim import PhaseLog, Rig, _rot_angle, close_and_lift, wall_clock
+from reachgrasp.physics.sim import PhaseLog, Rig, _rot_angle, clocks, close_and_lift
 from reachgrasp.robots.geometry import Shape
 from reachgrasp.transforms import check_finite
 
@@ -201,7 +201,7 @@ class ArmExecution:
         model = self.robot.model
         spec = grasp_spec(grasp, self.hand)
         P = joint_path(path, model.dof, model.lower, model.upper)
-        t0 = wall_clock()
+        t0, c0 = clocks()
         rig, mj = self.rig, self.rig.mj
         d = rig.data
         mj.mj_resetData(rig.model, d)
@@ -242,6 +242,7 @@ class ArmExecution:
 
         out = close_and_lift(rig, log, spec.start_dofs, lift)
         unstable = rig.unstable()
+        t1, c1 = clocks()
         c, p = self.params.contact, self.params.protocol
         return LiftResult(
             success=bool(out["drop"] < p.success_drop_m and not unstable),
@@ -249,7 +250,7 @@ class ArmExecution:
             object_lift_m=out["lift"], placement_shift_m=placement,
             contact_model=self.contact.name, friction=self.contact.friction,
             condim=self.contact.condim(c), level="arm", sim_seconds=float(d.time),
-            wall_seconds=wall_clock() - t0, object_mass_kg=rig.object_mass,
+            wall_seconds=t1 - t0, cpu_seconds=c1 - c0, object_mass_kg=rig.object_mass,
             phases=tuple(log.phases), early_stop=out["early_stop"], unstable=unstable,
             extras={"supported": self.supported, "convex_parts": len(self.parts),
                     "hand_position_error_m": pose_err, "hand_rotation_error_rad": rot_err,

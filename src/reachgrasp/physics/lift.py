@@ -23,7 +23,7 @@ from reachgrasp.physics.inputs import grasp_spec
 from reachgrasp.physics.mjcf import MJCF
 from reachgrasp.physics.params import ContactModel, PhysicsParams, load_params
 from reachgrasp.physics.results import LiftResult
-from reachgrasp.physics.sim import PhaseLog, Rig, close_and_lift, wall_clock
+from reachgrasp.physics.sim import PhaseLog, Rig, clocks, close_and_lift
 from reachgrasp.robots.geometry import Shape
 from reachgrasp.transforms import check_finite, matrix_to_quat
 
@@ -117,7 +117,7 @@ class HandLiftTest:
     def run(self, grasp) -> LiftResult:
         """Lift test of ``grasp`` (Grasp, grasps.json entry or GraspSpec; object frame)."""
         spec = grasp_spec(grasp, self.hand)
-        t0 = wall_clock()
+        t0, c0 = clocks()
         T_hand = self.object_pose @ spec.pose_object
         self._place(T_hand, spec.start_dofs)
         rig, p = self.rig, self.params.protocol
@@ -133,6 +133,7 @@ class HandLiftTest:
 
         out = close_and_lift(rig, log, spec.start_dofs, lift)
         unstable = rig.unstable()
+        t1, c1 = clocks()
         c = self.params.contact
         return LiftResult(
             success=bool(out["drop"] < p.success_drop_m and not unstable),
@@ -140,7 +141,7 @@ class HandLiftTest:
             object_lift_m=out["lift"], placement_shift_m=placement,
             contact_model=self.contact.name, friction=self.contact.friction,
             condim=self.contact.condim(c), level="hand", sim_seconds=float(rig.data.time),
-            wall_seconds=wall_clock() - t0, object_mass_kg=rig.object_mass,
+            wall_seconds=t1 - t0, cpu_seconds=c1 - c0, object_mass_kg=rig.object_mass,
             phases=tuple(log.phases), early_stop=out["early_stop"], unstable=unstable,
             extras={"supported": self.supported, "convex_parts": len(self.parts),
                     "decomposition": self.parts.method})

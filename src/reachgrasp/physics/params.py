@@ -26,7 +26,7 @@ class SolverParams:
     impratio: float = 10.0
     iterations: int = 100
     tolerance: float = 1e-8
-    noslip_iterations: int = 0
+    noslip_iterations: int = 10
     multiccd: bool = True
 
 
@@ -75,6 +75,7 @@ class HandParams:
     density: float = 1000.0
     gravity_compensation: bool = True
     coupling: str = "per_joint"
+    hold_fraction: float = 0.8
     prismatic: ServoParams = field(default_factory=lambda: ServoParams(3000.0, 60.0, 30.0, 0.01))
     revolute: ServoParams = field(default_factory=lambda: ServoParams(20.0, 2.0, 0.3, 0.001))
     weld_solref: tuple = (0.01, 1.0)
@@ -82,13 +83,10 @@ class HandParams:
 
     def for_hand(self, name: str) -> HandParams:
         """These parameters with the ``per_hand[name]`` overrides applied."""
-        over = self.per_hand.get(name) or {}
-        out = self
-        for kind in ("prismatic", "revolute"):
-            if kind in over:
-                out = dataclasses.replace(out, **{kind: _merge(getattr(out, kind), over[kind],
-                                                               f"hand.per_hand.{name}.{kind}")})
-        return out
+        over = {k: v for k, v in (self.per_hand.get(name) or {}).items() if k != "link_mass"}
+        if "per_hand" in over:
+            raise InputError(f"physics parameters: unknown key 'hand.per_hand.{name}.per_hand'")
+        return _merge(self, over, f"hand.per_hand.{name}") if over else self
 
     def link_mass(self, hand: str) -> dict:
         return dict((self.per_hand.get(hand) or {}).get("link_mass") or {})
@@ -235,8 +233,15 @@ def _validate(p: PhysicsParams) -> PhysicsParams:
         raise InputError("physics parameters: solver.cone must be elliptic or pyramidal")
     if p.contact.soft_condim not in (4, 6):
         raise InputError("physics parameters: contact.soft_condim must be 4 or 6")
-    if p.hand.coupling not in ("per_joint", "rigid"):
-        raise InputError("physics parameters: hand.coupling must be per_joint or rigid")
+    for name in [None, *p.hand.per_hand]:
+        if name is not None and not isinstance(p.hand.per_hand[name], dict):
+            raise InputError(f"physics parameters: 'hand.per_hand.{name}' must be a mapping")
+        h = p.hand if name is None else p.hand.for_hand(name)
+        where = "hand" if name is None else f"hand.per_hand.{name}"
+        if h.coupling not in ("per_joint", "rigid"):
+            raise InputError(f"physics parameters: {where}.coupling must be per_joint or rigid")
+        if not 0 <= h.hold_fraction <= 1:
+            raise InputError(f"physics parameters: {where}.hold_fraction must be in [0, 1]")
     if p.decomposition.method not in ("auto", "vhacd", "coacd", "hull"):
         raise InputError("physics parameters: decomposition.method must be auto, vhacd, "
                          "coacd or hull")

@@ -11,7 +11,8 @@ solver:
   impratio: 10.0           # frictional-to-normal impedance ratio; > 1 stops creeping slip
   iterations: 100          # main solver iterations per step
   tolerance: 1.0e-8
-  noslip_iterations: 0     # MuJoCo's post-solve no-slip pass (0 = off)
+  noslip_iterations: 10    # MuJoCo's no-slip pass: removes the slow creep of soft friction
+                           # constraints under a steady load (0 = off)
   # multiccd: several contact points per convex pair (MuJoCo 4's default), so a flat pad on a
   # flat face or along a cylinder's side touches over a patch, as in other rigid-body
   # simulators' contact manifolds. false: one point per pair; flat-on-flat contacts then
@@ -65,16 +66,24 @@ decomposition:
 # posture to the DOF's closed limit, so a finger that touches stops with its force limit.
 # coupling: per_joint = one servo per joint (a blocked proximal link stops while its distal
 # joint keeps closing, GraspIt's breakaway); rigid = equality constraints hold every coupled
-# joint at ratio * dof + offset and one servo drives each DOF.
+# joint at ratio * dof + offset and one servo drives each DOF (the Fetch gripper's two
+# fingers are one motor: with a servo each, two fingers both at their force limit would let
+# the object drift between them).
+# hold_fraction: after the squeeze, each servo's target is set to hold the posture it reached
+# with this fraction of its force limit (a non-backdrivable drive, like the Barrett's worm
+# gears): a finger pushed open then resists with its stiffness instead of yielding at the
+# limit. 0 keeps the closing command (fingers stay at the force limit).
 hand:
   density: 1000.0          # kg/m^3 of the link primitives (unless link_mass gives a mass)
   gravity_compensation: true
   coupling: per_joint
+  hold_fraction: 0.8
   prismatic: {kp: 3000.0, force_limit: 60.0, damping: 30.0, armature: 0.01}   # N/m, N, N s/m
   revolute: {kp: 20.0, force_limit: 2.0, damping: 0.3, armature: 0.001}       # N m/rad, N m
   weld_solref: [0.01, 1.0] # floating base: weld of the hand root to its mocap target
-  per_hand:                # overrides by hand name: link_mass (kg), prismatic, revolute
+  per_hand:                # overrides by hand name: any key above, and link_mass (kg)
     fetch_gripper:
+      coupling: rigid
       prismatic: {force_limit: 60.0}            # Fetch URDF finger effort
     barrett:
       link_mass: {palm: 0.506, f1_knuckle: 0.141, f2_knuckle: 0.141, f1_proximal: 0.062,

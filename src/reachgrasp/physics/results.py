@@ -35,7 +35,8 @@ class LiftResult:
     ``object_lift_m``: how far the object rose in the world; ``placement_shift_m``: how far
     the object moved (world) while the hand was placed and held still, before closing;
     ``level``: ``hand`` (floating hand) or ``arm`` (robot follows a path);
-    ``sim_seconds``/``wall_seconds``: simulated and wall-clock time of the run;
+    ``sim_seconds``/``wall_seconds``/``cpu_seconds``: simulated, wall-clock and process CPU
+    time of the run;
     ``unstable``: MuJoCo reported a numerical failure (the result is then a failure).
     """
 
@@ -50,6 +51,7 @@ class LiftResult:
     level: str
     sim_seconds: float
     wall_seconds: float
+    cpu_seconds: float
     object_mass_kg: float
     phases: tuple[PhaseInfo, ...]
     early_stop: bool = False

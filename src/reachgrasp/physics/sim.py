@@ -97,6 +97,19 @@ class Rig:
         tgt = self.act_ratio * np.asarray(dofs)[self.act_dof] + self.act_offset
         self.data.ctrl[self.hand_act] = np.clip(tgt, self.act_lim[:, 0], self.act_lim[:, 1])
 
+    def hold_posture(self, fraction: float) -> None:
+        """Servo targets that hold the reached joint values with ``fraction`` of each servo's
+        force limit in its closing direction (held DOFs keep their targets)."""
+        m, d = self.model, self.data
+        qadr = m.jnt_qposadr[m.actuator_trnid[self.hand_act, 0]]
+        closing = self.hand.dof_closing[self.act_dof]
+        sign = np.sign(self.act_ratio) * closing
+        kp = m.actuator_gainprm[self.hand_act, 0]
+        limit = m.actuator_forcerange[self.hand_act, 1]
+        tgt = d.qpos[qadr] + sign * fraction * limit / kp
+        tgt = np.clip(tgt, self.act_lim[:, 0], self.act_lim[:, 1])
+        d.ctrl[self.hand_act] = np.where(closing != 0, tgt, d.ctrl[self.hand_act])
+
     def set_hand_joints(self, dofs: np.ndarray) -> None:
         q = self.hand.joint_values(dofs)
         self.data.qpos[self.hand_qadr] = q[list(self.handles.joint_index)]
@@ -209,6 +222,9 @@ def close_and_lift(rig: Rig, log: PhaseLog, start_dofs: np.ndarray,
     rig.run(p.close_s, ramp)
     log.end("close")
     rig.run(p.squeeze_s)
+    hold = rig.params.hand.for_hand(rig.hand.name).hold_fraction
+    if hold > 0:
+        rig.hold_posture(hold)
     log.end("squeeze")
     rig.set_object_floating(False)
     g0 = rig.grip()
@@ -226,5 +242,6 @@ def close_and_lift(rig: Rig, log: PhaseLog, start_dofs: np.ndarray,
             "lift": float(g1.p_world[2] - g0.p_world[2]), "early_stop": bool(stopped)}
 
 
-def wall_clock() -> float:
-    return time.perf_counter()
+def clocks() -> tuple[float, float]:
+    """(wall, process CPU) seconds."""
+    return time.perf_counter(), time.process_time()
