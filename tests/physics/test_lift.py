@@ -118,9 +118,9 @@ def test_planned_cylinder_grasp_holds():
     res = plan_grasps("fetch_gripper", CYLINDER, steps=2000, seed=0)
     best = res.grasps[0]
     assert best.force_closure
-    out = lift_grasps("fetch_gripper", CYLINDER, [best, best.to_dict()],
-                      [ContactModel("soft", 1.0)])
-    a, b = out["soft mu=1"]
+    cm = ContactModel("soft", 1.0)
+    out = lift_grasps("fetch_gripper", CYLINDER, [best, best.to_dict()], [cm])
+    a, b = out[cm]
     assert a.success and a.object_drop_m == b.object_drop_m  # Grasp and JSON form agree
 
 
@@ -175,8 +175,8 @@ def test_results_serialise_to_json(tests_by_model, side_grasp):
 def test_fingers_hold_their_posture_instead_of_drifting_at_the_force_limit():
     """A lying cylinder pinched across its middle from 40 degrees off vertical: part of the
     weight pushes along the closing axis. Two independent servos both at their force limit
-    let the object and both fingers slide that way together; the mechanical coupling and the
-    posture hold of the default parameters keep it in place."""
+    let the object and both fingers slide that way together; the posture hold of the default
+    parameters, or a rigid coupling of the fingers, keeps it in place."""
     from reachgrasp.physics.params import load_params
     from reachgrasp.transforms import rpy_to_matrix
 
@@ -190,5 +190,8 @@ def test_fingers_hold_their_posture_instead_of_drifting_at_the_force_limit():
     cm = ContactModel("soft", 1.0)
     drift = HandLiftTest("fetch_gripper", CYLINDER, cm, loose, object_pose=lying).run(g)
     held = HandLiftTest("fetch_gripper", CYLINDER, cm, object_pose=lying).run(g)
+    tied = HandLiftTest("fetch_gripper", CYLINDER, cm, load_params(hand={
+        "hold_fraction": 0.0, "coupling": "rigid"}), object_pose=lying).run(g)
     assert drift.object_drop_m > 0.01
     assert held.success and held.object_drop_m < 0.003
+    assert tied.success and tied.object_drop_m < 0.003

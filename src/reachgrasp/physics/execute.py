@@ -21,14 +21,14 @@ from reachgrasp.errors import InputError
 from reachgrasp.physics.arm_mjcf import add_arm
 from reachgrasp.physics.decomposition import convex_parts
 from reachgrasp.physics.hand_mjcf import handles
-from reachgrasp.physics.inputs import grasp_spec, joint_path
-from reachgrasp.physics.lift import _load, is_supported
+from reachgrasp.physics.inputs import grasp_spec, joint_path, resolve
+from reachgrasp.physics.lift import is_supported
 from reachgrasp.physics.mjcf import MJCF
 from reachgrasp.physics.params import ContactModel, PhysicsParams, load_params
 from reachgrasp.physics.results import LiftResult
-from reachgrasp.physics.sim import PhaseLog, Rig, _rot_angle, clocks, close_and_lift
+from reachgrasp.physics.sim import PhaseLog, Rig, clocks, close_and_lift
 from reachgrasp.robots.geometry import Shape
-from reachgrasp.transforms import check_finite
+from reachgrasp.transforms import check_finite, rotation_angle
 
 __all__ = ["ArmExecution", "time_path"]
 
@@ -92,7 +92,7 @@ class ArmExecution:
         self.params = params or load_params()
         self.contact = contact or self.params.default_contact()
         self.robot = load_robot(robot) if isinstance(robot, str) else robot
-        self.hand, self.obj = _load(hand, obj)
+        self.hand, self.obj = resolve(hand, obj)
         self.object_pose = check_finite("object pose", object_pose)
         if self.object_pose.shape != (4, 4):
             raise InputError("object pose must be a 4x4 matrix")
@@ -230,7 +230,7 @@ class ArmExecution:
         T_goal = self.object_pose @ spec.pose_object
         T_act = rig.hand_pose()
         pose_err = float(np.linalg.norm(T_act[:3, 3] - T_goal[:3, 3]))
-        rot_err = _rot_angle(T_act[:3, :3], T_goal[:3, :3])
+        rot_err = float(rotation_angle(T_act[:3, :3], T_goal[:3, :3]))
         Q, lift_err = self._lift_path(P[-1])
         n = len(Q) - 1
 
@@ -245,13 +245,13 @@ class ArmExecution:
         t1, c1 = clocks()
         c, p = self.params.contact, self.params.protocol
         return LiftResult(
-            success=bool(out["drop"] < p.success_drop_m and not unstable),
-            object_drop_m=out["drop"], object_rotation_rad=out["rotation"],
-            object_lift_m=out["lift"], placement_shift_m=placement,
+            success=bool(out.drop < p.success_drop_m and not unstable),
+            object_drop_m=out.drop, object_rotation_rad=out.rotation,
+            object_lift_m=out.lift, placement_shift_m=placement,
             contact_model=self.contact.name, friction=self.contact.friction,
             condim=self.contact.condim(c), level="arm", sim_seconds=float(d.time),
             wall_seconds=t1 - t0, cpu_seconds=c1 - c0, object_mass_kg=rig.object_mass,
-            phases=tuple(log.phases), early_stop=out["early_stop"], unstable=unstable,
+            phases=tuple(log.phases), early_stop=out.early_stop, unstable=unstable,
             extras={"supported": self.supported, "convex_parts": len(self.parts),
                     "hand_position_error_m": pose_err, "hand_rotation_error_rad": rot_err,
                     "lift_ik_error": lift_err, "path_seconds": total})

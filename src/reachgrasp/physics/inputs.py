@@ -9,7 +9,7 @@ import numpy as np
 
 from reachgrasp.errors import InputError
 
-__all__ = ["GraspSpec", "grasp_spec", "joint_path"]
+__all__ = ["GraspSpec", "grasp_spec", "joint_path", "resolve"]
 
 
 @dataclass(frozen=True)
@@ -84,3 +84,12 @@ def joint_path(path, dof: int, lower: np.ndarray, upper: np.ndarray) -> np.ndarr
         raise InputError(f"arm path configuration {int(np.argmax(bad))} is outside the joint "
                          "limits")
     return P
+
+
+def resolve(hand, obj):
+    """(Hand, GraspObject) from names / specs or already loaded ones."""
+    from reachgrasp.grasping.hands import load_hand
+    from reachgrasp.grasping.objects import load_object
+
+    return (load_hand(hand) if isinstance(hand, str) else hand,
+            load_object(obj) if isinstance(obj, str) else obj)

@@ -19,7 +19,7 @@ import numpy as np
 from reachgrasp.errors import InputError
 from reachgrasp.physics.decomposition import convex_parts
 from reachgrasp.physics.hand_mjcf import add_hand, handles
-from reachgrasp.physics.inputs import grasp_spec
+from reachgrasp.physics.inputs import grasp_spec, resolve
 from reachgrasp.physics.mjcf import MJCF
 from reachgrasp.physics.params import ContactModel, PhysicsParams, load_params
 from reachgrasp.physics.results import LiftResult
@@ -39,14 +39,6 @@ def is_supported(obj, T_world: np.ndarray, shapes: list[Shape]) -> bool:
     return any(float(s.signed_distance(low[None])[0]) < 0 for s in shapes)
 
 
-def _load(hand, obj):
-    from reachgrasp.grasping.hands import load_hand
-    from reachgrasp.grasping.objects import load_object
-
-    return (load_hand(hand) if isinstance(hand, str) else hand,
-            load_object(obj) if isinstance(obj, str) else obj)
-
-
 class HandLiftTest:
     """A compiled hand-object model for one contact model; :meth:`run` tests one grasp.
 
@@ -60,7 +52,7 @@ class HandLiftTest:
                  static: list[Shape] | None = None, supported: bool | None = None):
         self.params = params or load_params()
         self.contact = contact or self.params.default_contact()
-        self.hand, self.obj = _load(hand, obj)
+        self.hand, self.obj = resolve(hand, obj)
         self.object_pose = (np.eye(4) if object_pose is None
                             else check_finite("object pose", object_pose))
         if self.object_pose.shape != (4, 4):
@@ -136,26 +128,28 @@ class HandLiftTest:
         t1, c1 = clocks()
         c = self.params.contact
         return LiftResult(
-            success=bool(out["drop"] < p.success_drop_m and not unstable),
-            object_drop_m=out["drop"], object_rotation_rad=out["rotation"],
-            object_lift_m=out["lift"], placement_shift_m=placement,
+            success=bool(out.drop < p.success_drop_m and not unstable),
+            object_drop_m=out.drop, object_rotation_rad=out.rotation,
+            object_lift_m=out.lift, placement_shift_m=placement,
             contact_model=self.contact.name, friction=self.contact.friction,
             condim=self.contact.condim(c), level="hand", sim_seconds=float(rig.data.time),
             wall_seconds=t1 - t0, cpu_seconds=c1 - c0, object_mass_kg=rig.object_mass,
-            phases=tuple(log.phases), early_stop=out["early_stop"], unstable=unstable,
+            phases=tuple(log.phases), early_stop=out.early_stop, unstable=unstable,
             extras={"supported": self.supported, "convex_parts": len(self.parts),
                     "decomposition": self.parts.method})
 
 
 def lift_grasps(hand, obj, grasps, contacts: list[ContactModel] | None = None,
-                params: PhysicsParams | None = None, **kwargs) -> dict[str, list[LiftResult]]:
+                params: PhysicsParams | None = None,
+                **kwargs) -> dict[ContactModel, list[LiftResult]]:
     """Lift every grasp under every contact model (default: the four of
-    :func:`~reachgrasp.physics.params.contact_models`); results keyed by model label."""
+    :func:`~reachgrasp.physics.params.contact_models`); ``kwargs`` go to
+    :class:`HandLiftTest` (object_pose, static, supported)."""
     from reachgrasp.physics.params import contact_models
 
-    hand, obj = _load(hand, obj)
+    hand, obj = resolve(hand, obj)
     out = {}
     for cm in contacts or contact_models():
         test = HandLiftTest(hand, obj, cm, params, **kwargs)
-        out[cm.label] = [test.run(g) for g in grasps]
+        out[cm] = [test.run(g) for g in grasps]
     return out

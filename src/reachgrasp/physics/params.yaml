@@ -64,15 +64,16 @@ decomposition:
 # Each hand joint is a position servo whose target follows its DOF command through the
 # coupling of the hand file (joint = ratio * dof + offset); the command ramps from the start
 # posture to the DOF's closed limit, so a finger that touches stops with its force limit.
-# coupling: per_joint = one servo per joint (a blocked proximal link stops while its distal
-# joint keeps closing, GraspIt's breakaway); rigid = equality constraints hold every coupled
-# joint at ratio * dof + offset and one servo drives each DOF (the Fetch gripper's two
-# fingers are one motor: with a servo each, two fingers both at their force limit would let
-# the object drift between them).
+# coupling: per_joint = one servo per joint, so each link stops where it touches, as in the
+# planner's autograsp (a blocked proximal link stops while its distal joint keeps closing:
+# GraspIt's breakaway; each Fetch finger stops on its own side of an off-centre object);
+# rigid = equality constraints hold every coupled joint at ratio * dof + offset and one servo
+# drives each DOF (a mechanically tied gripper: the first finger to touch stops the other).
 # hold_fraction: after the squeeze, each servo's target is set to hold the posture it reached
 # with this fraction of its force limit (a non-backdrivable drive, like the Barrett's worm
 # gears): a finger pushed open then resists with its stiffness instead of yielding at the
-# limit. 0 keeps the closing command (fingers stay at the force limit).
+# limit. 0 keeps the closing command: with every finger at its force limit, the object and
+# the fingers can then drift together under any sideways load.
 hand:
   density: 1000.0          # kg/m^3 of the link primitives (unless link_mass gives a mass)
   gravity_compensation: true
@@ -83,7 +84,6 @@ hand:
   weld_solref: [0.01, 1.0] # floating base: weld of the hand root to its mocap target
   per_hand:                # overrides by hand name: any key above, and link_mass (kg)
     fetch_gripper:
-      coupling: rigid
       prismatic: {force_limit: 60.0}            # Fetch URDF finger effort
     barrett:
       link_mass: {palm: 0.506, f1_knuckle: 0.141, f2_knuckle: 0.141, f1_proximal: 0.062,

@@ -18,8 +18,9 @@ from reachgrasp.errors import ModelError
 from reachgrasp.physics.hand_mjcf import HandHandles
 from reachgrasp.physics.params import ContactModel, PhysicsParams
 from reachgrasp.physics.results import PhaseInfo
+from reachgrasp.transforms import rotation_angle
 
-__all__ = ["Rig", "min_jerk", "GripState"]
+__all__ = ["Rig", "min_jerk", "GripState", "PhaseLog", "LiftOutcome", "close_and_lift", "clocks"]
 
 CHECK_EVERY = 10  # steps between early-stop checks
 
@@ -31,8 +32,7 @@ def min_jerk(s: np.ndarray | float) -> np.ndarray | float:
 
 
 def _rot_angle(Ra: np.ndarray, Rb: np.ndarray) -> float:
-    c = (np.trace(Ra.T @ Rb) - 1.0) / 2.0
-    return float(np.arccos(np.clip(c, -1.0, 1.0)))
+    return float(rotation_angle(Ra, Rb))
 
 
 @dataclass(frozen=True)
@@ -207,10 +207,22 @@ class PhaseLog:
         self._start, self._t = g, self.rig.data.time
 
 
+@dataclass(frozen=True)
+class LiftOutcome:
+    """Grip change from the start of the lift to the end: ``drop`` (m, object centre of mass
+    in the hand frame), ``rotation`` (rad, in the hand frame), ``lift`` (m, world z rise of
+    the object), ``early_stop`` (stopped once the object was clearly lost)."""
+
+    drop: float
+    rotation: float
+    lift: float
+    early_stop: bool
+
+
 def close_and_lift(rig: Rig, log: PhaseLog, start_dofs: np.ndarray,
-                   lift: Callable[[float], None]) -> dict:
+                   lift: Callable[[float], None]) -> LiftOutcome:
     """Close (command ramp to the closed limits), squeeze, lift (``lift(s)`` with the
-    minimum-jerk fraction s of the height) and hold. Returns the grip measurements."""
+    minimum-jerk fraction s of the height) and hold."""
     p = rig.params.protocol
     start = np.asarray(start_dofs, float)
     moving = rig.hand.dof_closing != 0
@@ -238,8 +250,8 @@ def close_and_lift(rig: Rig, log: PhaseLog, start_dofs: np.ndarray,
         stopped = rig.run(p.hold_s, None, slipped)
         log.end("hold")
     g1 = rig.grip()
-    return {"drop": g0.shift(g1), "rotation": _rot_angle(g0.R_hand, g1.R_hand),
-            "lift": float(g1.p_world[2] - g0.p_world[2]), "early_stop": bool(stopped)}
+    return LiftOutcome(g0.shift(g1), _rot_angle(g0.R_hand, g1.R_hand),
+                       float(g1.p_world[2] - g0.p_world[2]), bool(stopped))
 
 
 def clocks() -> tuple[float, float]:
