@@ -6,8 +6,9 @@ first ``--grasps`` returned grasps of each plan are lifted by the floating hand 
 ``physics.lift``) under the four contact models (rigid / soft finger, friction 1.0 / 0.5).
 The object floats (gravity compensated) until the lift, as the planner had no table.
 
-Scenes mode (``--scenes N``): SA-Ours (``plan_scene``, IK-verified selection) on the first N
-bundled scenes of each robot; the first IK-reachable grasp is lifted by the floating hand with
+Scenes mode (``--scenes N``): SA-Ours (``plan_scene``, IK-verified selection) on N bundled
+scenes of each robot (every k-th of the 36, spread over the four objects); the first
+IK-reachable grasp is lifted by the floating hand with
 the scene's table (level a) and executed by the arm (level b: a straight 10 cm approach along
 the hand's approach direction from the pre-grasp to the IK solution, then close and lift).
 
@@ -88,7 +89,8 @@ def scenes_mode(args, params) -> list[dict]:
     names = sorted(bundled_scenes())
     for robot in ("fetch", "staubli_barrett"):
         chosen = [n for n in names if n.startswith(robot + "/") and "crowded" not in n]
-        for name in chosen[:args.scenes]:
+        step = max(1, len(chosen) // max(args.scenes, 1))
+        for name in chosen[::step][:args.scenes]:  # spread over the objects
             scene = load_scene(name)
             t = time.perf_counter()
             with warnings.catch_warnings():
