@@ -48,7 +48,9 @@ def test_fetch_follows_the_path_grasps_and_lifts(fetch_case, side_grasp):
     assert r.object_lift_m == pytest.approx(0.2, abs=0.01)
     assert r.placement_shift_m < 5e-4  # the approach did not push the object
     assert r.extras["hand_position_error_m"] < 0.003  # the arm got to the grasp
-    assert r.phases[0].name == "approach" and r.phases[0].hand_links_in_contact == ()
+    assert [p.name for p in r.phases] == ["rest", "approach", "settle", "close", "squeeze",
+                                          "lift", "hold"]
+    assert r.phase("approach").hand_links_in_contact == ()
     assert r.phase("approach").seconds == pytest.approx(r.extras["path_seconds"], abs=0.004)
 
 

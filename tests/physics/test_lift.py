@@ -51,12 +51,16 @@ def test_a_grasp_moved_off_the_object_fails(tests_by_model, side_grasp, dxyz):
 
 
 def test_placing_the_hand_does_not_move_a_resting_object(params, side_grasp):
-    """Object on a table, hand placed open around it with the palm 4.5 mm away: during the
-    settle phase the object stays put (no start-up penetration impulse)."""
+    """Object on a table, 2 mm into it as a scanned mesh bottom can be: it first rises out
+    alone (rest phase); then the hand is placed open around it with the palm 4.5 mm away,
+    and during the settle phase the object stays put (no start-up penetration impulse)."""
     table = Box(pose=pose_from_xyz_rpy([0, 0, -0.025], [0, 0, 0]), size=np.array([1, 1, 0.05]))
-    test = HandLiftTest("fetch_gripper", CYLINDER, static=[table])
+    dipped = pose_from_xyz_rpy([0, 0, -0.002], [0, 0, 0])
+    test = HandLiftTest("fetch_gripper", CYLINDER, static=[table], object_pose=dipped)
     assert test.supported
     r = test.run(side_grasp)
+    assert [p.name for p in r.phases][:2] == ["rest", "settle"]
+    assert r.phase("rest").object_world_shift_m == pytest.approx(0.002, abs=5e-4)
     assert r.placement_shift_m < 2e-4
     assert r.phase("settle").hand_links_in_contact == ()
     assert r.success and r.object_lift_m == pytest.approx(0.2, abs=0.01)

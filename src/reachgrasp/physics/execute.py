@@ -213,6 +213,9 @@ class ArmExecution:
         rig.set_object_floating(not self.supported)
         mj.mj_forward(rig.model, d)
         log = PhaseLog(rig)
+        if self.supported and self.params.protocol.rest_s > 0:
+            rig.run(self.params.protocol.rest_s)  # the object settles, the arm at the start
+            log.end("rest")
         p_start = rig.grip().p_world
         a = self.params.arm
         times = time_path(P, a.max_joint_speed, rig.model.opt.timestep)

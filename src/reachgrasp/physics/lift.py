@@ -1,8 +1,9 @@
 """Level (a), the paper's lift test: the hand alone, placed at the grasp pose, closes and lifts.
 
 The hand root is a free body welded to a mocap target (a floating base with finite stiffness,
-gravity-compensated). Protocol (``params.protocol``): place the hand and the object, hold
-still for ``settle_s`` (the placement check), ramp the DOF command to the closed limits over
+gravity-compensated). Protocol (``params.protocol``): an object on a support first rests
+alone for ``rest_s`` (the hand parked away); then the hand is placed and held still for
+``settle_s`` (the placement check), ramp the DOF command to the closed limits over
 ``close_s``, squeeze for ``squeeze_s``, raise the target ``lift_height_m`` straight up
 (world +z, minimum-jerk) in ``lift_s``, hold ``hold_s``. Success: the object's centre of mass
 moved less than ``success_drop_m`` in the hand frame between the start of the lift and the
@@ -92,28 +93,43 @@ class HandLiftTest:
         return cls(hand or scene.hand, obj or scene.object_spec, contact, params,
                    object_pose=scene.object_pose, static=static)
 
-    def _place(self, T_hand: np.ndarray, dofs: np.ndarray) -> None:
+    def _reset(self) -> None:
+        """Fresh state: the object at its pose, the hand parked 1 m above it."""
+        rig = self.rig
+        rig.mj.mj_resetData(rig.model, rig.data)
+        rig.set_object_pose(self.object_pose)
+        rig.set_object_floating(not self.supported)
+        rig.mj.mj_forward(rig.model, rig.data)
+
+    def _place_hand(self, T_hand: np.ndarray, dofs: np.ndarray) -> None:
         rig = self.rig
         d = rig.data
-        rig.mj.mj_resetData(rig.model, d)
         x, y, z, w = matrix_to_quat(T_hand[:3, :3])
         d.mocap_pos[self._mocap] = T_hand[:3, 3]
         d.mocap_quat[self._mocap] = [w, x, y, z]
         d.qpos[self._free:self._free + 7] = [*T_hand[:3, 3], w, x, y, z]
+        d.qvel[:] = 0.0
         rig.set_hand_joints(dofs)
         rig.hand_ctrl(dofs)
-        rig.set_object_pose(self.object_pose)
-        rig.set_object_floating(not self.supported)
         rig.mj.mj_forward(rig.model, d)
+
+    def _place(self, T_hand: np.ndarray, dofs: np.ndarray) -> None:
+        self._reset()
+        self._place_hand(T_hand, dofs)
 
     def run(self, grasp) -> LiftResult:
         """Lift test of ``grasp`` (Grasp, grasps.json entry or GraspSpec; object frame)."""
         spec = grasp_spec(grasp, self.hand)
         t0, c0 = clocks()
         T_hand = self.object_pose @ spec.pose_object
-        self._place(T_hand, spec.start_dofs)
         rig, p = self.rig, self.params.protocol
+        self._reset()
         log = PhaseLog(rig)
+        if self.supported and p.rest_s > 0:
+            rig.run(p.rest_s)  # the object alone settles on its support
+            log.end("rest")
+        self._place_hand(T_hand, spec.start_dofs)
+        log.mark()
         rig.run(p.settle_s)
         log.end("settle")
         placement = log.phases[-1].object_world_shift_m

@@ -108,6 +108,7 @@ class ArmParams:
 
 @dataclass(frozen=True)
 class ProtocolParams:
+    rest_s: float = 0.3
     settle_s: float = 0.1
     close_s: float = 0.6
     squeeze_s: float = 0.4
@@ -248,7 +249,7 @@ def _validate(p: PhysicsParams) -> PhysicsParams:
     ContactModel(p.contact.model, p.contact.friction)
     for name in ("settle_s", "close_s", "lift_s", "success_drop_m", "early_stop_m"):
         positive(f"protocol.{name}", getattr(p.protocol, name))
-    for name in ("squeeze_s", "hold_s", "lift_height_m"):
+    for name in ("rest_s", "squeeze_s", "hold_s", "lift_height_m"):
         if getattr(p.protocol, name) < 0:
             raise InputError(f"physics parameters: 'protocol.{name}' must not be negative")
     positive("object.density", p.object.density)

@@ -105,6 +105,8 @@ arm:
 
 # --- test protocol -------------------------------------------------------------------------
 protocol:
+  rest_s: 0.3              # an object on a support first settles alone (mesh bottoms that
+                           # dip into the table rise out of it before the hand comes)
   settle_s: 0.1            # hand placed, fingers still: the placement check
   close_s: 0.6             # DOF command ramp from the start posture to closed
   squeeze_s: 0.4           # command held closed before lifting

@@ -195,6 +195,10 @@ class PhaseLog:
         self._start = rig.grip()
         self._t = rig.data.time
 
+    def mark(self) -> None:
+        """Restart the current phase here (after the hand was placed), recording nothing."""
+        self._start, self._t = self.rig.grip(), self.rig.data.time
+
     def end(self, name: str) -> None:
         g = self.rig.grip()
         s = self._start
