@@ -126,14 +126,15 @@ def _table(rows, keys, title) -> str:
     groups: dict[tuple, list[dict]] = {}
     for r in rows:
         groups.setdefault(tuple(r[k] for k in keys), []).append(r)
-    head = ("| " + " | ".join(keys)
-            + " | lifts | success | median drop mm | wall s/lift | CPU s/lift |")
-    lines = [f"\n**{title}**\n", head, "|" + "---|" * (len(keys) + 5)]
+    head = ("| " + " | ".join(keys) + " | lifts | success | median drop mm "
+            "| object moved > 1 cm before closing | wall s/lift | CPU s/lift |")
+    lines = [f"\n**{title}**\n", head, "|" + "---|" * (len(keys) + 6)]
     for k, rs in groups.items():
         ok = sum(r["success"] for r in rs)
         lines.append("| " + " | ".join(str(v) for v in k) + f" | {len(rs)} | "
                      f"{ok / len(rs):.2f} ({ok}/{len(rs)}) | "
                      f"{1000 * np.median([r['drop_m'] for r in rs]):.1f} | "
+                     f"{sum(r['placement_m'] > 0.01 for r in rs)} | "
                      f"{np.mean([r['wall_s'] for r in rs]):.3f} | "
                      f"{np.mean([r['cpu_s'] for r in rs]):.3f} |")
     return "\n".join(lines)
@@ -149,28 +150,41 @@ def main() -> None:
     ap.add_argument("--params", default=None, help="physics parameter file")
     ap.add_argument("--single-point", action="store_true",
                     help="one contact point per convex pair (solver.multiccd off)")
+    ap.add_argument("--open-approach", action="store_true",
+                    help="level b: approach with the hand open (arm.approach_opening open)")
     ap.add_argument("--out", default="out/bench_lift")
+    ap.add_argument("--tables-only", action="store_true",
+                    help="re-tabulate the lift.json of --out without running anything")
     args = ap.parse_args()
-    params = load_params(args.params)
+    over = {}
     if args.single_point:
-        params = load_params(args.params, solver={"multiccd": False})
+        over["solver"] = {"multiccd": False}
+    if args.open_approach:
+        over["arm"] = {"approach_opening": "open"}
+    params = load_params(args.params, **over)
     t0 = time.perf_counter()
+    out = Path(args.out)
+    if args.tables_only:
+        rows = json.loads((out / "lift.json").read_text())
+        args.scenes = args.scenes or ("scene" in rows[0] if rows else 0)
     if args.scenes:
-        rows = scenes_mode(args, params)
+        rows = rows if args.tables_only else scenes_mode(args, params)
         text = (_table(rows, ["robot", "level", "model"], "Lift success, first reachable grasp")
                 + _table(rows, ["level", "model"], "All scenes"))
     else:
-        rows = objects_mode(args, params)
+        rows = rows if args.tables_only else objects_mode(args, params)
         text = (_table(rows, ["hand", "model"], "Per hand and contact model")
                 + _table(rows, ["hand", "object", "model"], "Per hand, object, contact model"))
     walls = np.array([r["wall_s"] for r in rows]) if rows else np.zeros(1)
     cpus = np.array([r["cpu_s"] for r in rows]) if rows else np.zeros(1)
     text += (f"\n\nper lift: wall median {np.median(walls):.3f} s (max {walls.max():.3f} s), "
              f"CPU median {np.median(cpus):.3f} s (max {cpus.max():.3f} s)"
-             f"; total {time.perf_counter() - t0:.0f} s. Paper (Klamp't, SA-C&P / SA-Ours): "
+             + ("" if args.tables_only else f"; total {time.perf_counter() - t0:.0f} s")
+             + ". Paper (Klamp't, SA-C&P / SA-Ours): "
              + ", ".join(f"{h} {v}" for h, v in PAPER.items()))
     print(text)
-    out = Path(args.out)
+    if args.tables_only:
+        return
     out.mkdir(parents=True, exist_ok=True)
     (out / "lift.json").write_text(json.dumps(rows, indent=1))
     (out / "lift.md").write_text(text + "\n")

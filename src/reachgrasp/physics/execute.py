@@ -2,12 +2,13 @@
 the grasp under position control, the hand closes, the arm lifts the object and holds it.
 
 Frames: the robot base frame is the world (z up). The path is a list of configurations in
-``RobotModel.joint_names`` order from the start to the grasp; it is timed so that no joint
-moves faster than ``params.arm.max_joint_speed`` (linear between waypoints), then held for
-``arm.settle_s``. The lift raises the reachability link ``protocol.lift_height_m`` straight up
+``RobotModel.joint_names`` order from the start to the grasp. An object on a support first
+rests alone (``protocol.rest_s``, the arm at the start); the path is then timed so that no
+joint moves faster than ``params.arm.max_joint_speed`` (linear between waypoints) and held
+for ``arm.settle_s``. The lift raises the hand root ``protocol.lift_height_m`` straight up
 with its orientation held, through ``arm.lift_waypoints`` configurations from damped
-least-squares differential IK, timed by the minimum-jerk profile. The protocol and the
-success test are those of :mod:`reachgrasp.physics.lift`.
+least-squares differential IK on the simulated model, timed by the minimum-jerk profile.
+Closing, squeeze, hold and the success test are those of :mod:`reachgrasp.physics.lift`.
 
     ex = ArmExecution.from_scene(load_scene("fetch/mustard_0"))
     result = ex.run(path, grasp)
@@ -188,6 +189,15 @@ class ArmExecution:
         back, _ = self.cartesian_path(q_grasp, -distance * direction, n)
         return back[::-1]
 
+    def _approach_dofs(self, grasp_dofs: np.ndarray) -> np.ndarray:
+        """Hand DOFs along the path: the grasp's start DOFs (``arm.approach_opening:
+        pregrasp``) or every closing DOF at its open limit (``open``)."""
+        if self.params.arm.approach_opening == "pregrasp":
+            return grasp_dofs
+        h = self.hand
+        opened = np.where(h.dof_closing < 0, h.dof_limits[:, 1], h.dof_limits[:, 0])
+        return np.where(h.dof_closing != 0, opened, grasp_dofs)
+
     def _lift_path(self, q: np.ndarray) -> tuple[np.ndarray, float]:
         key = np.round(q, 9).tobytes()
         if key not in self._lift_cache:
@@ -207,8 +217,9 @@ class ArmExecution:
         mj.mj_resetData(rig.model, d)
         self._set_arm(d, P[0])
         d.ctrl[self._act] = P[0]
-        rig.set_hand_joints(spec.start_dofs)
-        rig.hand_ctrl(spec.start_dofs)
+        start = self._approach_dofs(spec.start_dofs)
+        rig.set_hand_joints(start)
+        rig.hand_ctrl(start)
         rig.set_object_pose(self.object_pose)
         rig.set_object_floating(not self.supported)
         mj.mj_forward(rig.model, d)
@@ -243,7 +254,7 @@ class ArmExecution:
             f = x - i
             d.ctrl[self._act] = (1 - f) * Q[i] + f * Q[i + 1]
 
-        out = close_and_lift(rig, log, spec.start_dofs, lift)
+        out = close_and_lift(rig, log, start, lift)
         unstable = rig.unstable()
         t1, c1 = clocks()
         c, p = self.params.contact, self.params.protocol

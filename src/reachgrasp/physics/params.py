@@ -102,6 +102,7 @@ class ArmParams:
     density: float = 500.0
     gravity_compensation: bool = True
     max_joint_speed: float = 1.0
+    approach_opening: str = "pregrasp"
     settle_s: float = 0.4
     lift_waypoints: int = 10
 
@@ -256,6 +257,8 @@ def _validate(p: PhysicsParams) -> PhysicsParams:
     if p.object.mass_kg is not None:
         positive("object.mass_kg", p.object.mass_kg)
     positive("arm.max_joint_speed", p.arm.max_joint_speed)
+    if p.arm.approach_opening not in ("pregrasp", "open"):
+        raise InputError("physics parameters: arm.approach_opening must be pregrasp or open")
     for kind in ("prismatic", "revolute"):
         s = getattr(p.hand, kind)
         positive(f"hand.{kind}.kp", s.kp)

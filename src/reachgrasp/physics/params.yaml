@@ -100,6 +100,9 @@ arm:
   density: 500.0           # kg/m^3 of the arm primitives
   gravity_compensation: true
   max_joint_speed: 1.0     # rad/s (m/s for prismatic) when timing the given path
+  approach_opening: pregrasp  # hand DOFs along the path: pregrasp (the grasp's pre-grasp
+                           # DOFs, as the motion planner checks them) or open (closing DOFs
+                           # at their open limits; closing then starts from there)
   settle_s: 0.4            # s at the grasp configuration before closing
   lift_waypoints: 10       # IK waypoints of the Cartesian lift
 
