@@ -93,3 +93,16 @@ def test_bad_paths_get_one_line_errors(fetch_case, side_grasp, path, needle):
     with pytest.raises(ReachgraspError) as e:
         ex.run(path, side_grasp)
     assert needle in str(e.value) and "\n" not in str(e.value)
+
+
+def test_the_hand_can_approach_open_or_at_its_pregrasp_opening():
+    from reachgrasp.physics.params import load_params
+
+    robot = load_robot("staubli_barrett")
+    T_obj = pose_from_xyz_rpy([0.5, 0.0, 0.0], [0, 0, 0])
+    pre = np.array([0.3, 1.0, 1.1, 1.2])
+    as_planned = ArmExecution(robot, "barrett", CYLINDER, T_obj, "bh_palm_face")
+    opened = ArmExecution(robot, "barrett", CYLINDER, T_obj, "bh_palm_face",
+                          params=load_params(arm={"approach_opening": "open"}))
+    assert np.array_equal(as_planned._approach_dofs(pre), pre)
+    assert np.array_equal(opened._approach_dofs(pre), [0.3, 0.0, 0.0, 0.0])  # spread kept
