@@ -51,3 +51,25 @@ def test_an_explicit_config_wins(prepared):
     assert d["useful_fraction"] == pytest.approx(np.mean(
         [g.force_closure and c.ik_reachable for g, c in zip(over.grasps, over.checks,
                                                              strict=True)]))
+
+
+def test_the_hand_misses_the_robots_fixtures():
+    """A Staubli cell's table is a robot fixture, not a scene table: the planner's hand must
+    miss it too (no returned grasp puts a hand sample inside it)."""
+    from reachgrasp.grasping.world import hand_link_poses
+    from reachgrasp.workspace.prepare import prepare
+    from reachgrasp.workspace.scene import load_scene
+
+    ps = prepare(load_scene("staubli_barrett/mustard_3"))
+    assert ps.scene.table is None
+    table = next(f for f in ps.robot.fixtures if f.name == "table")
+    res = plan_scene(ps, config=PlannerConfig(steps=1500, seed=0, restarts=0))
+    hand = ps.loaded_hand()
+    deepest = np.inf
+    for g in res.grasps:
+        poses = hand_link_poses(hand, g.pose_world, g.joints)
+        for lk, T in zip(hand.links, poses, strict=True):
+            if len(lk.points):
+                P = lk.points @ T[:3, :3].T + T[:3, 3]
+                deepest = min(deepest, float(table.signed_distance(P).min()))
+    assert deepest > -0.002  # within the legality tolerance and contact slack

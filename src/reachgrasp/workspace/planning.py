@@ -1,7 +1,8 @@
 """Reachability-aware grasp planning in a scene, with the truth check of every grasp.
 
 :func:`plan_scene` runs the grasp planner on a :class:`~reachgrasp.workspace.prepare.
-PreparedScene` (its hand, object, table and obstacles posed in the object frame), with the
+PreparedScene` (its hand and object; the robot's fixtures, the scene's table and obstacles
+posed in the object frame as the hand's obstacles), with the
 reachability energy bound to the scene's field, then checks every returned grasp by
 collision-aware IK in the full scene (:mod:`reachgrasp.workspace.verify`).
 """
@@ -50,7 +51,10 @@ def plan_scene(ps: PreparedScene, energy: str | Energy = "reachability", embed: 
     en = get_energy(energy, **(energy_options or {})) if isinstance(energy, str) else energy
     field = ps.field(embed)
     Tinv = invert(ps.scene.object_pose)
-    obstacles = [dataclasses.replace(s, pose=Tinv @ s.pose) for s in ps.scene.world_shapes()]
+    # the hand must miss the robot's own fixtures (a cell's table and walls, a floor) as well
+    # as the scene's table and obstacles; all posed in the object frame for the planner
+    shapes = list(ps.robot.fixtures) + ps.scene.world_shapes()
+    obstacles = [dataclasses.replace(s, pose=Tinv @ s.pose) for s in shapes]
     cfg = config or PlannerConfig()
     if steps is not None:
         cfg = dataclasses.replace(cfg, steps=int(steps))
