@@ -31,3 +31,22 @@ def panda_path():
 def panda(panda_path):
     model = RobotModel.from_urdf(panda_path, base="panda_link0", tip="panda_hand", name="panda")
     return model, CollisionModel(model, margin=0.01)
+
+
+@pytest.fixture(scope="module")
+def ray_cluster():
+    """A local Ray head on 127.0.0.1 with two CPUs, connected in this process for one test
+    module (short-lived temp dir, no dashboard); yields its GCS address (HOST:PORT)."""
+    ray = pytest.importorskip("ray")
+    import shutil
+    import tempfile
+
+    tmp = tempfile.mkdtemp(prefix="rgt-ray-", dir="/tmp")
+    ctx = ray.init(address="local", num_cpus=2, _node_ip_address="127.0.0.1",
+                   include_dashboard=False, _temp_dir=tmp, log_to_driver=False,
+                   logging_level="WARNING")
+    try:
+        yield ctx.address_info["gcs_address"]
+    finally:
+        ray.shutdown()
+        shutil.rmtree(tmp, ignore_errors=True)

@@ -23,3 +23,7 @@ class FileFormatError(ReachgraspError):
 
 class MeshError(ReachgraspError):
     """An object mesh cannot be loaded or repaired."""
+
+
+class ClusterError(ReachgraspError):
+    """A Ray cluster cannot be started or reached, or its workers cannot run the tasks."""

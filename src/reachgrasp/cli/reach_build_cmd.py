@@ -16,7 +16,14 @@ def add_build_parser(sub: argparse._SubParsersAction) -> None:
                    help="grid preset (fetch-paper, fetch-dense, staubli-barrett-paper, "
                         "test-coarse)")
     s.add_argument("-o", "--output", required=True, help="output .reach file")
-    s.add_argument("--workers", type=int, default=None, help="threads (default: all cores)")
+    s.add_argument("--workers", type=int, default=None,
+                   help="threads (default: all cores); with --executor ray and no --address, "
+                        "the CPUs of the local Ray instance")
+    s.add_argument("--executor", choices=["local", "ray"], default="local",
+                   help="run chunks in this process (numba threads) or as Ray tasks")
+    s.add_argument("--address", default=None,
+                   help="with --executor ray: an existing cluster ('auto', HOST:PORT of its "
+                        "head, or ray://HOST:PORT); default: start and stop a local instance")
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--ratio", type=float, default=1.0, help="SDF metric ratio r")
     s.add_argument("--sdf-method", choices=["edt", "fmm"], default="edt")
@@ -26,17 +33,25 @@ def add_build_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def cmd_build(args) -> int:
+    from reachgrasp.errors import InputError
     from reachgrasp.reachability.build import build_map
     from reachgrasp.reachability.grid import preset
     from reachgrasp.reachability.storage import save
     from reachgrasp.robots.registry import load_robot
 
+    executor = None
+    if args.executor == "ray":
+        from reachgrasp.reachability.ray_executor import RayExecutor
+
+        executor = RayExecutor(address=args.address, num_cpus=args.workers)
+    elif args.address is not None:
+        raise InputError("--address needs --executor ray")
     spec = preset(args.grid)
     robot = load_robot(args.robot, tip=spec.link, base=args.base or spec.frame)
     out = Path(args.output)
     chunks = out.with_name(out.name + ".chunks")
     rmap = build_map(robot, spec, seed=args.seed, workers=args.workers, chunk_dir=chunks,
-                     progress=not args.no_progress, sdf_method=args.sdf_method,
+                     executor=executor, progress=not args.no_progress, sdf_method=args.sdf_method,
                      ratio=args.ratio)
     save(rmap, out)
     shutil.rmtree(chunks, ignore_errors=True)
@@ -44,7 +59,7 @@ def cmd_build(args) -> int:
                "cells": rmap.spec.n_cells, "reachable": rmap.n_reachable,
                "build_seconds": round(rmap.timings["build_seconds"], 3),
                "sdf_seconds": round(rmap.timings["sdf_seconds"], 4),
-               "resumed_chunks": rmap.build["resumed_chunks"]}
+               "resumed_chunks": rmap.build["resumed_chunks"], "executor": args.executor}
     if args.json:
         print(json.dumps(summary))
     else:

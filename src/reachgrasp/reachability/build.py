@@ -5,7 +5,9 @@ checked with the collision-aware IK of :mod:`reachgrasp.robots.ik`. The grid is 
 independent *chunks*, one per (x, y) column (all z and orientations), so that:
 
 * chunks can run anywhere behind the :class:`ChunkExecutor` interface (here: in-process with
-  every core through numba threads; a cluster executor only has to call :func:`solve_chunk`);
+  every core through numba threads; :mod:`reachgrasp.reachability.ray_executor` runs them as
+  Ray tasks): the executor gets a picklable :class:`ChunkTask` that builds its IK solver on
+  first use in each process;
 * each finished chunk is written atomically to ``<output>.chunks/`` and a restarted build
   (after Ctrl-C or ``kill -9``) only solves the chunks that are missing;
 * the result depends only on the seed: chunk ``c`` uses IK seed ``seed * 1_000_003 + c``, and
@@ -39,8 +41,8 @@ from reachgrasp.robots.registry import Robot
 #: propagation passes retry every failed cell from its reachable neighbours' solutions.
 BUILD_IK_SETTINGS = IKSettings(restarts=6, collision_restarts=12)
 
-__all__ = ["BUILD_IK_SETTINGS", "ChunkResult", "ChunkExecutor", "LocalExecutor", "solve_chunk",
-           "build_map", "chunk_count", "propagate_xy"]
+__all__ = ["BUILD_IK_SETTINGS", "ChunkResult", "ChunkExecutor", "ChunkTask", "LocalExecutor",
+           "solve_chunk", "build_map", "chunk_count", "propagate_xy"]
 
 
 @dataclass
@@ -51,6 +53,28 @@ class ChunkResult:
     reachable: np.ndarray  # (cells_per_chunk,) bool, C order over (z, roll, pitch, yaw)
     q: np.ndarray  # (cells_per_chunk, dof) float32, NaN where unreachable
     seconds: float
+
+
+@dataclass
+class ChunkTask:
+    """``solve_chunk`` of one build as a picklable callable: ``task(chunk_id) -> ChunkResult``.
+
+    The IK solver is not pickled; each process builds its own on the first call.
+    """
+
+    robot: Robot
+    spec: GridSpec
+    seed: int
+    settings: IKSettings
+    solver: IKSolver | None = None
+
+    def __call__(self, chunk: int) -> ChunkResult:
+        if self.solver is None:
+            self.solver = IKSolver(self.robot.model, self.robot.collision, self.settings)
+        return solve_chunk(self.solver, self.spec, chunk, self.seed)
+
+    def __getstate__(self):
+        return {**self.__dict__, "solver": None}
 
 
 class ChunkExecutor(Protocol):
@@ -272,7 +296,7 @@ def build_map(robot: Robot, spec: GridSpec, *, seed: int = 0, workers: int | Non
     ex = executor or LocalExecutor(workers)
     n_reach = sum(int(r.reachable.sum()) for r in done.values())
     try:
-        for r in ex.run(lambda c: solve_chunk(solver, spec, c, seed), todo):
+        for r in ex.run(ChunkTask(robot, spec, seed, settings, solver), todo):
             done[r.chunk] = r
             n_reach += int(r.reachable.sum())
             if cdir is not None:
@@ -287,6 +311,7 @@ def build_map(robot: Robot, spec: GridSpec, *, seed: int = 0, workers: int | Non
     q = np.concatenate([done[c].q for c in range(n_chunks)])
     import numba
 
+    t_xy = time.perf_counter()
     prev = numba.get_num_threads()
     if workers is not None:
         numba.set_num_threads(max(1, min(int(workers), numba.config.NUMBA_NUM_THREADS)))
@@ -295,6 +320,7 @@ def build_map(robot: Robot, spec: GridSpec, *, seed: int = 0, workers: int | Non
                              replace(settings, restarts=0, collision_restarts=2))
     finally:
         numba.set_num_threads(prev)
+    xy_seconds = time.perf_counter() - t_xy
     reachable = reachable.reshape(spec.shape)
     flat = np.nonzero(reachable.ravel())[0]
     build_seconds = time.perf_counter() - t_start
@@ -302,11 +328,13 @@ def build_map(robot: Robot, spec: GridSpec, *, seed: int = 0, workers: int | Non
         spec=spec, reachable=reachable, joint_indices=flat, joint_values=q[flat],
         joint_names=model.joint_names, robot=robot.name, model_hash=model.model_hash,
         fixtures=[shape_to_dict(f) for f in robot.fixtures],
-        build={"seed": seed, "workers": workers, "ik": asdict(settings),
+        build={"seed": seed, "workers": workers, "executor": type(ex).__name__,
+               "ik": asdict(settings),
                "collision_margin": robot.collision.margin, "chunks": n_chunks,
                "resumed_chunks": n_chunks - len(todo), "key": key,
                "cells_added_by_xy_propagation": added},
         timings={"build_seconds": build_seconds,
                  "chunk_seconds_sum": float(sum(r.seconds for r in done.values())),
+                 "xy_propagation_seconds": xy_seconds,
                  "cells_per_second": spec.n_cells / build_seconds})
     return rmap.with_sdf(method=sdf_method, ratio=ratio)

@@ -1,0 +1,211 @@
+"""Sweeps of scene planning runs (scenes x methods x step counts x seeds), one task per run.
+
+A :class:`SweepTask` names a scene (bundled name or scene file), a :class:`Method`, the
+annealing steps, the seed and the planner configuration. A :class:`SweepRunner` plans it and
+checks every returned grasp with the truth IK in the full scene; it carries the reachability
+maps the tasks need (loaded once, in the driver, by :func:`load_maps`) and is picklable, so a
+:class:`~reachgrasp.executors.Pool` can run the tasks in this process
+(:class:`~reachgrasp.executors.LocalPool`) or as Ray tasks
+(:class:`~reachgrasp.executors.RayPool`, which ships the runner once and unpickles it once per
+worker). Each runner copy keeps its last few prepared scenes (robot, object, maps with the
+scene embedded, hand, truth IK solver), so a worker prepares a scene and loads its kernels
+once for all the methods, step counts and seeds of that scene. A row depends only on its task,
+not on where it ran.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import time
+from collections import OrderedDict
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from reachgrasp.executors import LocalPool, Pool
+from reachgrasp.grasping.planner import PlannerConfig
+from reachgrasp.grasping.scene import load_scene
+from reachgrasp.grasping.scene_planning import PreparedScene, plan_scene, prepare
+from reachgrasp.reachability.storage import ReachabilityMap
+
+__all__ = ["Method", "FIG4_METHODS", "SweepTask", "SweepRow", "SweepRunner", "load_maps",
+           "sweep_tasks", "run_sweep"]
+
+
+@dataclass(frozen=True)
+class Method:
+    """A planning method: energy name, whether the scene is embedded in the map, selection."""
+
+    label: str
+    energy: str
+    embed: bool
+    select: str = "energy"
+
+
+#: The methods of the paper's Fig. 4, plus the IK-checked selection.
+FIG4_METHODS = (Method("SA-C&P", "contact_potential", True),
+                Method("SA-Ours", "reachability", False),
+                Method("SA-Ours+obstacles", "reachability", True),
+                Method("SA-Ours+obst+IK-select", "reachability", True, "verified"))
+
+
+@dataclass(frozen=True)
+class SweepTask:
+    """One planning run of a sweep (``config``: planner settings; steps and seed override)."""
+
+    scene: str
+    method: Method
+    steps: int
+    seed: int
+    config: PlannerConfig | None = field(default=None, hash=False)
+
+
+@dataclass
+class SweepRow:
+    """Outcome of one task. ``reachable``: fraction of the returned grasps that the truth IK
+    reaches; ``force_closure``: fraction in force closure; ``energies`` / ``ik_reachable``: per
+    grasp, in the returned order; ``digest``: hash of every grasp's poses, DOFs and energy.
+    Rows compare equal when everything but the timings (seconds) is equal."""
+
+    robot: str
+    scene: str
+    method: str
+    steps: int
+    seed: int
+    reachable: float
+    n: int
+    force_closure: float
+    energies: list[float]
+    ik_reachable: list[bool]
+    digest: str
+    plan_seconds: float = field(compare=False)
+    total_seconds: float = field(compare=False)
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+def _truth(res) -> list[bool]:
+    """IK reachability of each returned grasp (the one place that reads the truth check)."""
+    return [bool(t["ik_reachable"]) for t in res.extras["truth"]]
+
+
+def _digest(grasps) -> str:
+    h = hashlib.sha1()
+    for g in grasps:
+        for a in (g.pose_world, g.pose_object, g.dofs, g.pregrasp_dofs, [g.energy]):
+            h.update(np.ascontiguousarray(a, dtype=np.float64).tobytes())
+    return h.hexdigest()
+
+
+def _map_key(scene) -> tuple[str, str]:
+    return scene.robot, scene.reachability
+
+
+def load_maps(scenes: Iterable[str], progress: bool = True) -> dict[tuple[str, str],
+                                                                     ReachabilityMap]:
+    """The reachability maps of ``scenes`` (presets from the cache, built there if missing;
+    ``.reach`` files loaded and checked against the scene's robot), keyed by (robot, map)."""
+    from reachgrasp.reachability.cache import cached_map
+    from reachgrasp.reachability.storage import load
+    from reachgrasp.robots.registry import load_robot
+
+    out: dict[tuple[str, str], ReachabilityMap] = {}
+    for name in dict.fromkeys(scenes):
+        sc = load_scene(name)
+        key = _map_key(sc)
+        if key in out:
+            continue
+        if sc.reachability.endswith(".reach"):
+            robot = load_robot(sc.robot)
+            out[key] = load(sc.reachability, expect_model_hash=robot.model.model_hash,
+                            expect_robot=robot.name)
+        else:
+            out[key] = cached_map(sc.robot, sc.reachability, progress=progress)
+    return out
+
+
+class SweepRunner:
+    """``runner(task) -> SweepRow`` with the given maps; picklable (prepared scenes are not)."""
+
+    def __init__(self, maps: dict[tuple[str, str], ReachabilityMap], keep: int = 8) -> None:
+        self.maps = maps
+        self.keep = keep
+        self._prepared: OrderedDict[str, PreparedScene] = OrderedDict()
+
+    def __getstate__(self):
+        return {**self.__dict__, "_prepared": OrderedDict()}
+
+    def prepared(self, scene: str) -> PreparedScene:
+        """The prepared scene (kept for the next ``keep`` distinct scenes)."""
+        ps = self._prepared.pop(scene, None)
+        if ps is None:
+            sc = load_scene(scene)
+            ps = prepare(sc, rmap=self.maps[_map_key(sc)])
+        self._prepared[scene] = ps
+        while len(self._prepared) > self.keep:
+            self._prepared.popitem(last=False)
+        return ps
+
+    def __call__(self, task: SweepTask) -> SweepRow:
+        t = time.perf_counter()
+        ps = self.prepared(task.scene)
+        m = task.method
+        res = plan_scene(ps, energy=m.energy, embed=m.embed, steps=task.steps, seed=task.seed,
+                         select=m.select, config=task.config)
+        ik = _truth(res)
+        fc = [bool(g.force_closure) for g in res.grasps]
+        return SweepRow(robot=ps.scene.robot, scene=task.scene, method=m.label,
+                        steps=task.steps, seed=task.seed,
+                        reachable=float(np.mean(ik)) if ik else 0.0, n=len(res.grasps),
+                        force_closure=float(np.mean(fc)) if fc else 0.0,
+                        energies=[float(g.energy) for g in res.grasps], ik_reachable=ik,
+                        digest=_digest(res.grasps), plan_seconds=float(res.seconds),
+                        total_seconds=time.perf_counter() - t)
+
+
+def sweep_tasks(scenes: Sequence[str], methods: Sequence[Method], steps: Sequence[int],
+                seeds: Callable[[int], Sequence[int]] | Sequence[int],
+                config: PlannerConfig | None = None) -> list[SweepTask]:
+    """All combinations, scene by scene (so that a worker reuses its prepared scene).
+
+    ``seeds``: the seeds of every scene, or a function of the scene's index giving them.
+    """
+    out = []
+    for si, name in enumerate(scenes):
+        for seed in (seeds(si) if callable(seeds) else seeds):
+            for m in methods:
+                for s in steps:
+                    out.append(SweepTask(name, m, int(s), int(seed), config))
+    return out
+
+
+def run_sweep(tasks: Sequence[SweepTask], pool: Pool | None = None,
+              maps: dict[tuple[str, str], ReachabilityMap] | None = None,
+              progress: bool = True, on_row: Callable[[SweepRow], None] | None = None
+              ) -> list[SweepRow]:
+    """Run every task on ``pool`` (default: this process); rows in task order.
+
+    ``on_row`` is called with each row as its task finishes (completion order).
+    """
+    tasks = list(tasks)
+    maps = maps if maps is not None else load_maps([t.scene for t in tasks], progress)
+    runner = SweepRunner(maps)
+    rows: list[SweepRow | None] = [None] * len(tasks)
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(tasks), unit="run", desc="sweep")
+    try:
+        for i, row in (pool or LocalPool()).imap_unordered(runner, tasks):
+            rows[i] = row
+            if on_row is not None:
+                on_row(row)
+            if bar is not None:
+                bar.update(1)
+    finally:
+        if bar is not None:
+            bar.close()
+    return rows  # type: ignore[return-value]

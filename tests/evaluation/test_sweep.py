@@ -1,0 +1,73 @@
+"""Scene sweeps: the same rows in this process and as Ray tasks."""
+
+from __future__ import annotations
+
+import os
+
+import pytest
+import yaml
+
+from reachgrasp.evaluation.sweep import (
+    FIG4_METHODS,
+    SweepRunner,
+    load_maps,
+    run_sweep,
+    sweep_tasks,
+)
+from reachgrasp.executors import RayPool
+from reachgrasp.grasping.scene import bundled_scenes
+from reachgrasp.reachability.build import build_map
+from reachgrasp.reachability.grid import preset
+from reachgrasp.reachability.storage import save
+
+
+@pytest.fixture(scope="module")
+def scene_file(tmp_path_factory, fetch):
+    """fetch/mustard_0 with a small (test-coarse) map of its own."""
+    d = tmp_path_factory.mktemp("sweep")
+    save(build_map(fetch, preset("test-coarse"), seed=1, progress=False), d / "coarse.reach")
+    sc = yaml.safe_load(bundled_scenes()["fetch/mustard_0"].read_text())
+    sc.update(reachability=str(d / "coarse.reach"), name="test/mustard")
+    (d / "scene.yaml").write_text(yaml.safe_dump(sc))
+    return str(d / "scene.yaml")
+
+
+@pytest.fixture(scope="module")
+def tasks(scene_file):
+    return sweep_tasks([scene_file], [FIG4_METHODS[0], FIG4_METHODS[2]], [600], [0, 1])
+
+
+@pytest.fixture(scope="module")
+def local_rows(tasks):
+    return run_sweep(tasks, progress=False)
+
+
+def test_rows_follow_the_tasks(tasks, local_rows):
+    assert [(r.method, r.seed, r.steps) for r in local_rows] == \
+        [(t.method.label, t.seed, t.steps) for t in tasks]
+    for r in local_rows:
+        assert r.robot == "fetch" and r.n == len(r.energies) == len(r.ik_reachable) > 0
+        assert r.reachable == pytest.approx(sum(r.ik_reachable) / r.n)
+    # different seeds or methods plan different grasps
+    assert len({r.digest for r in local_rows}) == len(local_rows)
+
+
+def test_runner_survives_pickling(tasks, local_rows):
+    import pickle
+
+    runner = pickle.loads(pickle.dumps(SweepRunner(load_maps([tasks[0].scene]))))
+    assert runner(tasks[1]) == local_rows[1]
+
+
+def test_ray_sweep_on_its_own_local_instance_equals_local_sweep(tasks, local_rows):
+    ray = pytest.importorskip("ray")
+    assert not ray.is_initialized()
+    pool = RayPool(num_cpus=2)  # starts a local head on 127.0.0.1 and stops it afterwards
+    rows = run_sweep(tasks, pool=pool, progress=False)
+    assert not ray.is_initialized() and not os.path.exists(pool.temp_dir)
+    assert pool.init_seconds > 0
+    assert rows == local_rows
+    # each worker process prepared the scene once, on its first task
+    first = [t for t in pool.tasks if t.first_in_worker]
+    assert len(first) == len({t.pid for t in pool.tasks}) <= 2
+    assert os.getpid() not in {t.pid for t in pool.tasks}
