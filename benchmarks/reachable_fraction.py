@@ -10,6 +10,7 @@ fraction and planning time per method and step count, and draws a plot like Fig.
     python benchmarks/reachable_fraction.py            # full study
     python benchmarks/reachable_fraction.py --quick    # small subset, a few minutes
     python benchmarks/reachable_fraction.py --rows reachable_fraction.json   # redraw only
+    python benchmarks/reachable_fraction.py --executor ray [--address auto]  # runs as Ray tasks
 """
 
 from __future__ import annotations
@@ -21,14 +22,11 @@ from pathlib import Path
 
 import numpy as np
 
+from reachgrasp.evaluation.sweep import FIG4_METHODS, run_sweep, sweep_tasks
 from reachgrasp.grasping.planner import PlannerConfig
-from reachgrasp.grasping.scene import bundled_scenes, load_scene
-from reachgrasp.grasping.scene_planning import plan_scene, prepare
+from reachgrasp.grasping.scene import bundled_scenes
 
-METHODS = [("SA-C&P", "contact_potential", True, "energy"),
-           ("SA-Ours", "reachability", False, "energy"),
-           ("SA-Ours+obstacles", "reachability", True, "energy"),
-           ("SA-Ours+obst+IK-select", "reachability", True, "verified")]
+METHODS = [(m.label, m.energy, m.embed, m.select) for m in FIG4_METHODS]
 PAPER = {"fetch": {"SA-C&P": 0.482, "SA-Ours": 0.843, "SA-Ours+obstacles": 0.957},
          "staubli_barrett": {"SA-C&P": 0.188, "SA-Ours": 0.502, "SA-Ours+obstacles": 0.861}}
 
@@ -39,6 +37,16 @@ def main():
     ap.add_argument("--steps", type=int, nargs="+", default=[2500, 5000, 10000, 20000, 40000])
     ap.add_argument("--scenes", type=int, default=36, help="scenes per robot")
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--seeds", type=int, default=1,
+                    help="seeds per scene: seed + scene index + 1000 k, k < SEEDS")
+    ap.add_argument("--executor", choices=["local", "ray"], default="local",
+                    help="plan in this process or as Ray tasks (one per scene, method, steps, "
+                         "seed)")
+    ap.add_argument("--address", default=None,
+                    help="with --executor ray: an existing cluster (auto, HOST:PORT); default: "
+                         "a local Ray instance")
+    ap.add_argument("--workers", type=int, default=None,
+                    help="CPUs of the local Ray instance (default: all cores)")
     ap.add_argument("--quick", action="store_true", help="4 scenes per robot, 10,000 steps")
     ap.add_argument("--out", default="reachable_fraction")
     ap.add_argument("--rows", help="table and plot from a previous run's JSON, no planning")
@@ -54,30 +62,31 @@ def main():
     if args.rows:
         args.robots = list(dict.fromkeys(r["robot"] for r in rows))
         args.steps = sorted({r["steps"] for r in rows})
+    tasks = []
     for robot in [] if args.rows else args.robots:
         mine = [n for n in names if n.startswith(robot + "/")]
         # spread the subset over objects and poses
         pick = mine if args.scenes >= len(mine) else [mine[i] for i in np.linspace(
             0, len(mine) - 1, args.scenes).round().astype(int)]
-        for si, name in enumerate(pick):
-            ps = prepare(load_scene(name))
-            for label, energy, embed, select in METHODS:
-                for steps in args.steps:
-                    t = time.perf_counter()
-                    res = plan_scene(ps, energy=energy, embed=embed, steps=steps,
-                                     seed=args.seed + si, select=select, config=cfg)
-                    rows.append(dict(robot=robot, scene=name, method=label, steps=steps,
-                                     reachable=res.extras["reachable_fraction"],
-                                     n=len(res.grasps),
-                                     force_closure=float(np.mean([g.force_closure
-                                                                  for g in res.grasps]))
-                                     if res.grasps else 0.0,
-                                     plan_seconds=res.seconds,
-                                     total_seconds=time.perf_counter() - t))
-                    r = rows[-1]
-                    print(f"{name:28} {label:22} {steps:6d} reachable {r['reachable']:.2f} "
-                          f"fc {r['force_closure']:.2f} plan {r['plan_seconds']:.2f} s",
-                          flush=True)
+        tasks += sweep_tasks(pick, FIG4_METHODS, args.steps,
+                             lambda si: [args.seed + si + 1000 * k for k in range(args.seeds)],
+                             config=cfg)
+
+    def show(r):
+        print(f"{r.scene:28} {r.method:22} {r.steps:6d} seed {r.seed:5d} reachable "
+              f"{r.reachable:.2f} fc {r.force_closure:.2f} plan {r.plan_seconds:.2f} s",
+              flush=True)
+
+    if tasks:
+        pool = None
+        if args.executor == "ray":
+            from reachgrasp.executors import RayPool
+
+            pool = RayPool(address=args.address, num_cpus=args.workers)
+        t = time.perf_counter()
+        rows = [r.to_dict() for r in run_sweep(tasks, pool=pool, progress=False, on_row=show)]
+        print(f"{len(tasks)} runs ({args.executor}) in {time.perf_counter() - t:.1f} s",
+              flush=True)
     out = Path(args.out)
     if not args.rows:
         out.with_suffix(".json").write_text(json.dumps(rows, indent=1))

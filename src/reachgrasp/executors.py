@@ -4,7 +4,8 @@ A pool maps ``fn`` over ``items`` and yields ``(index, result)`` as each task fi
 a module-level function or a picklable callable object (e.g. one that carries a robot model);
 :class:`RayPool` ships it to the cluster once per map and unpickles it once per worker process,
 so whatever it loads lazily (an IK solver, a prepared scene, compiled numba kernels) stays loaded
-in that worker for all its tasks. Items and results must be picklable. Ray is imported only
+in that worker for all its tasks. Items and results must be picklable; arrays in the results
+may be read-only views of Ray's object store. Ray is imported only
 when a :class:`RayPool` maps something, so the package works without it.
 
 Ray tasks ask for ``cpus_per_task`` CPUs each and run numba with that many threads; a task
@@ -97,8 +98,12 @@ def _run_task(key: str, holder: list, version: str, threads: int, index: int, it
             raise ClusterError(f"a Ray worker runs reachgrasp {reachgrasp.__version__}, the "
                                f"driver {version}: install the same version on every node")
         import ray
+        from ray import cloudpickle
 
-        fn = ray.get(holder[0])
+        # unpickled here from bytes, so its arrays are this process's own, writable ones (a
+        # zero-copy, read-only object-store array is another numba type: kernels cached by
+        # the driver would not match and would compile again in every worker)
+        fn = cloudpickle.loads(ray.get(holder[0]))
         _FNS[key] = fn
         while len(_FNS) > _KEEP:
             _FNS.popitem(last=False)
@@ -146,11 +151,11 @@ class RayPool:
     def session(self):
         """Connected to Ray for the duration (see the class docstring for what it starts)."""
         ray = _import_ray()
-        self.init_seconds, self.temp_dir = 0.0, None
         if ray.is_initialized():
             yield ray
             return
         tmp = None
+        self.init_seconds, self.temp_dir = 0.0, None
         t0 = time.perf_counter()
         opts = dict(include_dashboard=False, log_to_driver=False, logging_level="WARNING")
         try:
@@ -185,7 +190,8 @@ class RayPool:
         with self.session() as ray:
             remote = ray.remote(_run_task).options(num_cpus=self.cpus_per_task,
                                                     max_retries=self.max_retries)
-            holder = [ray.put(fn)]  # nested in a list: workers fetch it only on a cache miss
+            # pickled bytes, nested in a list: a worker fetches it only on a cache miss
+            holder = [ray.put(ray.cloudpickle.dumps(fn))]
             key = uuid.uuid4().hex
             pending = {remote.remote(key, holder, reachgrasp.__version__, self.cpus_per_task,
                                      i, x): i for i, x in enumerate(items)}

@@ -64,6 +64,23 @@ def test_task_errors_come_back_as_project_errors(ray_cluster):
 
 
 @dataclass
+class _Flags:
+    """Carries an array; tells whether the worker's copy is writable and C-contiguous."""
+
+    a: np.ndarray
+
+    def __call__(self, _):
+        return bool(self.a.flags.writeable and self.a.flags.c_contiguous), float(self.a.sum())
+
+
+def test_shipped_arrays_are_writable_as_in_the_driver(ray_cluster):
+    # numba types a read-only array differently: the driver's cached kernels would not match
+    a = np.arange(200_000, dtype=np.float64)
+    out = [r for _, r in RayPool().imap_unordered(_Flags(a), range(4))]
+    assert out == [(True, float(a.sum()))] * 4
+
+
+@dataclass
 class _DieOnce:
     """Calls ``task``; the first time it gets ``chunk`` it SIGKILLs its own worker process."""
 

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Iterator
 
+import numpy as np
+
 from reachgrasp.executors import RayPool
 from reachgrasp.reachability.build import ChunkResult
 
@@ -30,4 +32,5 @@ class RayExecutor:
     def run(self, fn: Callable[[int], ChunkResult], chunks: Iterable[int]
             ) -> Iterator[ChunkResult]:
         for _, r in self.pool.imap_unordered(fn, list(chunks)):
-            yield r
+            # own copies: the object store's read-only buffers are released at once
+            yield ChunkResult(r.chunk, np.array(r.reachable), np.array(r.q), r.seconds)
