@@ -10,7 +10,7 @@ Sections:
 
 * ``compare``: fetch-paper with the local executor (2 threads), with Ray on its own local
   instance with 2 CPUs and with 1 CPU (started and stopped by each build, as the CLI does);
-  modes alternate, rotated each repeat; medians; every map is compared with the first local one.
+  modes alternate, rotated each repeat; medians; every map is compared with the first one.
 * ``dense``: on a running 2-CPU instance, the per-task overhead (no-op tasks and tasks that
   return one fetch-dense chunk's arrays), the driver's cost per finished chunk (chunk store
   write), the per-chunk cost of a regular sample of fetch-dense chunks (one thread each), the
@@ -76,16 +76,15 @@ def compare(robot, repeats: int, modes: list[str]) -> dict:
                 rec.update(init=ex.pool.init_seconds, first_task=max(t.seconds for t in first),
                            chunk_median=float(np.median([t.seconds for t in tasks
                                                          if not t.first_in_worker])))
-            if ref is None and mode == "local":
+            if ref is None:
                 ref = m
-            if ref is not None:
-                identical &= same_map(m, ref)
+            identical &= same_map(m, ref)
             runs[mode].append(rec)
             print(f"  repeat {r} {mode:6} wall {wall:7.2f} s  " +
                   "  ".join(f"{k} {v:.2f}" for k, v in rec.items() if k != "wall"), flush=True)
     med = {m: {k: float(np.median([x[k] for x in v])) for k in v[0]} for m, v in runs.items()}
     print(f"\nfetch-paper ({spec.n_cells:,} poses, {chunk_count(spec)} chunks), {repeats} "
-          f"repeats, medians; maps identical to the local build: {identical}")
+          f"repeats, medians; all maps identical: {identical}")
     print(f"{'mode':8} {'wall s':>8} {'vs local':>9} {'ray.init s':>10} {'first task s':>12} "
           f"{'chunk s':>8} {'xy s':>6}")
     base = med.get("local", {}).get("wall", float("nan"))
@@ -103,6 +102,29 @@ def compare(robot, repeats: int, modes: list[str]) -> dict:
     return dict(runs=runs, medians=med, identical=identical)
 
 
+class _Timed:
+    """Runs a chunk task; returns its result and the worker's CPU seconds for it."""
+
+    def __init__(self, task):
+        self.task = task
+
+    def __call__(self, c):
+        t = time.process_time()
+        r = self.task(c)
+        return r, time.process_time() - t
+
+
+def _xy_candidates(reachable: np.ndarray) -> int:
+    """Unreachable cells with a reachable x or y neighbour (the xy propagation's first pass)."""
+    r = reachable
+    nb = np.zeros_like(r)
+    nb[1:] |= r[:-1]
+    nb[:-1] |= r[1:]
+    nb[:, 1:] |= r[:, :-1]
+    nb[:, :-1] |= r[:, 1:]
+    return int(np.count_nonzero(nb & ~r))
+
+
 def _simulate(costs: np.ndarray, workers: int, start: float) -> float:
     """Makespan of tasks taken in order by the first free of ``workers`` workers."""
     free = np.full(workers, start)
@@ -112,7 +134,8 @@ def _simulate(costs: np.ndarray, workers: int, start: float) -> float:
     return float(free.max())
 
 
-def dense(robot, sample_step: tuple[int, int], paper_xy: float | None) -> dict:
+def dense(robot, sample_step: tuple[int, int], paper_xy: float | None,
+          worker_start: float | None) -> dict:
     spec = preset("fetch-dense")
     paper = preset("fetch-paper")
     nx, ny = spec.shape[:2]
@@ -133,11 +156,13 @@ def dense(robot, sample_step: tuple[int, int], paper_xy: float | None) -> dict:
         ix = np.arange(sample_step[0] // 2, nx, sample_step[0])
         iy = np.arange(sample_step[1] // 2, ny, sample_step[1])
         sample = [int(a * ny + b) for a in ix for b in iy]
-        task = ChunkTask(robot, spec, 0, BUILD_IK_SETTINGS)
+        task = _Timed(ChunkTask(robot, spec, 0, BUILD_IK_SETTINGS))
         t0 = time.perf_counter()
-        results = {i: r for i, r in pool.imap_unordered(task, sample)}
+        out = {i: r for i, r in pool.imap_unordered(task, sample)}
         sample_wall = time.perf_counter() - t0
+    results = {i: r for i, (r, _) in out.items()}
     cost = {sample[i]: r.seconds for i, r in results.items()}
+    cpu_cost = {sample[i]: c for i, (_, c) in out.items()}
     reach = {sample[i]: float(r.reachable.mean()) for i, r in results.items()}
     # driver: one finished chunk written to the chunk store (npz + fsync)
     d = Path(tempfile.mkdtemp(prefix="rg-chunks-"))
@@ -160,39 +185,47 @@ def dense(robot, sample_step: tuple[int, int], paper_xy: float | None) -> dict:
     # every chunk's cost from the nearest sampled column
     sx = np.array([c // ny for c in sample])
     sy = np.array([c % ny for c in sample])
-    sc = np.array([cost[c] for c in sample])
-    all_cost = np.empty(nx * ny)
-    for c in range(nx * ny):
-        a, b = divmod(c, ny)
-        all_cost[c] = sc[np.argmin((sx - a) ** 2 + (sy - b) ** 2)]
-    cpu = float(all_cost.sum())
-    xy = paper_xy * spec.n_cells / paper.n_cells if paper_xy else float("nan")
+    near = np.array([np.argmin((sx - a) ** 2 + (sy - b) ** 2)
+                     for a, b in (divmod(c, ny) for c in range(nx * ny))])
+    walls = np.array([cost[c] for c in sample])
+    cpus = np.array([cpu_cost[c] for c in sample])
+    # the driver's xy propagation: fetch-paper's time scaled by the first-pass candidates
+    cand_paper = _xy_candidates(pm.reachable)
+    cand_dense = _xy_candidates(up)
+    xy = paper_xy * cand_dense / cand_paper if paper_xy else float("nan")
     print(f"\nper-task overhead (2 workers): no-op {noop * 1e3:.2f} ms per task at the driver; "
           f"returning one dense chunk ({m:,} cells: bool + float32 q) {payload * 1e3:.2f} ms")
     print(f"driver: chunk store write per dense chunk {write * 1e3:.2f} ms")
     print(f"fetch-dense sample: {len(sample)} of {nx * ny} chunks in {sample_wall:.1f} s on 2 "
-          f"workers; per-chunk cost (1 thread) median {np.median(sc):.2f} s, mean "
-          f"{sc.mean():.2f} s, min {sc.min():.2f}, max {sc.max():.2f}; reachable "
-          f"{np.mean(list(reach.values())):.1%}")
-    print(f"all chunks (nearest sampled column): {cpu:.0f} CPU-seconds; SDF of 21.6 M cells "
-          f"{sdf_s:.2f} s; xy propagation (driver, fetch-paper's scaled by cells) "
-          f"{xy:.1f} s")
+          f"workers (shared machine); per-chunk wall s (1 thread) median "
+          f"{np.median(walls):.2f}, mean {walls.mean():.2f}, max {walls.max():.2f}; CPU s "
+          f"median {np.median(cpus):.2f}, mean {cpus.mean():.2f}, max {cpus.max():.2f}; "
+          f"reachable {np.mean(list(reach.values())):.1%}")
+    print(f"all chunks (nearest sampled column): {walls[near].sum():.0f} wall-s, "
+          f"{cpus[near].sum():.0f} CPU-s; SDF of 21.6 M cells {sdf_s:.2f} s; xy propagation "
+          f"(driver): {cand_dense:,} vs {cand_paper:,} first-pass candidates -> {xy:.1f} s "
+          f"from fetch-paper's {paper_xy} s")
     over = max(noop, payload)
+    start_s = worker_start or 0.0
+    tail = (xy if np.isfinite(xy) else 0.0) + sdf_s
+    driver = nx * ny * (write + noop)
     pred = {}
-    print(f"\n{'workers':>7} {'chunks s':>9} {'driver-bound s':>14} {'+ xy + SDF s':>12} "
-          f"{'predicted s':>11}")
+    print(f"\npredicted fetch-dense build (worker start {start_s:.1f} s + chunks, or the "
+          f"driver if slower, + xy {xy:.1f} s + SDF {sdf_s:.1f} s):")
+    print(f"{'workers':>7} {'chunks (wall) s':>15} {'total (wall) s':>14} "
+          f"{'chunks (CPU) s':>14} {'total (CPU) s':>13}")
     for w in (2, 8, 32, 128):
-        span = _simulate(all_cost + over, w, 0.0)
-        driver = nx * ny * (write + noop)
-        tail = (xy if np.isfinite(xy) else 0.0) + sdf_s
-        total = max(span, driver) + tail
-        pred[w] = dict(chunks=span, driver=driver, tail=tail, total=total)
-        print(f"{w:7d} {span:9.1f} {driver:14.1f} {tail:12.1f} {total:11.1f}")
-    print("(plus ray.init / connect and the workers' start, see the startup section; worker "
-          "speed as this machine's cores today)")
+        sw = _simulate(walls[near] + over, w, start_s)
+        sc = _simulate(cpus[near] + over, w, start_s)
+        pred[w] = dict(chunks_wall=sw, total_wall=max(sw, driver) + tail, chunks_cpu=sc,
+                       total_cpu=max(sc, driver) + tail)
+        print(f"{w:7d} {sw:15.1f} {pred[w]['total_wall']:14.1f} {sc:14.1f} "
+              f"{pred[w]['total_cpu']:13.1f}")
+    print("wall: worker speed as measured here (shared machine); CPU: an unshared core of "
+          "this machine. ray.init / connect not included.")
     return dict(noop=noop, payload=payload, write=write, sample=sample, cost=cost,
-                reachable=reach, sample_wall=sample_wall, cpu_seconds=cpu, sdf=sdf_s, xy=xy,
-                predicted=pred)
+                cpu_cost=cpu_cost, reachable=reach, sample_wall=sample_wall, sdf=sdf_s, xy=xy,
+                xy_candidates=[cand_paper, cand_dense], predicted=pred)
 
 
 def startup(robot) -> dict:
@@ -260,7 +293,8 @@ def main():
         xy = args.paper_xy
         if xy is None and "compare" in res:
             xy = res["compare"]["medians"].get("local", {}).get("xy")
-        res["dense"] = dense(robot, tuple(args.sample_step), xy)
+        start = res.get("startup", {}).get("warm", {}).get("first_result")
+        res["dense"] = dense(robot, tuple(args.sample_step), xy, start)
     Path(args.out).write_text(json.dumps(res, indent=1, default=str))
     print(f"-> {args.out}")
 

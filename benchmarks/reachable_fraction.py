@@ -40,13 +40,15 @@ def main():
     ap.add_argument("--seeds", type=int, default=1,
                     help="seeds per scene: seed + scene index + 1000 k, k < SEEDS")
     ap.add_argument("--executor", choices=["local", "ray"], default="local",
-                    help="plan in this process or as Ray tasks (one per scene, method, steps, "
-                         "seed)")
+                    help="plan in this process or as Ray tasks (see --group)")
     ap.add_argument("--address", default=None,
                     help="with --executor ray: an existing cluster (auto, HOST:PORT); default: "
                          "a local Ray instance")
     ap.add_argument("--workers", type=int, default=None,
                     help="CPUs of the local Ray instance (default: all cores)")
+    ap.add_argument("--group", type=int, default=None,
+                    help="runs of a scene per pool task (default: all of them; the scene is "
+                         "prepared once per task)")
     ap.add_argument("--quick", action="store_true", help="4 scenes per robot, 10,000 steps")
     ap.add_argument("--out", default="reachable_fraction")
     ap.add_argument("--rows", help="table and plot from a previous run's JSON, no planning")
@@ -84,13 +86,14 @@ def main():
 
             pool = RayPool(address=args.address, num_cpus=args.workers)
         t = time.perf_counter()
-        rows = [r.to_dict() for r in run_sweep(tasks, pool=pool, progress=False, on_row=show)]
+        rows = [r.to_dict() for r in run_sweep(tasks, pool=pool, progress=False, on_row=show,
+                                                   group=args.group)]
         print(f"{len(tasks)} runs ({args.executor}) in {time.perf_counter() - t:.1f} s",
               flush=True)
     out = Path(args.out)
     if not args.rows:
         out.with_suffix(".json").write_text(json.dumps(rows, indent=1))
-    print(f"\n{'robot':16} {'method':18} {'steps':>6} {'scenes':>6} {'reachable':>9} "
+    print(f"\n{'robot':16} {'method':18} {'steps':>6} {'runs':>6} {'reachable':>9} "
           f"{'paper@10K':>9} {'force cl.':>9} {'plan s (median)':>15}")
     for robot in args.robots:
         for label, *_ in METHODS:

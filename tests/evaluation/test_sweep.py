@@ -12,6 +12,7 @@ from reachgrasp.evaluation.sweep import (
     SweepRunner,
     load_maps,
     run_sweep,
+    scene_groups,
     sweep_tasks,
 )
 from reachgrasp.executors import RayPool
@@ -52,6 +53,19 @@ def test_rows_follow_the_tasks(tasks, local_rows):
     assert len({r.digest for r in local_rows}) == len(local_rows)
 
 
+def test_scene_groups_keep_consecutive_runs_of_a_scene(tasks):
+    from dataclasses import replace
+
+    mixed = [tasks[0], tasks[1], replace(tasks[2], scene="other"), tasks[3], tasks[0]]
+    assert scene_groups(mixed) == [[0, 1], [2], [3, 4]]
+    assert scene_groups(mixed, 1) == [[0], [1], [2], [3], [4]]
+    assert scene_groups(tasks, 3) == [[0, 1, 2], [3]]
+
+
+def test_grouping_does_not_change_the_rows(tasks, local_rows):
+    assert run_sweep(tasks, progress=False, group=1) == local_rows
+
+
 def test_runner_survives_pickling(tasks, local_rows):
     import pickle
 
@@ -63,11 +77,12 @@ def test_ray_sweep_on_its_own_local_instance_equals_local_sweep(tasks, local_row
     ray = pytest.importorskip("ray")
     assert not ray.is_initialized()
     pool = RayPool(num_cpus=2)  # starts a local head on 127.0.0.1 and stops it afterwards
-    rows = run_sweep(tasks, pool=pool, progress=False)
+    rows = run_sweep(tasks, pool=pool, progress=False, group=2)
     assert not ray.is_initialized() and not os.path.exists(pool.temp_dir)
     assert pool.init_seconds > 0
     assert rows == local_rows
-    # each worker process prepared the scene once, on its first task
+    # two groups of two runs; each worker process unpickled the runner once
+    assert sorted(t.index for t in pool.tasks) == [0, 1]
     first = [t for t in pool.tasks if t.first_in_worker]
     assert len(first) == len({t.pid for t in pool.tasks}) <= 2
     assert os.getpid() not in {t.pid for t in pool.tasks}

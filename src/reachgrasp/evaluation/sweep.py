@@ -8,9 +8,11 @@ maps the tasks need (loaded once, in the driver, by :func:`load_maps`) and is pi
 (:class:`~reachgrasp.executors.LocalPool`) or as Ray tasks
 (:class:`~reachgrasp.executors.RayPool`, which ships the runner once and unpickles it once per
 worker). Each runner copy keeps its last few prepared scenes (robot, object, maps with the
-scene embedded, hand, truth IK solver), so a worker prepares a scene and loads its kernels
-once for all the methods, step counts and seeds of that scene. A row depends only on its task,
-not on where it ran.
+scene embedded, hand, truth IK solver). Preparing a scene (embedding its obstacles with the
+arm rule) can cost more than planning, so :func:`run_sweep` sends consecutive tasks of the
+same scene to the pool as one group (by default all of that scene's runs): each scene is then
+prepared once per group rather than once per worker. A row depends only on its task, not on
+where or in which group it ran.
 """
 
 from __future__ import annotations
@@ -30,7 +32,7 @@ from reachgrasp.grasping.scene_planning import PreparedScene, plan_scene, prepar
 from reachgrasp.reachability.storage import ReachabilityMap
 
 __all__ = ["Method", "FIG4_METHODS", "SweepTask", "SweepRow", "SweepRunner", "load_maps",
-           "sweep_tasks", "run_sweep"]
+           "sweep_tasks", "scene_groups", "run_sweep"]
 
 
 @dataclass(frozen=True)
@@ -148,6 +150,10 @@ class SweepRunner:
             self._prepared.popitem(last=False)
         return ps
 
+    def many(self, tasks: Sequence[SweepTask]) -> list[SweepRow]:
+        """Rows of several tasks, in order."""
+        return [self(t) for t in tasks]
+
     def __call__(self, task: SweepTask) -> SweepRow:
         t = time.perf_counter()
         ps = self.prepared(task.scene)
@@ -181,17 +187,33 @@ def sweep_tasks(scenes: Sequence[str], methods: Sequence[Method], steps: Sequenc
     return out
 
 
+def scene_groups(tasks: Sequence[SweepTask], size: int | None = None) -> list[list[int]]:
+    """Indices of consecutive tasks of the same scene, at most ``size`` per group (None: no
+    limit)."""
+    groups: list[list[int]] = []
+    for i, t in enumerate(tasks):
+        g = groups[-1] if groups else None
+        if g and tasks[g[-1]].scene == t.scene and (size is None or len(g) < size):
+            g.append(i)
+        else:
+            groups.append([i])
+    return groups
+
+
 def run_sweep(tasks: Sequence[SweepTask], pool: Pool | None = None,
               maps: dict[tuple[str, str], ReachabilityMap] | None = None,
-              progress: bool = True, on_row: Callable[[SweepRow], None] | None = None
-              ) -> list[SweepRow]:
+              progress: bool = True, on_row: Callable[[SweepRow], None] | None = None,
+              group: int | None = None) -> list[SweepRow]:
     """Run every task on ``pool`` (default: this process); rows in task order.
 
-    ``on_row`` is called with each row as its task finishes (completion order).
+    Consecutive tasks of a scene go to the pool together, ``group`` at most (None: all of
+    them; 1: every run is its own pool task). ``on_row`` is called with each row as its
+    group finishes.
     """
     tasks = list(tasks)
     maps = maps if maps is not None else load_maps([t.scene for t in tasks], progress)
     runner = SweepRunner(maps)
+    groups = scene_groups(tasks, group)
     rows: list[SweepRow | None] = [None] * len(tasks)
     bar = None
     if progress:
@@ -199,12 +221,14 @@ def run_sweep(tasks: Sequence[SweepTask], pool: Pool | None = None,
 
         bar = tqdm(total=len(tasks), unit="run", desc="sweep")
     try:
-        for i, row in (pool or LocalPool()).imap_unordered(runner, tasks):
-            rows[i] = row
-            if on_row is not None:
-                on_row(row)
+        items = [[tasks[i] for i in g] for g in groups]
+        for k, out in (pool or LocalPool()).imap_unordered(runner.many, items):
+            for i, row in zip(groups[k], out, strict=True):
+                rows[i] = row
+                if on_row is not None:
+                    on_row(row)
             if bar is not None:
-                bar.update(1)
+                bar.update(len(out))
     finally:
         if bar is not None:
             bar.close()
