@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import socket
 import tempfile
 import time
 import uuid
@@ -78,6 +79,20 @@ def _import_ray():
     except ImportError:
         raise ClusterError("the Ray executor needs Ray: pip install 'reachgrasp[ray]'") from None
     return ray
+
+
+def _probe(address: str, timeout: float = 5.0) -> None:
+    """Fail fast when ``HOST:PORT`` / ``ray://HOST:PORT`` accepts no connection (``ray.init``
+    itself keeps retrying for minutes); other forms (``auto``) are left to Ray."""
+    host, _, port = address.split("://", 1)[-1].rpartition(":")
+    if not host or not port.isdigit():
+        return
+    try:
+        with socket.create_connection((host.strip("[]"), int(port)), timeout=timeout):
+            pass
+    except OSError as exc:
+        raise ClusterError(f"cannot connect to Ray at '{address}': "
+                           f"{exc.strerror or type(exc).__name__}") from None
 
 
 # ---- worker side: one unpickled fn per map and worker process ------------------------------
@@ -164,6 +179,7 @@ class RayPool:
                 ray.init(address="local", num_cpus=self.num_cpus or os.cpu_count(),
                          _node_ip_address="127.0.0.1", _temp_dir=tmp, **opts)
             else:
+                _probe(self.address)
                 ray.init(address=self.address, **opts)
         except (ConnectionError, ValueError, RuntimeError) as exc:
             if tmp is not None:
