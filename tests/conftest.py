@@ -53,3 +53,22 @@ def prepared(tmp_path_factory, coarse_reach):
     from reachgrasp.workspace.scene import load_scene
 
     return prepare(load_scene(str(scene_file(tmp_path_factory.mktemp("s"), coarse_reach))))
+
+
+@pytest.fixture(scope="module")
+def ray_cluster():
+    """A local Ray head on 127.0.0.1 with two CPUs, connected in this process for one test
+    module (short-lived temp dir, no dashboard); yields its GCS address (HOST:PORT)."""
+    ray = pytest.importorskip("ray")
+    import shutil
+    import tempfile
+
+    tmp = tempfile.mkdtemp(prefix="rgt-ray-", dir="/tmp")
+    ctx = ray.init(address="local", num_cpus=2, _node_ip_address="127.0.0.1",
+                   include_dashboard=False, _temp_dir=tmp, log_to_driver=False,
+                   logging_level="WARNING")
+    try:
+        yield ctx.address_info["gcs_address"]
+    finally:
+        ray.shutdown()
+        shutil.rmtree(tmp, ignore_errors=True)
