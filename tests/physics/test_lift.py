@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import CYLINDER, frame
+from physics_helpers import CYLINDER, frame
 
 from reachgrasp.errors import ReachgraspError
 from reachgrasp.geometry.shapes import Box

@@ -5,9 +5,9 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 import pytest
-from conftest import CYLINDER
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from physics_helpers import CYLINDER
 
 from reachgrasp.grasping.hands import load_hand
 from reachgrasp.grasping.objects import load_object
