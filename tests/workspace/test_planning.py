@@ -12,8 +12,8 @@ from reachgrasp.workspace.planning import plan_scene
 
 
 def test_sa_ours_finds_reachable_grasps_and_truth_is_real(prepared):
-    ours = plan_scene(prepared, energy="reachability", steps=3000, seed=1)
-    cp = plan_scene(prepared, energy="contact_potential", steps=3000, seed=1)
+    ours = plan_scene(prepared, energy="reachability", steps=3000, seed=1, select="energy")
+    cp = plan_scene(prepared, energy="contact_potential", steps=3000, seed=1, select="energy")
     sdf_ours = np.mean([c.sdf for c in ours.checks])
     sdf_cp = np.mean([c.sdf for c in cp.checks])
     assert sdf_ours > sdf_cp

@@ -3,12 +3,18 @@
 Entry points: :class:`GraspPlanner` (reusable for one hand/object/scene) and
 :func:`plan_grasps` (one call). Frames: the hand pose is searched in the object frame; the
 ``object_pose_world`` only maps results to the world.
+
+A grasp is *good* when it is in force closure and acceptable: with a ``verifier`` (a truth
+check of the final grasps, e.g. collision-aware IK of the arm) when the verifier accepts
+it, otherwise when the energy calls its terms admissible (e.g. inside the map's reachable
+region). Good grasps are returned first.
 """
 
 from __future__ import annotations
 
 import os
 import time
+from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, field
 
@@ -17,8 +23,8 @@ import numpy as np
 from reachgrasp.errors import InputError
 from reachgrasp.geometry.shapes import Shape
 from reachgrasp.grasping.annealing import ChainResult, run_chain
-from reachgrasp.grasping.autograsp import approach_to_contact, autograsp
 from reachgrasp.grasping.best_list import BestList
+from reachgrasp.grasping.closing import close_candidate
 from reachgrasp.grasping.contacts import hand_mu
 from reachgrasp.grasping.energies import Energy, get_energy
 from reachgrasp.grasping.hands import Hand, load_hand
@@ -30,7 +36,10 @@ from reachgrasp.grasping.search_state import PlanningContext, SearchSpace
 from reachgrasp.grasping.world import CollisionWorld, table_plane
 from reachgrasp.transforms import check_finite
 
-__all__ = ["PlannerConfig", "GraspPlanner", "plan_grasps"]
+__all__ = ["PlannerConfig", "GraspPlanner", "plan_grasps", "Verifier"]
+
+#: truth check of final grasps: one flag per grasp (True = acceptable, e.g. reachable by IK)
+Verifier = Callable[[Sequence[Grasp]], Sequence[bool]]
 
 
 @dataclass
@@ -49,8 +58,9 @@ class PlannerConfig:
     #: first, then by energy. ``candidates == best_size`` is GraspIt's rule.
     candidates: int = 80
     #: extra annealing rounds (``chains`` chains each, seeds ``seed + 1000 i + j``) used while
-    #: fewer than ``best_size`` grasps are in force closure and admissible (0 = never; GraspIt
-    #: runs one chain). With a compiled energy and a spare core, rounds run in pairs.
+    #: fewer than ``best_size`` grasps are good (0 = never; GraspIt runs one chain). With a
+    #: compiled energy and a spare core, rounds run in pairs. Each round adds ``candidates``
+    #: states to the list that is closed and scored.
     restarts: int = 1
     chains: int = 1
     processes: int | None = None
@@ -62,10 +72,11 @@ class PlannerConfig:
     contact_points: int = 2
     #: threads that autograsp and score candidates (None: up to 4, one per core)
     finalize_threads: int | None = None
-    #: with ``autograsp``, a candidate admissible to the energy but not in force closure
-    #: after autograsp is moved along the hand's approach direction until just before
-    #: contact (4 mm steps, up to 4 cm) and autograsped again; kept when that grasp is in
-    #: force closure and still admissible (:meth:`Energy.rescore`). Off: GraspIt's rule.
+    #: with ``autograsp``, a candidate not in force closure after autograsp is closed again
+    #: after moving in along the approach direction, posture held and then with the hand
+    #: open (:mod:`reachgrasp.grasping.closing`); a retry is kept when it is in force closure
+    #: and, without a verifier, still admissible (:meth:`Energy.rescore`). Without a
+    #: verifier only admissible candidates are retried. Off: GraspIt's rule.
     approach_retry: bool = False
 
 
@@ -74,14 +85,16 @@ class GraspPlanner:
 
     ``energy`` is an :class:`Energy` instance or a registered name (default SA-C&P);
     ``table=True`` adds a table top at the object's lowest point; ``scene`` is passed to the
-    energy through :attr:`PlanningContext.scene` (the workspace layer's binding).
+    energy through :attr:`PlanningContext.scene` (the workspace layer's binding);
+    ``verifier`` is the truth check of final grasps (see the module docstring), called on
+    the force-closure grasps a few at a time while candidates are closed.
     """
 
     def __init__(self, hand: Hand | str, obj: GraspObject | str, energy: Energy | str =
                  "contact_potential", obstacles: list[Shape] | None = None, table: bool = False,
                  object_pose_world: np.ndarray | None = None,
                  config: PlannerConfig | None = None, energy_options: dict | None = None,
-                 scene: object | None = None):
+                 scene: object | None = None, verifier: Verifier | None = None):
         self.hand = load_hand(hand) if isinstance(hand, str) else hand
         self.obj = load_object(obj) if isinstance(obj, str) else obj
         self.energy = (get_energy(energy, **(energy_options or {})) if isinstance(energy, str)
@@ -100,6 +113,8 @@ class GraspPlanner:
                                        mu=hand_mu(self.hand, self.obj), scene=scene)
         self.space = SearchSpace.for_hand(self.hand)
         self.config = config or PlannerConfig()
+        self.verifier = verifier
+        self._verified: dict[int, bool] = {}  # id(grasp) -> verifier's answer
         self.energy.bind(self.context)
 
     # ------------------------------------------------------------------ running
@@ -113,6 +128,7 @@ class GraspPlanner:
         if cfg.chains < 1:
             raise InputError("chains must be at least 1")
         t0 = time.perf_counter()
+        self._verified = {}
         chains: list[ChainResult] = []
         finalized: dict[int, Grasp] = {}  # id(state) -> grasp, reused across restarts
         plain: list[Grasp] = []
@@ -140,7 +156,7 @@ class GraspPlanner:
                 anneal_s += time.perf_counter() - t
                 ran += len(new)
             chains += new
-            merged = BestList(max(cfg.candidates, cfg.best_size), self.obj.max_radius)
+            merged = BestList(max(cfg.candidates, cfg.best_size) * (r + 1), self.obj.max_radius)
             for c in chains:
                 merged.merge(c.best)
             cands = self._finalize_until(merged, finalized)
@@ -150,8 +166,8 @@ class GraspPlanner:
                 break
         fc_plain = float(np.mean([g.force_closure for g in plain])) if plain else 0.0
         adm = self.energy.admissible
-        grasps = sorted(cands, key=lambda g: (not adm(g.terms), not g.force_closure,
-                                              g.energy))[: cfg.best_size]
+        grasps = sorted(cands, key=lambda g: (not self._good(g), not adm(g.terms),
+                                              not g.force_closure, g.energy))[: cfg.best_size]
         seconds = time.perf_counter() - t0
         first = chains[0]
         return PlanResult(
@@ -170,8 +186,25 @@ class GraspPlanner:
                             force_closure_fraction_lowest_energy=fc_plain))
 
     def _good(self, g: Grasp) -> bool:
-        """In force closure and admissible to the energy (e.g. inside the reachable region)."""
-        return bool(g.force_closure and self.energy.admissible(g.terms))
+        """In force closure and accepted by the verifier, or without one admissible to the
+        energy (e.g. inside the map's reachable region)."""
+        if not g.force_closure:
+            return False
+        if self.verifier is not None:
+            return self._verified.get(id(g), False)
+        return bool(self.energy.admissible(g.terms))
+
+    def verified(self, g: Grasp) -> bool | None:
+        """The verifier's answer for a grasp of the last plan (None: not asked)."""
+        return self._verified.get(id(g))
+
+    def _verify(self, grasps: list[Grasp]) -> None:
+        """Ask the verifier about the force-closure grasps not asked yet."""
+        todo = [g for g in grasps if g.force_closure and id(g) not in self._verified]
+        if self.verifier is None or not todo:
+            return
+        for g, ok in zip(todo, self.verifier(todo), strict=True):
+            self._verified[id(g)] = bool(ok)
 
     def _finalize_until(self, merged: BestList, cache: dict) -> list[Grasp]:
         """Autograsp candidates in energy order until ``best_size`` are good (force closure,
@@ -195,6 +228,7 @@ class GraspPlanner:
                     done = [self.finalize(e.energy, e.state) for e in todo]
                 for e, g in zip(todo, done, strict=True):
                     cache[id(e.state)] = g
+                self._verify(done)
                 for e in chunk:
                     g = cache[id(e.state)]
                     out.append(g)
@@ -235,32 +269,32 @@ class GraspPlanner:
         return chains
 
     def finalize(self, energy: float, state) -> Grasp:
-        """Autograsp an annealed state and score its real contacts."""
-        T = state.pose_object.copy()
-        if self.config.autograsp:
-            ag = autograsp(self.hand, self.world, T, state.dofs,
-                           max_points_per_link=self.config.contact_points)
-            dofs, joints, contacts = ag.dofs, ag.joints, ag.contacts
-        else:
-            dofs, joints, contacts = state.dofs.copy(), state.joints.copy(), []
-        eps, vol = self._epsilon(contacts)
+        """Autograsp an annealed state (with the retries of ``approach_retry``) and score
+        its real contacts."""
+        cfg = self.config
         terms = dict(state.terms)
-        if (self.config.approach_retry and self.config.autograsp and eps <= 0
-                and self.energy.admissible(terms)):
-            T2, moved = approach_to_contact(self.hand, self.world, T, state.joints)
-            if moved > 0:
-                ag = autograsp(self.hand, self.world, T2, state.dofs,
-                               max_points_per_link=self.config.contact_points)
-                eps2, vol2 = self._epsilon(ag.contacts)
-                terms2 = self.energy.rescore(terms, T2)
-                if eps2 > 0 and self.energy.admissible(terms2):
-                    T, dofs, joints, contacts = T2, ag.dofs, ag.joints, ag.contacts
-                    eps, vol, terms = eps2, vol2, terms2
-                    terms["approach_m"] = moved
-        return Grasp(pose_object=T, pose_world=self.context.object_pose_world @ T,
-                     pregrasp_dofs=state.dofs.copy(), dofs=dofs, joints=joints,
-                     energy=float(energy), epsilon=float(eps), volume=float(vol),
-                     contacts=contacts, terms=terms)
+        if not cfg.autograsp:
+            T = state.pose_object.copy()
+            eps, vol = self._epsilon([])
+            return Grasp(pose_object=T, pose_world=self.context.object_pose_world @ T,
+                         pregrasp_dofs=state.dofs.copy(), dofs=state.dofs.copy(),
+                         joints=state.joints.copy(), energy=float(energy), epsilon=eps,
+                         volume=vol, contacts=[], terms=terms)
+        checked = self.verifier is not None
+        retry = cfg.approach_retry and (checked or self.energy.admissible(terms))
+
+        def keep(T2: np.ndarray) -> bool:
+            return checked or self.energy.admissible(self.energy.rescore(terms, T2))
+
+        c = close_candidate(self.hand, self.world, state.pose_object, state.dofs,
+                            state.joints, self._epsilon, cfg.contact_points, retry, keep)
+        if c.closing != "annealed":
+            terms = self.energy.rescore(terms, c.pose)
+            terms["approach_m"] = c.approach_m
+        return Grasp(pose_object=c.pose, pose_world=self.context.object_pose_world @ c.pose,
+                     pregrasp_dofs=state.dofs.copy(), dofs=c.dofs, joints=c.joints,
+                     energy=float(energy), epsilon=float(c.epsilon), volume=float(c.volume),
+                     contacts=c.contacts, terms=terms, closing=c.closing)
 
     def _epsilon(self, contacts) -> tuple[float, float]:
         """6-D epsilon and volume of real contacts (-1, 0 without contacts)."""

@@ -27,7 +27,9 @@ class Grasp:
     ``pregrasp_dofs``: DOFs of the annealed state; ``dofs``/``joints``: after autograsp;
     ``energy``: annealing energy of the state; ``epsilon``/``volume``: 6-D L1 quality of the
     real contacts (epsilon -1 when not force closure); ``terms``: energy terms (e.g. contact,
-    potential) of the annealed state.
+    potential) of the annealed state (of the closed pose after a retry, with ``approach_m``);
+    ``closing``: how the hand was closed (``annealed``: where annealing left it, or a retry,
+    ``approach`` / ``open-approach``, see :mod:`reachgrasp.grasping.closing`).
     """
 
     pose_object: np.ndarray
@@ -40,6 +42,7 @@ class Grasp:
     volume: float
     contacts: list[Contact]
     terms: dict = field(default_factory=dict)
+    closing: str = "annealed"
 
     @property
     def force_closure(self) -> bool:
@@ -56,6 +59,7 @@ class Grasp:
             "epsilon": float(self.epsilon),
             "volume": float(self.volume),
             "terms": {k: float(v) for k, v in self.terms.items()},
+            "closing": self.closing,
             "contacts": [c.to_dict() for c in self.contacts],
         }
 

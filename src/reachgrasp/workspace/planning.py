@@ -2,8 +2,22 @@
 
 :func:`plan_scene` runs the grasp planner on a :class:`~reachgrasp.workspace.prepare.
 PreparedScene` (its hand, object, table and obstacles posed in the object frame), with the
-reachability energy bound to the scene's field, then checks every returned grasp by
-collision-aware IK in the full scene (:mod:`reachgrasp.workspace.verify`).
+reachability energy bound to the scene's field, and checks every returned grasp by
+collision-aware IK in the full scene (:mod:`reachgrasp.workspace.verify`). A grasp is
+*useful* when that IK reaches it and it is in 6-D force closure.
+
+Selections (``select``):
+
+* ``"useful"`` (default): the truth IK runs inside the planner, on each force-closure
+  candidate as candidates are closed; the planner stops once it has ``best_size`` useful
+  grasps and returns the useful ones first. Unless ``config`` is given, the planner closes
+  with the retries of :mod:`reachgrasp.grasping.closing` and runs up to three restart rounds
+  (:data:`USEFUL_CONFIG`); the reachability energy has the paper's offset 0
+  (:data:`USEFUL_OFFSET`) unless ``energy_options`` say otherwise.
+* ``"energy"``: the planner's own order (the paper's method): inside the map's reachable
+  region first, then force closure, then energy; the IK checks the returned grasps after.
+* ``"verified"``: twice as many grasps planned as ``"energy"``, all checked by IK after
+  planning, the IK-reachable ones first.
 """
 
 from __future__ import annotations
@@ -14,7 +28,7 @@ import time
 import numpy as np
 
 from reachgrasp.errors import InputError
-from reachgrasp.grasping.energies import Energy, get_energy
+from reachgrasp.grasping.energies import Energy, canonical_name, get_energy
 from reachgrasp.grasping.planner import GraspPlanner, PlannerConfig
 from reachgrasp.robots.ik import IKResult
 from reachgrasp.transforms import invert
@@ -23,35 +37,76 @@ from reachgrasp.workspace.prepare import PreparedScene
 from reachgrasp.workspace.results import ScenePlanResult
 from reachgrasp.workspace.verify import check_grasps, verify
 
-__all__ = ["plan_scene", "SELECTIONS"]
+__all__ = ["plan_scene", "SELECTIONS", "USEFUL_CONFIG", "USEFUL_OFFSET", "TruthCheck"]
 
-SELECTIONS = ("energy", "verified")
+SELECTIONS = ("useful", "energy", "verified")
+#: planner settings of the ``useful`` selection when no ``config`` is given
+USEFUL_CONFIG = {"approach_retry": True, "restarts": 3}
+#: the reachability energy's SDF offset in the ``useful`` selection (the paper's energy)
+USEFUL_OFFSET = 0.0
+
+
+class TruthCheck:
+    """The planner's verifier in a scene: collision-aware IK of each grasp's reachability
+    link pose (robot base frame) in the full scene, answers kept per grasp."""
+
+    def __init__(self, ps: PreparedScene, seed: int = 0):
+        self.ps, self.seed = ps, int(seed)
+        self.rows: dict[int, tuple[bool, np.ndarray, float, float, int]] = {}
+        self.seconds = 0.0
+
+    def link_poses(self, grasps) -> np.ndarray:
+        return np.array([g.pose_world @ self.ps.hand_to_link for g in grasps]).reshape(-1, 4, 4)
+
+    def __call__(self, grasps) -> list[bool]:
+        t = time.perf_counter()
+        ik = verify(self.ps, self.link_poses(grasps), seed=self.seed)
+        for i, g in enumerate(grasps):
+            self.rows[id(g)] = (bool(ik.success[i]), ik.q[i].copy(),
+                                float(ik.position_error[i]), float(ik.rotation_error[i]),
+                                int(ik.attempts[i]))
+        self.seconds += time.perf_counter() - t
+        return [bool(x) for x in ik.success]
+
+    def result(self, grasps) -> IKResult:
+        """The IK result of ``grasps``: kept answers, the others solved now."""
+        self([g for g in grasps if id(g) not in self.rows])
+        rows = [self.rows[id(g)] for g in grasps]
+        dof = self.ps.robot.model.dof
+        return IKResult(np.array([r[0] for r in rows], dtype=bool),
+                        np.array([r[1] for r in rows]).reshape(-1, dof),
+                        np.array([r[2] for r in rows]), np.array([r[3] for r in rows]),
+                        np.array([r[4] for r in rows], dtype=np.int64))
 
 
 def plan_scene(ps: PreparedScene, energy: str | Energy = "reachability", embed: bool = True,
-               config: PlannerConfig | None = None, select: str = "energy",
+               config: PlannerConfig | None = None, select: str = "useful",
                energy_options: dict | None = None, steps: int | None = None,
                seed: int | None = None) -> ScenePlanResult:
     """Plan grasps in the scene and attach the truth check to each grasp.
 
-    ``config`` gives every planner setting; ``steps`` and ``seed``, when given, override its
-    fields (default: 10,000 steps, seed 0). ``energy`` is a registered name or alias
-    (``reachability``/SA-Ours by default, ``contact_potential``/SA-C&P) or an instance; the
-    reachability energy is bound to the scene's field (embedded unless ``embed`` is False).
-
-    ``select="energy"`` returns the planner's grasps (for the reachability energy those inside
-    the map's reachable region first, then force closure, then energy), the paper's method.
-    ``select="verified"`` asks the planner for twice as many grasps, runs the truth IK on all
-    of them and returns the IK-reachable ones first (then force closure, then energy): the
-    same annealing, with the IK check moved before the selection.
+    ``config`` gives every planner setting (default: :class:`PlannerConfig`'s, with
+    :data:`USEFUL_CONFIG` for ``select="useful"``); ``steps`` and ``seed``, when given,
+    override its fields (default: 10,000 steps, seed 0). ``energy`` is a registered name or
+    alias (``reachability``/SA-Ours by default, ``contact_potential``/SA-C&P) or an instance;
+    the reachability energy is bound to the scene's field (embedded unless ``embed`` is
+    False). ``select`` is one of :data:`SELECTIONS` (see the module docstring).
     """
     if select not in SELECTIONS:
-        raise InputError(f"unknown selection '{select}' ({' or '.join(SELECTIONS)})")
-    en = get_energy(energy, **(energy_options or {})) if isinstance(energy, str) else energy
+        raise InputError(f"unknown selection '{select}' ({', '.join(SELECTIONS)})")
+    opts = dict(energy_options or {})
+    if isinstance(energy, str):
+        if select == "useful" and canonical_name(energy) == "reachability":
+            opts.setdefault("offset", USEFUL_OFFSET)
+        en = get_energy(energy, **opts)
+    else:
+        en = energy
     field = ps.field(embed)
     Tinv = invert(ps.scene.object_pose)
     obstacles = [dataclasses.replace(s, pose=Tinv @ s.pose) for s in ps.scene.world_shapes()]
-    cfg = config or PlannerConfig()
+    if config is None:
+        config = PlannerConfig(**(USEFUL_CONFIG if select == "useful" else {}))
+    cfg = config
     if steps is not None:
         cfg = dataclasses.replace(cfg, steps=int(steps))
     if seed is not None:
@@ -60,13 +115,14 @@ def plan_scene(ps: PreparedScene, energy: str | Energy = "reachability", embed: 
     if select == "verified":
         cfg = dataclasses.replace(cfg, best_size=2 * want,
                                   candidates=max(cfg.candidates, 2 * want))
+    truth = TruthCheck(ps, seed=cfg.seed) if select == "useful" else None
     planner = GraspPlanner(ps.loaded_hand(), ps.obj, en, obstacles=obstacles,
                            object_pose_world=ps.scene.object_pose, config=cfg,
-                           scene=SceneBinding(field, ps.hand_to_link))
+                           scene=SceneBinding(field, ps.hand_to_link), verifier=truth)
     res = planner.plan()
     t = time.perf_counter()
     link = np.array([g.pose_world @ ps.hand_to_link for g in res.grasps]).reshape(-1, 4, 4)
-    ik = verify(ps, link, seed=cfg.seed)
+    ik = truth.result(res.grasps) if truth is not None else verify(ps, link, seed=cfg.seed)
     if select == "verified":
         order = sorted(range(len(res.grasps)), key=lambda i: (
             not ik.success[i], not res.grasps[i].force_closure, res.grasps[i].energy))[:want]

@@ -22,8 +22,10 @@ class ScenePlanResult:
     """The planner's result in a scene with the truth check of every returned grasp.
 
     ``checks[i]`` belongs to ``plan.grasps[i]``; ``verify_seconds`` is the time of the truth
-    IK, ``embed_seconds`` that of the scene embedding; ``selection`` is ``"energy"`` (the
-    planner's order, the paper's) or ``"verified"`` (IK-reachable grasps first);
+    IK after planning (with the ``"useful"`` selection the IK of the candidates runs inside
+    planning and counts in ``plan.seconds``), ``embed_seconds`` that of the scene embedding;
+    ``selection`` is ``"useful"`` (useful grasps first, the IK inside the planner),
+    ``"energy"`` (the planner's order, the paper's) or ``"verified"`` (IK-reachable first);
     ``embedded`` whether the field had the scene embedded, ``arm_rule`` whether the embedding
     used the arm rule.
     """
@@ -53,10 +55,19 @@ class ScenePlanResult:
     @property
     def useful_fraction(self) -> float:
         """Fraction of the returned grasps both reachable by IK and in force closure."""
-        if not self.checks:
-            return 0.0
-        return float(np.mean([c.ik_reachable and g.force_closure
-                              for g, c in zip(self.grasps, self.checks, strict=True)]))
+        return float(np.mean(self.useful)) if self.checks else 0.0
+
+    @property
+    def useful(self) -> list[bool]:
+        """Per returned grasp: reachable by IK in the full scene and in 6-D force closure."""
+        return [bool(c.ik_reachable and g.force_closure)
+                for g, c in zip(self.grasps, self.checks, strict=True)]
+
+    @property
+    def first_useful_rank(self) -> int | None:
+        """Position (1-based) of the first useful grasp in the returned order; None if none."""
+        u = self.useful
+        return u.index(True) + 1 if any(u) else None
 
     def to_dict(self, traces: bool = False) -> dict:
         """grasps.json: the planner's fields plus, per grasp, ``pose_robot``, ``sdf``,
@@ -71,6 +82,7 @@ class ScenePlanResult:
                  joint_names=list(self.joint_names),
                  reachable_fraction=self.reachable_fraction,
                  useful_fraction=self.useful_fraction,
+                 first_useful_rank=self.first_useful_rank,
                  verify_seconds=float(self.verify_seconds),
                  embed_seconds=float(self.embed_seconds))
         return d
