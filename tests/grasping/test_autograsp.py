@@ -2,12 +2,15 @@
 
 import numpy as np
 import pytest
+import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from reachgrasp.grasping.autograsp import approach_to_contact, autograsp
-from reachgrasp.grasping.hands import load_hand
+from reachgrasp.grasping.hands import HANDS_DIR, load_hand
 from reachgrasp.grasping.objects import load_object
 from reachgrasp.grasping.quality import epsilon_6d
-from reachgrasp.grasping.world import CollisionWorld, is_legal
+from reachgrasp.grasping.world import CollisionWorld, hand_link_poses, is_legal
 
 
 @pytest.fixture(scope="module")
@@ -49,6 +52,38 @@ def test_fetch_autograsp_squeezes_both_pads(fetch, box):
                    np.array([c.normal for c in ag.contacts]),
                    np.array([c.mu for c in ag.contacts]), box.center_of_mass, box.max_radius)
     assert q.epsilon > 0
+
+
+@pytest.fixture(scope="module")
+def fetch_free(tmp_path_factory):
+    """The Fetch gripper with its fingers stopping independently (no centring)."""
+    d = yaml.safe_load((HANDS_DIR / "fetch_gripper.yaml").read_text())
+    d["dofs"][0]["centring"] = False
+    p = tmp_path_factory.mktemp("hand") / "fetch_free.yaml"
+    p.write_text(yaml.safe_dump(d))
+    return load_hand(p)
+
+
+@settings(max_examples=12, deadline=None)
+@given(offset=st.floats(-0.012, 0.012))
+def test_fetch_fingers_close_symmetrically_and_recentre(fetch, fetch_free, box, offset):
+    """One motor: both fingers end at one value and the hand slides along the finger axis by
+    half the difference of the independent stops, each finger where it stopped alone."""
+    world = CollisionWorld(box)
+    T = fetch_pose_over_box()
+    T[1, 3], T[2, 3] = offset, 0.10  # hand y is object y
+    free = autograsp(fetch_free, world, T, np.array([0.05]))
+    ag = autograsp(fetch, world, T, np.array([0.05]))
+    r, l_ = free.joints
+    assert ag.joints[0] == ag.joints[1] == pytest.approx(0.5 * (r + l_))
+    assert ag.dofs[0] == pytest.approx(ag.joints[0])
+    np.testing.assert_allclose(ag.pose[:3, 3] - T[:3, 3], [0, 0.5 * (r - l_), 0], atol=1e-12)
+    assert abs(ag.pose[1, 3]) < 1.5e-3  # re-centred on the box (its centre is y = 0)
+    np.testing.assert_allclose(hand_link_poses(fetch, ag.pose, ag.joints)[1:],
+                               hand_link_poses(fetch_free, free.pose, free.joints)[1:],
+                               atol=1e-12)
+    assert {c.link for c in ag.contacts} == {"r_gripper_finger_link", "l_gripper_finger_link"}
+    assert is_legal(fetch, world, ag.pose, ag.joints)
 
 
 def test_barrett_breakaway_distal_keeps_closing(barrett):

@@ -112,6 +112,7 @@ def test_new_hand_is_just_a_file(tmp_path):
     ("name: t\n", ""),
     ("type: box, size: [0.05, 0.05, 0.02]", "type: box, size: [0.05, -1, 0.02]"),
     ("links:", "links: [\n"),
+    ("closing: -1}", "closing: -1, centring: true}"),  # one jaw only
 ])
 def test_bad_hand_files_raise_model_error(tmp_path, change):
     text = GOOD.replace(*change)
@@ -123,3 +124,22 @@ def test_bad_hand_files_raise_model_error(tmp_path, change):
 def test_unknown_hand_name():
     with pytest.raises(ModelError, match="available"):
         load_hand("no_such_hand")
+
+
+def test_joint_names_follow_the_joint_order():
+    h = load_hand("barrett")
+    assert h.joint_names == [j.name for j in h.joints]
+    parents_placed = {0}
+    for j in h.joints:  # topological: a joint's parent link is placed before it
+        assert j.parent in parents_placed
+        parents_placed.add(j.child)
+
+
+def test_fetch_gripper_declares_one_centring_motor():
+    h = load_hand("fetch_gripper")
+    (c,) = h.centring
+    assert h.dof_names[c.dof] == "fingers"
+    assert [h.joints[c.first].name, h.joints[c.second].name] == [
+        "r_gripper_finger_joint", "l_gripper_finger_joint"]
+    np.testing.assert_allclose(c.axis, [0, 1, 0])
+    assert load_hand("barrett").centring == []

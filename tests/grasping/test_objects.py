@@ -7,7 +7,7 @@ import pytest
 import trimesh
 
 from reachgrasp.errors import InputError, MeshError
-from reachgrasp.grasping.objects import friction, load_object
+from reachgrasp.grasping.objects import friction, load_object, winding_number
 
 
 def test_cylinder_spec_com_radius_and_sdf_accuracy():
@@ -76,6 +76,55 @@ def test_non_watertight_mesh_warns_and_is_replaced(tmp_path):
         obj = load_object(str(path))
     assert any("watertight" in str(x.message) for x in w)
     assert obj.signed_distance(np.zeros((1, 3)))[0] < -0.03
+    assert obj.surface in ("repaired", "convex-hull") and obj.summary()["surface"] == obj.surface
+
+
+def test_winding_number_is_one_inside_and_zero_outside():
+    m = trimesh.creation.icosphere(subdivisions=2, radius=0.05)
+    rng = np.random.default_rng(1)
+    P = rng.uniform(-0.1, 0.1, (200, 3))
+    r = np.linalg.norm(P, axis=1)
+    P = P[np.abs(r - 0.05) > 0.005]  # away from the faceted surface
+    w = winding_number(m, P)
+    np.testing.assert_allclose(w, (np.linalg.norm(P, axis=1) < 0.05).astype(float), atol=1e-9)
+
+
+def test_closed_non_manifold_mesh_is_planned_on_its_own_surface(tmp_path):
+    """Two cubes sharing one edge: closed (no boundary edge) but not watertight by trimesh's
+    rule (that edge has four faces). Planned on the mesh itself, not the hull: the notch
+    between the cubes is outside."""
+    a = trimesh.creation.box(extents=[0.04, 0.04, 0.04])
+    b = a.copy()
+    a.apply_translation([0.02, 0.02, 0.02])
+    b.apply_translation([-0.02, -0.02, 0.02])
+    m = trimesh.util.concatenate([a, b])
+    m.merge_vertices()
+    assert not m.is_watertight
+    path = tmp_path / "two_cubes.ply"
+    m.export(path)
+    obj = load_object(str(path))
+    assert obj.surface == "mesh"
+    d = obj.signed_distance(np.array([[0.02, 0.02, 0.02], [-0.02, -0.02, 0.02],
+                                      [0.02, -0.02, 0.02], [-0.02, 0.02, 0.02]]))
+    assert d[0] < -0.015 and d[1] < -0.015  # inside each cube
+    assert d[2] > 0.015 and d[3] > 0.015  # the notches: inside the hull, outside the object
+    np.testing.assert_allclose(obj.center_of_mass, [0, 0, 0.02], atol=2e-3)
+
+
+def test_ycb_mug_is_planned_on_its_real_surface():
+    """The YCB mug mesh is closed but not manifold: its cup is empty, not filled as by its
+    convex hull."""
+    mug = load_object("ycb:025_mug")
+    assert mug.surface == "mesh"
+    P = mug.mesh.bounds[0] + np.random.default_rng(2).uniform(0, 1, (300, 3)) * (
+        mug.mesh.extents)
+    d = mug.signed_distance(P)
+    far = np.abs(d) > 0.003
+    w = winding_number(mug.mesh, P[far])
+    assert np.array_equal(w > 0.5, d[far] < 0)
+    hull = mug.mesh.convex_hull
+    in_hull = hull.contains(P)
+    assert np.mean(in_hull) > np.mean(d < 0) + 0.1  # the hull fills the cup and the handle
 
 
 def test_errors_are_one_line(tmp_path):

@@ -128,3 +128,27 @@ def test_approach_retry_closes_a_standoff_grasp():
     assert moved == pytest.approx(0.04)
     np.testing.assert_allclose(retried.pose_object[:3, 3], T[:3, 3] + [-moved, 0, 0],
                                atol=1e-12)
+
+
+def test_a_verifier_decides_which_grasps_are_good():
+    """With a verifier a grasp is good when in force closure and accepted: the verifier sees
+    force-closure grasps only, each once, and the good grasps lead the returned list."""
+    seen: list[int] = []
+
+    def hand_on_plus_x(grasps):
+        assert all(g.force_closure for g in grasps)
+        seen.extend(id(g) for g in grasps)
+        return [g.pose_object[0, 3] > 0 for g in grasps]
+
+    planner = GraspPlanner("fetch_gripper", "box:0.06:0.05:0.12", verifier=hand_on_plus_x,
+                           config=PlannerConfig(steps=1500, seed=3, candidates=40, restarts=0))
+    res = planner.plan()
+    good = [g.force_closure and bool(planner.verified(g)) for g in res.grasps]
+    assert any(good) and not all(good)
+    assert good == sorted(good, reverse=True)
+    assert len(seen) == len(set(seen))
+    for g in res.grasps:
+        asked = planner.verified(g)
+        assert (asked is not None) == g.force_closure
+        if asked:
+            assert g.pose_object[0, 3] > 0

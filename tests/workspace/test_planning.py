@@ -51,3 +51,25 @@ def test_an_explicit_config_wins(prepared):
     assert d["useful_fraction"] == pytest.approx(np.mean(
         [g.force_closure and c.ik_reachable for g, c in zip(over.grasps, over.checks,
                                                              strict=True)]))
+
+
+def test_useful_selection_checks_candidates_inside_the_planner(prepared):
+    """The default selection: useful grasps (IK-reachable and in force closure) first, the
+    IK answers real (FK reaches the link pose, no collision), the rank of the first useful
+    grasp and each grasp's closing in the JSON form."""
+    res = plan_scene(prepared, steps=2000, seed=3)
+    assert res.selection == "useful"
+    u = res.useful
+    assert any(u) and u == sorted(u, reverse=True)
+    assert res.first_useful_rank == 1
+    model = prepared.robot.model
+    for g, c in zip(res.grasps, res.checks, strict=True):
+        np.testing.assert_allclose(c.pose_robot, prepared.scene.object_pose @ g.pose_object
+                                   @ prepared.hand_to_link, atol=1e-9)
+        if c.ik_reachable:
+            F = forward_kinematics(model, c.q)
+            assert np.linalg.norm(F[:3, 3] - c.pose_robot[:3, 3]) <= 1e-3
+            assert not prepared.collision.in_collision(c.q)
+    d = res.to_dict()
+    assert d["first_useful_rank"] == 1 and d["selection"] == "useful"
+    assert {g["closing"] for g in d["grasps"]} <= {"annealed", "approach", "open-approach"}

@@ -83,15 +83,15 @@ def _scene_picture(rmap, out: Path, seed: int) -> str | None:
     from reachgrasp.grasping.planner import PlannerConfig
     from reachgrasp.grasping.results import write_json_atomic
     from reachgrasp.viewers.headless import find_chromium, render_png
-    from reachgrasp.workspace.planning import plan_scene
+    from reachgrasp.workspace.planning import USEFUL_CONFIG, plan_scene
     from reachgrasp.workspace.prepare import prepare
     from reachgrasp.workspace.scene import load_scene
 
     t0 = time.perf_counter()
     scene = load_scene("fetch/crowded")
     ps = prepare(scene, rmap=rmap)
-    cfg = PlannerConfig(steps=2500, seed=seed, best_size=10)
-    d = plan_scene(ps, config=cfg, select="verified").to_dict()
+    cfg = PlannerConfig(steps=2500, seed=seed, best_size=10, **USEFUL_CONFIG)
+    d = plan_scene(ps, config=cfg, select="useful").to_dict()
     grasps = out / "fetch-crowded-grasps.json"
     write_json_atomic(grasps, d)
     n_ok = sum(bool(g["ik_reachable"]) for g in d["grasps"])

@@ -49,19 +49,24 @@ def add_planner_arguments(p: argparse.ArgumentParser) -> None:
                    help="annealed states kept and autograsped (in energy order, until --best "
                         "are in force closure) before picking --best (default 80; equal to "
                         "--best for GraspIt's plain rule)")
-    p.add_argument("--restarts", type=non_negative_int, default=1,
-                   help="extra annealing rounds run while fewer than --best grasps are in "
-                        "force closure (and, with a scene, inside the reachable region); "
-                        "default 1; 0 = one chain like GraspIt")
-    p.add_argument("--approach-retry", action="store_true",
-                   help="move an admissible candidate that is not in force closure along the "
-                        "approach direction until just before contact and close the hand "
-                        "again (off by default: GraspIt's rule)")
+    p.add_argument("--restarts", type=non_negative_int, default=None,
+                   help="extra annealing rounds run while fewer than --best grasps are good "
+                        "(in force closure and, with a scene, reachable); default 3 with "
+                        "--select useful, else 1; 0 = one chain like GraspIt")
+    p.add_argument("--approach-retry", action=argparse.BooleanOptionalAction, default=None,
+                   help="close a candidate that is not in force closure again after moving "
+                        "it in along the approach direction, posture held and then with the "
+                        "hand open (default: on with --select useful, else off: GraspIt's "
+                        "rule)")
 
 
-def planner_config(args: argparse.Namespace) -> PlannerConfig:
-    """The :class:`PlannerConfig` of parsed :func:`add_planner_arguments` options."""
+def planner_config(args: argparse.Namespace, defaults: dict | None = None) -> PlannerConfig:
+    """The :class:`PlannerConfig` of parsed :func:`add_planner_arguments` options; options
+    left unset take ``defaults`` (e.g. a selection's settings), else PlannerConfig's."""
+    base = PlannerConfig(**(defaults or {}))
+    restarts = base.restarts if args.restarts is None else args.restarts
+    retry = base.approach_retry if args.approach_retry is None else args.approach_retry
     return PlannerConfig(steps=args.steps, seed=args.seed, schedule=SCHEDULES[args.schedule],
                          chains=args.chains, processes=args.processes, best_size=args.best,
-                         candidates=max(args.candidates, args.best), restarts=args.restarts,
-                         approach_retry=args.approach_retry)
+                         candidates=max(args.candidates, args.best), restarts=restarts,
+                         approach_retry=retry)

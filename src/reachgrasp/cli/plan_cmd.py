@@ -45,10 +45,13 @@ def _add_arguments(p: argparse.ArgumentParser) -> None:
                         "the default without a scene) or reachability (SA-Ours, sa-ours; the "
                         "default with one)")
     add_planner_arguments(p)
-    p.add_argument("--select", choices=["verified", "energy"], default="verified",
-                   help="with --scene: 'verified' (default) checks twice --best grasps by "
-                        "collision-aware IK and returns the reachable ones first; 'energy' "
-                        "returns the planner's order (the paper's method)")
+    p.add_argument("--select", choices=["useful", "verified", "energy"], default="useful",
+                   help="with --scene: 'useful' (default) checks each force-closure "
+                        "candidate by collision-aware IK while planning and returns the "
+                        "useful ones (reachable and in force closure) first; 'verified' "
+                        "checks twice --best grasps by IK after planning and returns the "
+                        "reachable ones first; 'energy' returns the planner's order (the "
+                        "paper's method)")
     p.add_argument("--table", action="store_true",
                    help="add a table top at the object's lowest point")
     p.add_argument("-o", "--output", default="grasps.json",
@@ -110,7 +113,7 @@ def _run_object(args: argparse.Namespace) -> int:
 
 def _run_scene(args: argparse.Namespace) -> int:
     from reachgrasp.grasping.energies import canonical_name
-    from reachgrasp.workspace.planning import plan_scene
+    from reachgrasp.workspace.planning import USEFUL_CONFIG, plan_scene
     from reachgrasp.workspace.prepare import prepare
     from reachgrasp.workspace.scene import load_scene
 
@@ -123,7 +126,8 @@ def _run_scene(args: argparse.Namespace) -> int:
         raise InputError(f"scene '{scene.name}' uses hand '{scene.hand}', not '{args.hand}'")
     energy = canonical_name(args.energy or "reachability")
     ps = prepare(scene, arm_rule=not args.no_arm_rule)
-    res = plan_scene(ps, energy=energy, embed=not args.no_embed, config=planner_config(args),
+    cfg = planner_config(args, USEFUL_CONFIG if args.select == "useful" else None)
+    res = plan_scene(ps, energy=energy, embed=not args.no_embed, config=cfg,
                      select=args.select)
     res.write_json(args.output)
     _plot(args, f"{scene.name} ({energy})", res.plan)
@@ -132,7 +136,8 @@ def _run_scene(args: argparse.Namespace) -> int:
         reach = sum(c.ik_reachable for c in res.checks)
         print(f"{scene.name}: {n} grasps ({energy}{', plain field' if args.no_embed else ''}),"
               f" {reach}/{n} reachable by IK, {100 * res.plan.force_closure_fraction:.0f}% "
-              f"force closure; planning {res.plan.seconds:.2f} s, verify "
+              f"force closure, {sum(res.useful)}/{n} useful; planning "
+              f"{res.plan.seconds:.2f} s, verify "
               f"{res.verify_seconds:.2f} s ({time.perf_counter() - t0:.1f} s total)"
               f" -> {args.output}", file=sys.stdout)
     return 0

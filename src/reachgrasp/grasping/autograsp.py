@@ -122,11 +122,14 @@ def autograsp_kernel(T_hand, d, closing, dstep, hand, world, q):
 
 @dataclass
 class AutograspResult:
-    """Hand closed until each link touched: DOF and joint values, and the real contacts."""
+    """Hand closed until each link touched: DOF and joint values, the real contacts, and the
+    hand ``pose`` (4x4, object frame) after closing: the given pose, moved along the jaw
+    axis when a centring DOF re-centred the hand on the object."""
 
     dofs: np.ndarray
     joints: np.ndarray
     contacts: list[Contact]
+    pose: np.ndarray
 
 
 def autograsp(hand, world: CollisionWorld, T_hand: np.ndarray, dofs: np.ndarray,
@@ -136,8 +139,12 @@ def autograsp(hand, world: CollisionWorld, T_hand: np.ndarray, dofs: np.ndarray,
 
     Each DOF advances in steps; when a link would penetrate, the step is bisected and the
     still-moving joints on the chain to that link stop (breakaway: a blocked proximal link
-    stops only its own joint, so the distal joint keeps closing). Contacts are reported per
-    touching link as up to ``max_points_per_link`` spread-out points of its contact patch.
+    stops only its own joint, so the distal joint keeps closing). A centring DOF (one motor,
+    two opposed jaws; :mod:`reachgrasp.grasping.hands`) then gets both jaws at their mean
+    value and the hand moved along the jaw axis by half their difference: each jaw stays
+    where it stopped in the object frame, the object is centred between them. Should the
+    moved hand collide, the grasp has no contacts. Contacts are reported per touching link
+    as up to ``max_points_per_link`` spread-out points of its contact patch.
     """
     d = np.clip(np.asarray(dofs, dtype=float).copy(), hand.dof_limits[:, 0], hand.dof_limits[:, 1])
     span = hand.dof_limits[:, 1] - hand.dof_limits[:, 0]
@@ -146,9 +153,19 @@ def autograsp(hand, world: CollisionWorld, T_hand: np.ndarray, dofs: np.ndarray,
     T_hand = np.ascontiguousarray(T_hand, dtype=float)
     autograsp_kernel(T_hand, d, np.asarray(hand.dof_closing, float), np.asarray(dstep, float),
                      hand.arrays, world.arrays, q)
-    contacts = real_contacts(hand, world, hand_link_poses(hand, T_hand, q), contact_tol,
+    T_out = T_hand.copy()
+    for c in hand.centring:
+        a, b = q[c.first], q[c.second]
+        shift, mean = 0.5 * (a - b), 0.5 * (a + b)
+        q[c.first] = q[c.second] = mean
+        jt = hand.joints[c.first]
+        d[c.dof] = np.clip((mean - jt.offset) / jt.ratio, *hand.dof_limits[c.dof])
+        T_out[:3, 3] += T_out[:3, :3] @ (shift * c.axis)
+    if hand.centring and not is_legal(hand, world, T_out, q):
+        return AutograspResult(d, q, [], T_out)
+    contacts = real_contacts(hand, world, hand_link_poses(hand, T_out, q), contact_tol,
                              max_points_per_link)
-    return AutograspResult(d, q, contacts)
+    return AutograspResult(d, q, contacts, T_out)
 
 
 def approach_to_contact(hand, world: CollisionWorld, T_hand: np.ndarray, q: np.ndarray,

@@ -76,7 +76,7 @@ def close_candidate(hand, world, T_hand: np.ndarray, dofs: np.ndarray, joints: n
     T = np.asarray(T_hand, dtype=float)
     ag = autograsp(hand, world, T, dofs, max_points_per_link=points_per_link)
     eps, vol = quality(ag.contacts)
-    plain = ClosedGrasp(T.copy(), ag.dofs, ag.joints, ag.contacts, eps, vol)
+    plain = ClosedGrasp(ag.pose, ag.dofs, ag.joints, ag.contacts, eps, vol)
     if not retry or eps > 0:
         return plain
     opened = open_dofs(hand, dofs)
@@ -95,8 +95,9 @@ def close_candidate(hand, world, T_hand: np.ndarray, dofs: np.ndarray, joints: n
         moved -= back
         ag = autograsp(hand, world, T2, d0, max_points_per_link=points_per_link)
         eps2, vol2 = quality(ag.contacts)
-        if eps2 > 0 and (keep is None or keep(T2)):
-            return ClosedGrasp(T2, ag.dofs, ag.joints, ag.contacts, eps2, vol2, moved, how)
+        if eps2 > 0 and (keep is None or keep(ag.pose)):
+            return ClosedGrasp(ag.pose, ag.dofs, ag.joints, ag.contacts, eps2, vol2, moved,
+                               how)
     return plain
 
 

@@ -11,12 +11,23 @@ File format (units metres and radians; see ``grasping/hands/*.yaml``)::
               sample_spacing?}]   # per-link override
     joints:  [{name, type: revolute|prismatic|fixed, parent, child, xyz, rpy, axis,
                dof, ratio, offset, limits}]      # joint = ratio * dof + offset
-    dofs:    [{name, limits, default, closing}]  # closing: +1/-1 autograsp direction, 0 held
+    dofs:    [{name, limits, default, closing, centring?}]  # closing: +1/-1 autograsp
+                                                 # direction, 0 held; centring: see below
     eigengrasps: {origin, vectors, limits?, max_jump?, closing}
     virtual_contacts: [{link, xyz, normal}]      # in the link frame, normal out of the link
 
 A joint's child frame is ``parent @ Trans(xyz) Rot(rpy) @ Motion(axis, q)``. Every problem in a
 file raises :class:`~reachgrasp.errors.ModelError` with a one-line message.
+
+``centring: true`` marks a DOF that drives two prismatic jaws on the root link moving in
+opposite directions along one axis with the same ratio and offset (one motor, both jaws
+close symmetrically, like the Fetch gripper). Autograsp then re-centres the hand on the
+object: the jaws stop where they touch, and the hand slides along the jaw axis until both
+joints have the same value (:func:`reachgrasp.grasping.autograsp.autograsp`).
+
+Joint order: :attr:`Hand.joints` (and every joint-value vector, ``joints`` in a grasps.json,
+with names :attr:`Hand.joint_names`) is the file's joints in topological order, parents
+before children, the file's order kept among joints whose parents are placed.
 """
 
 from __future__ import annotations
@@ -33,7 +44,8 @@ from reachgrasp.grasping.objects import MATERIALS
 from reachgrasp.grasping.sampling import surface_points
 from reachgrasp.transforms import axis_angle_to_matrix, pose_from_xyz_rpy
 
-__all__ = ["Hand", "HandLink", "HandJoint", "load_hand", "available_hands", "HANDS_DIR"]
+__all__ = ["Hand", "HandLink", "HandJoint", "Centring", "load_hand", "available_hands",
+           "HANDS_DIR"]
 
 HANDS_DIR = Path(__file__).parent / "hands"
 
@@ -67,6 +79,18 @@ class HandJoint:
     limits: np.ndarray
 
 
+@dataclass(frozen=True)
+class Centring:
+    """A centring DOF (see the module doc): ``dof`` drives jaw joints ``first`` and
+    ``second``; ``axis`` (3,) is the first jaw's motion direction in the root frame (the
+    second moves along ``-axis``)."""
+
+    dof: int
+    first: int
+    second: int
+    axis: np.ndarray
+
+
 @dataclass
 class Hand:
     """A hand description with its DOFs, eigengrasps and virtual contacts (see module doc)."""
@@ -89,6 +113,7 @@ class Hand:
     approach: np.ndarray
     mount: np.ndarray = field(default_factory=lambda: np.eye(4))
     source: str = ""
+    centring: list[Centring] = field(default_factory=list)
     #: the kernels' view of the hand (set by :func:`load_hand`)
     arrays: HandArrays = field(default=None, repr=False)  # type: ignore[assignment]
 
@@ -103,6 +128,11 @@ class Hand:
     @property
     def link_names(self) -> list[str]:
         return [lk.name for lk in self.links]
+
+    @property
+    def joint_names(self) -> list[str]:
+        """Names of :attr:`joints`, the order of every joint-value vector (see module doc)."""
+        return [j.name for j in self.joints]
 
     def link_index(self, name: str) -> int:
         for i, lk in enumerate(self.links):
@@ -240,6 +270,7 @@ def _build_hand(data, src: str, base: Path) -> Hand:
     ddef = np.array([float(d.get("default", lo))
                      for d, (lo, _) in zip(raw_dofs, dlim, strict=True)])
     dclose = np.array([float(np.sign(float(d.get("closing", 0)))) for d in raw_dofs])
+    dcentre = [bool(d.get("centring", False)) for d in raw_dofs]
 
     joints: list[HandJoint] = []
     child_seen: dict[int, int] = {}
@@ -339,13 +370,29 @@ def _build_hand(data, src: str, base: Path) -> Hand:
     mt = data.get("mount", {}) or {}
     mount = pose_from_xyz_rpy(_vec(src, "mount xyz", mt.get("xyz", [0, 0, 0]), 3),
                               _vec(src, "mount rpy", mt.get("rpy", [0, 0, 0]), 3))
+    centring = [_centring(src, joints, dof_names, i) for i, c in enumerate(dcentre) if c]
     hand = Hand(name=str(data["name"]), links=links, joints=joints, dof_names=dof_names,
                 dof_limits=dlim, dof_default=ddef, dof_closing=dclose, eigengrasps=E,
                 eg_origin=origin, eg_limits=elim, eg_max_jump=mj, eg_closing=closing,
                 vc_link=np.array(vl, dtype=np.int64), vc_point=np.array(vp),
-                vc_normal=np.array(vn), approach=A, mount=mount, source=src)
+                vc_normal=np.array(vn), approach=A, mount=mount, source=src,
+                centring=centring)
     hand.arrays = pack_hand(hand)
     return hand
+
+
+def _centring(src: str, joints: list[HandJoint], dof_names: list[str], dof: int) -> Centring:
+    """The :class:`Centring` of DOF ``dof``, checked against the rule of the module doc."""
+    jaws = [j for j, jt in enumerate(joints) if jt.dof == dof]
+    bad = f"{src}: centring DOF '{dof_names[dof]}' must drive two prismatic jaws"
+    if len(jaws) != 2 or any(joints[j].type != "prismatic" or joints[j].parent != 0
+                             for j in jaws):
+        raise ModelError(bad + " on the root link")
+    a, b = (joints[j] for j in jaws)
+    axis_a, axis_b = a.origin[:3, :3] @ a.axis, b.origin[:3, :3] @ b.axis
+    if np.dot(axis_a, axis_b) > -1 + 1e-6 or a.ratio != b.ratio or a.offset != b.offset:
+        raise ModelError(bad + " moving in opposite directions with one ratio and offset")
+    return Centring(dof, jaws[0], jaws[1], axis_a)
 
 
 def _frame_with_z(z: np.ndarray) -> np.ndarray:

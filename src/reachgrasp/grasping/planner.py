@@ -28,7 +28,7 @@ from reachgrasp.grasping.closing import close_candidate
 from reachgrasp.grasping.contacts import hand_mu
 from reachgrasp.grasping.energies import Energy, get_energy
 from reachgrasp.grasping.hands import Hand, load_hand
-from reachgrasp.grasping.objects import GraspObject, load_object
+from reachgrasp.grasping.objects import GraspObject, friction, load_object
 from reachgrasp.grasping.quality import epsilon_6d
 from reachgrasp.grasping.results import Grasp, PlanResult, PlanStats
 from reachgrasp.grasping.schedule import ANNEAL_DEFAULT, AnnealingSchedule
@@ -183,7 +183,10 @@ class GraspPlanner:
                             # CPU time per chain slot (exact for chains=1)
                             anneal_cpu_seconds=sum(c.cpu_seconds for c in chains) / cfg.chains,
                             candidates=len(cands),
-                            force_closure_fraction_lowest_energy=fc_plain))
+                            force_closure_fraction_lowest_energy=fc_plain),
+            hand_joint_names=self.hand.joint_names, hand_dof_names=list(self.hand.dof_names),
+            friction={lk.name: friction(lk.material, self.obj.material)
+                      for lk in self.hand.links})
 
     def _good(self, g: Grasp) -> bool:
         """In force closure and accepted by the verifier, or without one admissible to the
@@ -279,7 +282,7 @@ class GraspPlanner:
             return Grasp(pose_object=T, pose_world=self.context.object_pose_world @ T,
                          pregrasp_dofs=state.dofs.copy(), dofs=state.dofs.copy(),
                          joints=state.joints.copy(), energy=float(energy), epsilon=eps,
-                         volume=vol, contacts=[], terms=terms)
+                         volume=vol, contacts=[], terms=terms, surface=self.obj.surface)
         checked = self.verifier is not None
         retry = cfg.approach_retry and (checked or self.energy.admissible(terms))
 
@@ -288,13 +291,15 @@ class GraspPlanner:
 
         c = close_candidate(self.hand, self.world, state.pose_object, state.dofs,
                             state.joints, self._epsilon, cfg.contact_points, retry, keep)
-        if c.closing != "annealed":
+        if not np.array_equal(c.pose, state.pose_object):  # moved in, or re-centred
             terms = self.energy.rescore(terms, c.pose)
+        if c.closing != "annealed":
             terms["approach_m"] = c.approach_m
         return Grasp(pose_object=c.pose, pose_world=self.context.object_pose_world @ c.pose,
                      pregrasp_dofs=state.dofs.copy(), dofs=c.dofs, joints=c.joints,
                      energy=float(energy), epsilon=float(c.epsilon), volume=float(c.volume),
-                     contacts=c.contacts, terms=terms, closing=c.closing)
+                     contacts=c.contacts, terms=terms, closing=c.closing,
+                     surface=self.obj.surface)
 
     def _epsilon(self, contacts) -> tuple[float, float]:
         """6-D epsilon and volume of real contacts (-1, 0 without contacts)."""

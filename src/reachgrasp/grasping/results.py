@@ -29,7 +29,10 @@ class Grasp:
     real contacts (epsilon -1 when not force closure); ``terms``: energy terms (e.g. contact,
     potential) of the annealed state (of the closed pose after a retry, with ``approach_m``);
     ``closing``: how the hand was closed (``annealed``: where annealing left it, or a retry,
-    ``approach`` / ``open-approach``, see :mod:`reachgrasp.grasping.closing`).
+    ``approach`` / ``open-approach``, see :mod:`reachgrasp.grasping.closing`); ``surface``:
+    the object surface the grasp was planned on (:data:`~reachgrasp.grasping.objects.
+    SURFACES`). ``joints`` are in the hand's joint order (``PlanResult.hand_joint_names``),
+    ``dofs`` in its DOF order; contact normals point into the object.
     """
 
     pose_object: np.ndarray
@@ -43,6 +46,7 @@ class Grasp:
     contacts: list[Contact]
     terms: dict = field(default_factory=dict)
     closing: str = "annealed"
+    surface: str = ""
 
     @property
     def force_closure(self) -> bool:
@@ -60,6 +64,7 @@ class Grasp:
             "volume": float(self.volume),
             "terms": {k: float(v) for k, v in self.terms.items()},
             "closing": self.closing,
+            "surface": self.surface,
             "contacts": [c.to_dict() for c in self.contacts],
         }
 
@@ -94,7 +99,10 @@ class PlanResult:
     ``steps``: annealing steps per chain (k advanced); ``attempts``: steps tried including
     failed ones; ``evaluations``: neighbour states generated; ``seconds``: wall time of the
     whole run; ``anneal_seconds``: time in annealing; ``energy_trace``/``best_trace``: current and
-    best energy per step of the first chain; ``stats``: further counters.
+    best energy per step of the first chain; ``stats``: further counters;
+    ``hand_joint_names`` / ``hand_dof_names``: the order of each grasp's ``joints`` /
+    ``dofs``; ``friction``: Coulomb friction of each hand link against the object (the
+    ``mu`` of its contacts).
     """
 
     grasps: list[Grasp]
@@ -113,6 +121,9 @@ class PlanResult:
     energy_trace: np.ndarray
     best_trace: np.ndarray
     stats: PlanStats = field(default_factory=PlanStats)
+    hand_joint_names: list[str] = field(default_factory=list)
+    hand_dof_names: list[str] = field(default_factory=list)
+    friction: dict[str, float] = field(default_factory=dict)
 
     @property
     def force_closure_fraction(self) -> float:
@@ -135,6 +146,9 @@ class PlanResult:
             "energy": self.energy,
             "schedule": self.schedule,
             "force_closure_fraction": self.force_closure_fraction,
+            "hand_joint_names": list(self.hand_joint_names),
+            "hand_dof_names": list(self.hand_dof_names),
+            "friction": {k: float(v) for k, v in self.friction.items()},
             "grasps": [g.to_dict() for g in self.grasps],
         }
         d.update(self.stats.to_dict())

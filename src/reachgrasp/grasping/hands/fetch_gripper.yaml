@@ -1,6 +1,7 @@
 # Fetch parallel-jaw gripper (units: metres, radians). Root frame: gripper_link, whose
 # origin is the pad centre (tool point); approach along +x. Each finger travels 0..0.05 m
-# (opening 0..0.10 m); the single DOF is the travel of each finger.
+# (opening 0..0.10 m); the single DOF is the travel of each finger. One motor closes both
+# fingers symmetrically (centring: the object is re-centred between the pads).
 name: fetch_gripper
 root: gripper_link
 approach: {xyz: [-0.032, 0, 0], direction: [1, 0, 0]}
@@ -22,7 +23,7 @@ joints:
   - {name: l_gripper_finger_joint, type: prismatic, parent: gripper_link,
      child: l_gripper_finger_link, xyz: [0, -0.015425, 0], axis: [0, -1, 0], dof: fingers}
 dofs:
-  - {name: fingers, limits: [0.0, 0.05], default: 0.05, closing: -1}
+  - {name: fingers, limits: [0.0, 0.05], default: 0.05, closing: -1, centring: true}
 eigengrasps:
   origin: [0.025]
   closing: 0
