@@ -1,11 +1,17 @@
-"""The paper's Fig. 4: fraction of returned grasps that the arm can really reach.
+"""The paper's Fig. 4: fraction of returned grasps that the arm can really reach, and useful.
 
 For each robot (Fetch; Staubli-Barrett cell) and each of the 36 bundled scenes (4 objects x 9
 hard poses, 2 runtime obstacles each): SA-C&P (contacts and potential, no reachability),
 SA-Ours with the plain reachability field, and SA-Ours with the scene's table and obstacles
-embedded, at 2,500 ... 40,000 annealing steps, 20 grasps per run. Every returned grasp is
-checked by collision-aware IK in the full scene (never by the map). Prints the mean reachable
-fraction and planning time per method and step count, and draws a plot like Fig. 4.
+embedded (the paper's three, with GraspIt's closing), the IK-verified selection, and
+SA-Ours with obstacles in the ``useful`` selection (IK inside the planner, closing retries;
+reachgrasp's default), at 2,500 ... 40,000 annealing steps, 20 grasps per run. Every
+returned grasp is checked by collision-aware IK in the full scene (never by the map). A grasp
+is useful when that IK reaches it and it is in 6-D force closure (epsilon > 0 from its real
+contacts, GraspIt's friction table). Prints per method and step count the mean reachable,
+useful and force-closure fractions, the first useful grasp's rank (share of scenes where it is
+rank 1, and the median), and the median planning wall and CPU time; the plot shows the
+reachable and the useful fraction.
 
     python benchmarks/reachable_fraction.py            # full study
     python benchmarks/reachable_fraction.py --quick    # small subset, a few minutes
@@ -22,14 +28,16 @@ from pathlib import Path
 import numpy as np
 
 from reachgrasp.grasping.planner import PlannerConfig
-from reachgrasp.workspace.planning import plan_scene
+from reachgrasp.workspace.planning import USEFUL_CONFIG, plan_scene
 from reachgrasp.workspace.prepare import prepare
 from reachgrasp.workspace.scene import bundled_scenes, load_scene
 
-METHODS = [("SA-C&P", "contact_potential", True, "energy"),
-           ("SA-Ours", "reachability", False, "energy"),
-           ("SA-Ours+obstacles", "reachability", True, "energy"),
-           ("SA-Ours+obst+IK-select", "reachability", True, "verified")]
+# label, energy, embedded, selection, planner settings (None: the paper's, from the options)
+METHODS = [("SA-C&P", "contact_potential", True, "energy", None),
+           ("SA-Ours", "reachability", False, "energy", None),
+           ("SA-Ours+obstacles", "reachability", True, "energy", None),
+           ("SA-Ours+obst+IK-select", "reachability", True, "verified", None),
+           ("SA-Ours+obst useful", "reachability", True, "useful", USEFUL_CONFIG)]
 PAPER = {"fetch": {"SA-C&P": 0.482, "SA-Ours": 0.843, "SA-Ours+obstacles": 0.957},
          "staubli_barrett": {"SA-C&P": 0.188, "SA-Ours": 0.502, "SA-Ours+obstacles": 0.861}}
 
@@ -43,15 +51,20 @@ def main():
     ap.add_argument("--quick", action="store_true", help="4 scenes per robot, 10,000 steps")
     ap.add_argument("--out", default="reachable_fraction")
     ap.add_argument("--rows", help="table and plot from a previous run's JSON, no planning")
-    ap.add_argument("--restarts", type=int, default=1, help="planner restart rounds")
+    ap.add_argument("--restarts", type=int, default=1,
+                    help="planner restart rounds of the paper's methods")
     ap.add_argument("--approach-retry", action="store_true",
-                    help="the planner's approach retry (PlannerConfig.approach_retry)")
+                    help="the closing retries (PlannerConfig.approach_retry) in the paper's "
+                         "methods")
+    ap.add_argument("--methods", nargs="+", default=None,
+                    help="labels of the methods to run (default: all)")
     args = ap.parse_args()
     if args.quick:
         args.scenes, args.steps = 4, [10000]
     names = [n for n in bundled_scenes() if not n.endswith("/crowded")]
     rows = json.loads(Path(args.rows).read_text()) if args.rows else []
-    cfg = PlannerConfig(restarts=args.restarts, approach_retry=args.approach_retry)
+    paper_cfg = dict(restarts=args.restarts, approach_retry=args.approach_retry)
+    methods = [m for m in METHODS if args.methods is None or m[0] in args.methods]
     if args.rows:
         args.robots = list(dict.fromkeys(r["robot"] for r in rows))
         args.steps = sorted({r["steps"] for r in rows})
@@ -62,30 +75,35 @@ def main():
             0, len(mine) - 1, args.scenes).round().astype(int)]
         for si, name in enumerate(pick):
             ps = prepare(load_scene(name))
-            for label, energy, embed, select in METHODS:
+            for label, energy, embed, select, settings in methods:
+                cfg = PlannerConfig(**(paper_cfg if settings is None else settings))
                 for steps in args.steps:
-                    t = time.perf_counter()
+                    t, c = time.perf_counter(), time.process_time()
                     res = plan_scene(ps, energy=energy, embed=embed, steps=steps,
                                      seed=args.seed + si, select=select, config=cfg)
                     rows.append(dict(robot=robot, scene=name, method=label, steps=steps,
                                      reachable=res.reachable_fraction,
+                                     useful=res.useful_fraction,
+                                     first_useful_rank=res.first_useful_rank,
                                      n=len(res.grasps),
-                                     force_closure=float(np.mean([g.force_closure
-                                                                  for g in res.grasps]))
-                                     if res.grasps else 0.0,
+                                     force_closure=res.plan.force_closure_fraction,
                                      plan_seconds=res.plan.seconds,
+                                     cpu_seconds=time.process_time() - c,
                                      total_seconds=time.perf_counter() - t))
                     r = rows[-1]
                     print(f"{name:28} {label:22} {steps:6d} reachable {r['reachable']:.2f} "
-                          f"fc {r['force_closure']:.2f} plan {r['plan_seconds']:.2f} s",
+                          f"useful {r['useful']:.2f} fc {r['force_closure']:.2f} first "
+                          f"{r['first_useful_rank']} plan {r['plan_seconds']:.2f} s",
                           flush=True)
     out = Path(args.out)
     if not args.rows:
         out.with_suffix(".json").write_text(json.dumps(rows, indent=1))
-    print(f"\n{'robot':16} {'method':18} {'steps':>6} {'scenes':>6} {'reachable':>9} "
-          f"{'paper@10K':>9} {'force cl.':>9} {'plan s (median)':>15}")
+    print(f"\n{'robot':16} {'method':22} {'steps':>6} {'scenes':>6} {'reachable':>9} "
+          f"{'paper@10K':>9} {'useful':>7} {'force cl.':>9} {'rank 1':>6} {'rank med':>8} "
+          f"{'plan s':>6} {'cpu s':>6} (medians)")
+    labels = list(dict.fromkeys([m[0] for m in METHODS] + [r["method"] for r in rows]))
     for robot in args.robots:
-        for label, *_ in METHODS:
+        for label in labels:
             for steps in args.steps:
                 sel = [r for r in rows if r["robot"] == robot and r["method"] == label
                        and r["steps"] == steps]
@@ -93,34 +111,48 @@ def main():
                     continue
                 paper = PAPER[robot].get(label, float("nan")) if steps == 10000 else \
                     float("nan")
+                ranks = [r.get("first_useful_rank") for r in sel]
+                med = np.median([x if x is not None else np.inf for x in ranks])
                 print(f"{robot:16} {label:22} {steps:6d} {len(sel):6d} "
-                      f"{np.mean([r['reachable'] for r in sel]):9.3f} {paper:9.3f} "
-                      f"{np.mean([r['force_closure'] for r in sel]):9.3f} "
-                      f"{np.median([r['plan_seconds'] for r in sel]):15.2f}")
+                      f"{_mean(sel, 'reachable'):9.3f} {paper:9.3f} "
+                      f"{_mean(sel, 'useful'):7.3f} {_mean(sel, 'force_closure'):9.3f} "
+                      f"{np.mean([x == 1 for x in ranks]):6.2f} {med:8.1f} "
+                      f"{np.median([r['plan_seconds'] for r in sel]):6.2f} "
+                      f"{np.median([r.get('cpu_seconds', np.nan) for r in sel]):6.2f}")
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, len(args.robots), figsize=(6 * len(args.robots), 4),
+    fig, axes = plt.subplots(2, len(args.robots), figsize=(6 * len(args.robots), 8),
                              squeeze=False)
-    for ax, robot in zip(axes[0], args.robots, strict=True):
-        for label, *_ in METHODS:
-            ys = [np.mean([r["reachable"] for r in rows if r["robot"] == robot
-                           and r["method"] == label and r["steps"] == s]) for s in args.steps]
-            ax.plot(args.steps, ys, "o-", label=label)
-        ax.set_xscale("log")
-        ax.set_xticks(args.steps, [f"{s:,}" for s in args.steps])
-        ax.minorticks_off()
-        ax.set_ylim(0, 1.02)
-        ax.set_xlabel("annealing steps")
-        ax.set_ylabel("fraction of returned grasps reachable (true IK)")
-        ax.set_title(robot)
-        ax.grid(alpha=0.3)
-        ax.legend()
+    what = [("reachable", "reachable (true IK)"),
+            ("useful", "useful (true IK and 6-D force closure)")]
+    for row, (key, text) in zip(axes, what, strict=True):
+        for ax, robot in zip(row, args.robots, strict=True):
+            for label in labels:
+                ys = [_mean([r for r in rows if r["robot"] == robot and r["method"] == label
+                             and r["steps"] == s], key) for s in args.steps]
+                if not np.all(np.isnan(ys)):
+                    ax.plot(args.steps, ys, "o-", label=label)
+            ax.set_xscale("log")
+            ax.set_xticks(args.steps, [f"{s:,}" for s in args.steps])
+            ax.minorticks_off()
+            ax.set_ylim(0, 1.02)
+            ax.set_xlabel("annealing steps")
+            ax.set_ylabel(f"fraction of returned grasps {text}")
+            ax.set_title(robot)
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(out.with_suffix(".png"), dpi=110)
     print(f"plot -> {out.with_suffix('.png')}, rows -> {out.with_suffix('.json')}")
+
+
+def _mean(rows: list[dict], key: str) -> float:
+    """Mean of ``key`` over the rows that have it (nan when none do)."""
+    vals = [r[key] for r in rows if r.get(key) is not None]
+    return float(np.mean(vals)) if vals else float("nan")
 
 
 if __name__ == "__main__":

@@ -18,12 +18,18 @@ def test_plan_and_rank_cli(tmp_path, coarse_reach, capsys):
                  "-o", str(out), "--quiet"]) == 0
     d = json.loads(out.read_text())
     assert d["energy"] == "reachability" and d["scene"] == "test/one"
-    assert d["selection"] == "verified"
-    flags = [g["ik_reachable"] for g in d["grasps"]]
-    assert flags == sorted(flags, reverse=True)  # reachable grasps first
+    assert d["selection"] == "useful"
+    useful = [g["ik_reachable"] and g["epsilon"] > 0 for g in d["grasps"]]
+    assert useful == sorted(useful, reverse=True)  # useful grasps first
+    assert d["first_useful_rank"] == (useful.index(True) + 1 if any(useful) else None)
+    assert d["hand_joint_names"][0] == "r_gripper_finger_joint"
+    assert d["hand_dof_names"] == ["fingers"] and d["object"]["surface"] == "shape"
+    assert d["friction"]["r_gripper_finger_link"] == 1.0
     g = d["grasps"][0]
-    for key in ("pose_robot", "sdf", "ik_reachable", "q", "joint_names", "pose_object"):
+    for key in ("pose_robot", "sdf", "ik_reachable", "q", "joint_names", "pose_object",
+                "closing", "surface"):
         assert key in g
+    assert len(g["joints"]) == len(d["hand_joint_names"])
     ranked = tmp_path / "ranked.json"
     assert main(["rank", str(out), "--scene", str(scene), "--verify", "-o", str(ranked),
                  "--quiet"]) == 0

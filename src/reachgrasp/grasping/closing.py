@@ -83,11 +83,12 @@ def close_candidate(hand, world, T_hand: np.ndarray, dofs: np.ndarray, joints: n
     tries = [("approach", dofs, joints, APPROACH_MAX),
              ("open-approach", opened, hand.joint_values(opened), OPEN_APPROACH_MAX)]
     for how, d0, q0, reach in tries:
-        start, back = T, 0.0
+        start: np.ndarray | None = T
+        back = 0.0
         if how == "open-approach":
             start, back = _legal_start(hand, world, T, q0)
-            if start is None:
-                continue
+        if start is None:
+            continue
         T2, moved = approach_to_contact(hand, world, start, q0, step=APPROACH_STEP,
                                         max_distance=reach)
         if how == "approach" and moved <= 0:

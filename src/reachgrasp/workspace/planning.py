@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from typing import Any
 
 import numpy as np
 
@@ -41,7 +42,7 @@ __all__ = ["plan_scene", "SELECTIONS", "USEFUL_CONFIG", "USEFUL_OFFSET", "TruthC
 
 SELECTIONS = ("useful", "energy", "verified")
 #: planner settings of the ``useful`` selection when no ``config`` is given
-USEFUL_CONFIG = {"approach_retry": True, "restarts": 3}
+USEFUL_CONFIG: dict[str, Any] = {"approach_retry": True, "restarts": 3}
 #: the reachability energy's SDF offset in the ``useful`` selection (the paper's energy)
 USEFUL_OFFSET = 0.0
 
