@@ -12,8 +12,8 @@ from reachgrasp.workspace.planning import plan_scene
 
 
 def test_sa_ours_finds_reachable_grasps_and_truth_is_real(prepared):
-    ours = plan_scene(prepared, energy="reachability", steps=3000, seed=1)
-    cp = plan_scene(prepared, energy="contact_potential", steps=3000, seed=1)
+    ours = plan_scene(prepared, energy="reachability", steps=3000, seed=1, select="energy")
+    cp = plan_scene(prepared, energy="contact_potential", steps=3000, seed=1, select="energy")
     sdf_ours = np.mean([c.sdf for c in ours.checks])
     sdf_cp = np.mean([c.sdf for c in cp.checks])
     assert sdf_ours > sdf_cp
@@ -73,3 +73,25 @@ def test_the_hand_misses_the_robots_fixtures():
                 P = lk.points @ T[:3, :3].T + T[:3, 3]
                 deepest = min(deepest, float(table.signed_distance(P).min()))
     assert deepest > -0.002  # within the legality tolerance and contact slack
+
+
+def test_useful_selection_checks_candidates_inside_the_planner(prepared):
+    """The default selection: useful grasps (IK-reachable and in force closure) first, the
+    IK answers real (FK reaches the link pose, no collision), the rank of the first useful
+    grasp and each grasp's closing in the JSON form."""
+    res = plan_scene(prepared, steps=2000, seed=3)
+    assert res.selection == "useful"
+    u = res.useful
+    assert any(u) and u == sorted(u, reverse=True)
+    assert res.first_useful_rank == 1
+    model = prepared.robot.model
+    for g, c in zip(res.grasps, res.checks, strict=True):
+        np.testing.assert_allclose(c.pose_robot, prepared.scene.object_pose @ g.pose_object
+                                   @ prepared.hand_to_link, atol=1e-9)
+        if c.ik_reachable:
+            F = forward_kinematics(model, c.q)
+            assert np.linalg.norm(F[:3, 3] - c.pose_robot[:3, 3]) <= 1e-3
+            assert not prepared.collision.in_collision(c.q)
+    d = res.to_dict()
+    assert d["first_useful_rank"] == 1 and d["selection"] == "useful"
+    assert {g["closing"] for g in d["grasps"]} <= {"annealed", "approach", "open-approach"}

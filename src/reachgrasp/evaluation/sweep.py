@@ -17,18 +17,20 @@ where or in which group it ran.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import time
 from collections import OrderedDict
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import asdict, dataclass, field
+from typing import Any
 
 import numpy as np
 
 from reachgrasp.executors import LocalPool, Pool
 from reachgrasp.grasping.planner import PlannerConfig
 from reachgrasp.reachability.storage import ReachabilityMap
-from reachgrasp.workspace.planning import plan_scene
+from reachgrasp.workspace.planning import USEFUL_CONFIG, plan_scene
 from reachgrasp.workspace.prepare import PreparedScene, prepare
 from reachgrasp.workspace.scene import load_scene
 
@@ -38,19 +40,31 @@ __all__ = ["Method", "FIG4_METHODS", "SweepTask", "SweepRow", "SweepRunner", "lo
 
 @dataclass(frozen=True)
 class Method:
-    """A planning method: energy name, whether the scene is embedded in the map, selection."""
+    """A planning method: energy name, whether the scene is embedded in the map, selection,
+    and planner settings of its own (``(name, value)`` pairs over the task's configuration;
+    empty: the task's configuration as it is)."""
 
     label: str
     energy: str
     embed: bool
     select: str = "energy"
+    settings: tuple[tuple[str, Any], ...] = ()
+
+    def config(self, base: PlannerConfig | None) -> PlannerConfig | None:
+        """The planner configuration of a run: ``base`` with this method's settings."""
+        if not self.settings:
+            return base
+        return dataclasses.replace(base or PlannerConfig(), **dict(self.settings))
 
 
-#: The methods of the paper's Fig. 4, plus the IK-checked selection.
+#: The methods of the paper's Fig. 4 (GraspIt's closing, the paper's order), the IK-checked
+#: selection, and reachgrasp's default: the useful selection with its own planner settings.
 FIG4_METHODS = (Method("SA-C&P", "contact_potential", True),
                 Method("SA-Ours", "reachability", False),
                 Method("SA-Ours+obstacles", "reachability", True),
-                Method("SA-Ours+obst+IK-select", "reachability", True, "verified"))
+                Method("SA-Ours+obst+IK-select", "reachability", True, "verified"),
+                Method("SA-Ours+obst useful", "reachability", True, "useful",
+                       tuple(USEFUL_CONFIG.items())))
 
 
 @dataclass(frozen=True)
@@ -67,9 +81,11 @@ class SweepTask:
 @dataclass
 class SweepRow:
     """Outcome of one task. ``reachable``: fraction of the returned grasps that the truth IK
-    reaches; ``force_closure``: fraction in force closure; ``energies`` / ``ik_reachable``: per
-    grasp, in the returned order; ``digest``: hash of every grasp's poses, DOFs and energy.
-    Rows compare equal when everything but the timings (seconds) is equal."""
+    reaches; ``force_closure``: fraction in force closure; ``useful``: fraction both;
+    ``first_useful_rank``: 1-based position of the first useful grasp (None: none);
+    ``energies`` / ``ik_reachable``: per grasp, in the returned order; ``digest``: hash of
+    every grasp's poses, DOFs and energy. Rows compare equal when everything but the timings
+    (wall and CPU seconds) is equal."""
 
     robot: str
     scene: str
@@ -79,11 +95,14 @@ class SweepRow:
     reachable: float
     n: int
     force_closure: float
+    useful: float
+    first_useful_rank: int | None
     energies: list[float]
     ik_reachable: list[bool]
     digest: str
     plan_seconds: float = field(compare=False)
     total_seconds: float = field(compare=False)
+    cpu_seconds: float = field(compare=False, default=float("nan"))
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -151,20 +170,23 @@ class SweepRunner:
         return [self(t) for t in tasks]
 
     def __call__(self, task: SweepTask) -> SweepRow:
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         ps = self.prepared(task.scene)
         m = task.method
         res = plan_scene(ps, energy=m.energy, embed=m.embed, steps=task.steps, seed=task.seed,
-                         select=m.select, config=task.config)
+                         select=m.select, config=m.config(task.config))
         ik = [bool(c.ik_reachable) for c in res.checks]
         fc = [bool(g.force_closure) for g in res.grasps]
         return SweepRow(robot=ps.scene.robot, scene=task.scene, method=m.label,
                         steps=task.steps, seed=task.seed,
                         reachable=float(np.mean(ik)) if ik else 0.0, n=len(res.grasps),
                         force_closure=float(np.mean(fc)) if fc else 0.0,
+                        useful=float(res.useful_fraction),
+                        first_useful_rank=res.first_useful_rank,
                         energies=[float(g.energy) for g in res.grasps], ik_reachable=ik,
                         digest=_digest(res.grasps), plan_seconds=float(res.plan.seconds),
-                        total_seconds=time.perf_counter() - t)
+                        total_seconds=time.perf_counter() - t,
+                        cpu_seconds=time.process_time() - c)
 
 
 def sweep_tasks(scenes: Sequence[str], methods: Sequence[Method], steps: Sequence[int],
