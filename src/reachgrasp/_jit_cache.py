@@ -6,16 +6,27 @@ compiled, :func:`configure` points numba's cache at
 ``$REACHGRASP_CACHE/numba/<copy>-<key>`` (default ``~/.cache/reachgrasp``): ``copy`` hashes
 the package's own path (a second clone, a ``git worktree`` or a release beside a dev checkout
 each get their own), ``key`` the path, size and modification time of every module. Only the
-older keys of the same copy are removed, never another copy's kernels. A user-set
+older keys of the same copy are removed, never another copy's kernels, and never a key that
+a running process still uses: each process holds a shared ``flock`` on its directory for
+its lifetime, and a directory is removed only under an exclusive one. A user-set
 ``NUMBA_CACHE_DIR`` is respected.
 """
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import os
 import shutil
 from pathlib import Path
+
+try:
+    import fcntl
+except ImportError:  # pragma: no cover - not POSIX
+    fcntl = None  # type: ignore[assignment]
+
+#: The directory this process uses, kept open (and share-locked) until the process exits.
+_held: dict[str, int] = {}
 
 
 def source_key(root: Path) -> str:
@@ -45,10 +56,44 @@ def configure() -> str | None:
         d.mkdir(parents=True, exist_ok=True)
     except OSError:
         return None  # read-only home: numba's default (__pycache__) stays in use
+    _hold(d)
     for old in base.glob(f"{copy}-*"):
         if old.is_dir() and old != d:
-            shutil.rmtree(old, ignore_errors=True)
+            _remove_unused(old)
     import numba
 
     setattr(numba.config, "CACHE_DIR", str(d))  # noqa: B010 (untyped numba config)
     return str(d)
+
+
+def _hold(d: Path) -> None:
+    """Share-lock ``d`` for the rest of this process (a pruner skips it meanwhile)."""
+    if fcntl is None or str(d) in _held:
+        return
+    try:
+        fd = os.open(d, os.O_RDONLY)
+        fcntl.flock(fd, fcntl.LOCK_SH)
+    except OSError:
+        return
+    _held[str(d)] = fd
+
+
+def _remove_unused(old: Path) -> bool:
+    """Remove a stale key directory unless a running process holds it; True if removed."""
+    if fcntl is None:  # pragma: no cover - not POSIX
+        shutil.rmtree(old, ignore_errors=True)
+        return True
+    try:
+        fd = os.open(old, os.O_RDONLY)
+    except OSError:
+        return False
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            return False  # in use by a process that imported the older source
+        shutil.rmtree(old, ignore_errors=True)
+        return True
+    finally:
+        with contextlib.suppress(OSError):
+            os.close(fd)

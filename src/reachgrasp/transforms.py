@@ -30,8 +30,16 @@ __all__ = [
 
 
 def check_finite(name: str, value: np.ndarray) -> np.ndarray:
-    """Return ``value`` as a float array or raise :class:`InputError` if it holds NaN/inf."""
-    arr = np.asarray(value, dtype=float)
+    """Return ``value`` as a float array or raise :class:`InputError` if it is not real
+    numbers (a string, a mapping, a ragged list, complex values) or holds NaN/inf."""
+    if isinstance(value, np.ndarray) and value.dtype.kind == "c":
+        raise InputError(f"{name} must be real numbers, got complex values")
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        text = repr(value)
+        text = text if len(text) <= 40 else text[:37] + "..."
+        raise InputError(f"{name} must be numbers, got {text}") from None
     if not np.all(np.isfinite(arr)):
         raise InputError(f"{name} contains NaN or infinite values")
     return arr

@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 
 import numpy as np
-import pytest
 from scene_helpers import scene_file
 
 from reachgrasp.cli import main
@@ -67,11 +66,9 @@ def test_cli_errors_are_one_line(capsys):
     err = capsys.readouterr().err
     assert err.startswith("reachgrasp: error:") and err.count("\n") == 1
     assert main(["plan", "--object", "cylinder:x:1", "-o", "/tmp/x.json"]) == 2
-    with pytest.raises(SystemExit):
-        main(["plan", "--object", "mug", "--steps", "0"])
+    assert main(["plan", "--object", "mug", "--steps", "0"]) == 2
 
 
 def test_cli_rejects_negative_restarts(capsys):
-    with pytest.raises(SystemExit):
-        main(["plan", "--object", "mug", "--restarts", "-3"])
+    assert main(["plan", "--object", "mug", "--restarts", "-3"]) == 2
     assert "must not be negative" in capsys.readouterr().err

@@ -2,25 +2,44 @@
 
 Each command group lives in its own module exposing ``register(subparsers)``; the
 module adds its sub-parser and sets ``func`` (called with the parsed namespace, returning
-an exit code). Project errors are printed as one line on stderr with exit code 2.
+an exit code). Project errors, argument errors and the operating system's refusals (a full
+disk, a file vanished) are printed as one line on stderr with exit code 2.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
 
 from reachgrasp.errors import ReachgraspError
+
+#: Values that are numbers, not options: -1, -1.5, -.5, -1e-2, -1E+19, -inf, -nan. argparse's
+#: own pattern knows no exponent, so ``--xyz -1e-2 0 0`` was read as an unknown option.
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$",
+                              re.IGNORECASE)
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse with the project's conventions: any negative number is a value (no option
+    of ours looks like one), and an error is one line on stderr with exit code 2."""
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = _NEGATIVE_NUMBER
+
+    def error(self, message: str):  # type: ignore[override]
+        text = " ".join(str(message).split())
+        self.exit(2, f"{self.prog}: error: {text} (see '{self.prog} --help')\n")
+
 
 #: Modules (under reachgrasp.cli) that contribute commands, in help order.
 COMMAND_MODULES = ["demo_cmd", "robots_cmd", "reach_cmd", "plan_cmd", "scene_cmd"]
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
-        prog="reachgrasp", description="Workspace-aware online grasp planning."
-    )
+    parser = Parser(prog="reachgrasp", description="Workspace-aware online grasp planning.")
     sub = parser.add_subparsers(dest="command", required=True)
     for name in COMMAND_MODULES:
         importlib.import_module(f"reachgrasp.cli.{name}").register(sub)
@@ -29,15 +48,30 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # --help (0) or a bad argument (2, one line already printed)
+        return exc.code if isinstance(exc.code, int) else 2
     try:
         return int(args.func(args) or 0)
     except ReachgraspError as exc:
-        print(f"reachgrasp: error: {exc}", file=sys.stderr)
+        print(f"reachgrasp: error: {_one_line(str(exc))}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # the system refused (disk full, permissions changed meanwhile)
+        where = f": {exc.filename}" if getattr(exc, "filename", None) else ""
+        print(f"reachgrasp: error: {exc.strerror or type(exc).__name__}{where}",
+              file=sys.stderr)
+        return 2
+    except MemoryError:
+        print("reachgrasp: error: out of memory", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("reachgrasp: interrupted", file=sys.stderr)
         return 130
+
+
+def _one_line(text: str) -> str:
+    return " ".join(text.split()) or "unknown error"
 
 
 if __name__ == "__main__":  # pragma: no cover

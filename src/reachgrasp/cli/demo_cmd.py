@@ -13,13 +13,15 @@ from pathlib import Path
 
 import numpy as np
 
+from reachgrasp.cli.options import limited
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("demo", help="end-to-end demo on the bundled Fetch")
     p.add_argument("--out", default="reachgrasp-demo", help="output folder")
     p.add_argument("--grid", default="fetch-paper", help="reachability grid preset")
     p.add_argument("--rebuild", action="store_true", help="rebuild the map even if present")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=limited("seed"), default=0)
     p.set_defaults(func=cmd_demo)
 
 

@@ -1,33 +1,85 @@
-"""Command-line options shared by the planning commands, and the planner configuration built
-from them (the one place that turns arguments into a :class:`PlannerConfig`)."""
+"""Command-line option types and the planner options, and the planner configuration built
+from them (the one place that turns arguments into a :class:`PlannerConfig`).
+
+The types refuse a bad value while the arguments are parsed (one line, exit code 2), before
+any work: integers within a stated range, finite real numbers, positive ones.
+"""
 
 from __future__ import annotations
 
 import argparse
+import math
+from collections.abc import Callable
 
-from reachgrasp.grasping.planner import PlannerConfig
+from reachgrasp.grasping.planner import LIMITS, PlannerConfig
 from reachgrasp.grasping.schedule import SCHEDULES
 
-__all__ = ["positive_int", "non_negative_int", "add_planner_arguments", "planner_config"]
+__all__ = ["positive_int", "non_negative_int", "int_in", "limited", "real", "coordinate",
+           "positive_real",
+           "non_negative_real", "add_planner_arguments", "planner_config"]
 
 
-def positive_int(text: str) -> int:
-    """argparse type: an integer >= 1."""
+def _int(text: str) -> int:
     try:
-        v = int(text)
+        return int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"not an integer: {text}") from None
-    if v < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1: {text}")
+
+
+def int_in(lo: int, hi: int | None = None, unit: str = "") -> Callable[[str], int]:
+    """argparse type: an integer in ``[lo, hi]`` (``hi`` None: no upper limit)."""
+    def parse(text: str) -> int:
+        v = _int(text)
+        if v < lo:
+            raise argparse.ArgumentTypeError(f"must not be negative: {text}" if lo == 0
+                                             else f"must be at least {lo:,}: {text}")
+        if hi is not None and v > hi:
+            raise argparse.ArgumentTypeError(f"{v:,} is above the limit {hi:,}{unit}")
+        return v
+    parse.__name__ = "integer"
+    return parse
+
+
+def limited(name: str) -> Callable[[str], int]:
+    """argparse type for the :class:`PlannerConfig` field ``name`` (its :data:`LIMITS`)."""
+    return int_in(*LIMITS[name])
+
+
+positive_int = int_in(1)
+non_negative_int = int_in(0)
+
+
+def real(text: str) -> float:
+    """argparse type: a finite real number (``1e-2``, ``-3``; not ``nan`` or ``inf``)."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text}") from None
+    if not math.isfinite(v):
+        raise argparse.ArgumentTypeError(f"must be a finite number: {text}")
     return v
 
 
-def non_negative_int(text: str) -> int:
-    """argparse type: an integer >= 0."""
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not an integer: {text}") from None
+def coordinate(text: str) -> float:
+    """argparse type: a finite number within +-1e6 (a pose coordinate, metres or radians;
+    :data:`reachgrasp.reachability.grid.COORD_LIMIT`)."""
+    v = real(text)
+    if abs(v) > 1e6:
+        raise argparse.ArgumentTypeError(f"{text} is beyond +-1e6 (metres or radians)")
+    return v
+
+
+def positive_real(text: str) -> float:
+    """argparse type: a finite number > 0."""
+    v = real(text)
+    if v <= 0:
+        raise argparse.ArgumentTypeError(f"must be positive: {text}")
+    return v
+
+
+def non_negative_real(text: str) -> float:
+    """argparse type: a finite number >= 0."""
+    v = real(text)
     if v < 0:
         raise argparse.ArgumentTypeError(f"must not be negative: {text}")
     return v
@@ -35,24 +87,26 @@ def non_negative_int(text: str) -> int:
 
 def add_planner_arguments(p: argparse.ArgumentParser) -> None:
     """The annealing planner's options (steps, seed, chains, schedule, selection sizes)."""
-    p.add_argument("--steps", type=positive_int, default=10000,
-                   help="annealing steps per chain (default 10000)")
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
-    p.add_argument("--chains", type=positive_int, default=1,
-                   help="independent chains, seeds seed..seed+n-1 (default 1)")
-    p.add_argument("--processes", type=positive_int, default=None,
+    p.add_argument("--steps", type=limited("steps"), default=10000,
+                   help="annealing steps per chain (default 10000; at most 10,000,000)")
+    p.add_argument("--seed", type=limited("seed"), default=0,
+                   help="random seed, 0 .. 2^32-1 (default 0)")
+    p.add_argument("--chains", type=limited("chains"), default=1,
+                   help="independent chains, seeds seed..seed+n-1 (default 1; at most 256)")
+    p.add_argument("--processes", type=limited("processes"), default=None,
                    help="worker processes for the chains (default: min(chains, cpus))")
     p.add_argument("--schedule", choices=sorted(SCHEDULES), default="default",
                    help="GraspIt annealing parameter set (default ANNEAL_DEFAULT)")
-    p.add_argument("--best", type=positive_int, default=20, help="grasps returned (default 20)")
-    p.add_argument("--candidates", type=positive_int, default=80,
+    p.add_argument("--best", type=int_in(1, 1000), default=20,
+                   help="grasps returned (default 20; at most 1,000)")
+    p.add_argument("--candidates", type=int_in(1, 10_000), default=80,
                    help="annealed states kept and autograsped (in energy order, until --best "
-                        "are in force closure) before picking --best (default 80; equal to "
-                        "--best for GraspIt's plain rule)")
-    p.add_argument("--restarts", type=non_negative_int, default=1,
+                        "are in force closure) before picking --best (default 80, at most "
+                        "10,000; equal to --best for GraspIt's plain rule)")
+    p.add_argument("--restarts", type=limited("restarts"), default=1,
                    help="extra annealing rounds run while fewer than --best grasps are in "
                         "force closure (and, with a scene, inside the reachable region); "
-                        "default 1; 0 = one chain like GraspIt")
+                        "default 1, at most 100; 0 = one chain like GraspIt")
     p.add_argument("--approach-retry", action="store_true",
                    help="move an admissible candidate that is not in force closure along the "
                         "approach direction until just before contact and close the hand "

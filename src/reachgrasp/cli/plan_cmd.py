@@ -16,9 +16,9 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from pathlib import Path
 
 from reachgrasp.cli.options import add_planner_arguments, planner_config
+from reachgrasp.cli.outputs import check_outputs, check_picture
 from reachgrasp.errors import InputError
 
 __all__ = ["register", "run"]
@@ -66,8 +66,8 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.output and Path(args.output).is_dir():
-        raise InputError(f"output {args.output} is a directory")
+    check_outputs(args.output, args.plot_energy)
+    check_picture(args.plot_energy, "--plot-energy")
     if args.scene is not None:
         if args.object is not None:
             raise InputError("give either --scene or --object, not both")

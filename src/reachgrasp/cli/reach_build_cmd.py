@@ -1,11 +1,19 @@
-"""``reachgrasp reach build``: offline reachability map build (progress bar, resumable)."""
+"""``reachgrasp reach build``: offline reachability map build (progress bar, resumable).
+
+The output is checked before the build starts. Two builds of the same ``-o`` at once do the
+work once: the second waits on the first's lock and, if the map it wrote is the one asked
+for (robot model, grid, seed, SDF), loads and reports it instead of building again.
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
 import shutil
+import sys
 from pathlib import Path
+
+from reachgrasp.cli.options import int_in, limited, positive_real
 
 
 def add_build_parser(sub: argparse._SubParsersAction) -> None:
@@ -16,39 +24,79 @@ def add_build_parser(sub: argparse._SubParsersAction) -> None:
                    help="grid preset (fetch-paper, fetch-dense, staubli-barrett-paper, "
                         "test-coarse)")
     s.add_argument("-o", "--output", required=True, help="output .reach file")
-    s.add_argument("--workers", type=int, default=None, help="threads (default: all cores)")
-    s.add_argument("--seed", type=int, default=0)
-    s.add_argument("--ratio", type=float, default=1.0, help="SDF metric ratio r")
+    s.add_argument("--workers", type=int_in(1, 1024), default=None,
+                   help="threads (default: all cores)")
+    s.add_argument("--seed", type=limited("seed"), default=0)
+    s.add_argument("--ratio", type=positive_real, default=1.0, help="SDF metric ratio r")
     s.add_argument("--sdf-method", choices=["edt", "fmm"], default="edt")
     s.add_argument("--no-progress", action="store_true")
     s.add_argument("--json", action="store_true", help="print a JSON summary")
     s.set_defaults(func=cmd_build)
 
 
+def _stamp(p: Path) -> tuple | None:
+    try:
+        st = p.stat()
+    except OSError:
+        return None
+    return (st.st_ino, st.st_size, st.st_mtime_ns)
+
+
+def _written_meanwhile(out: Path, robot, spec, args):
+    """The map another build wrote at ``out`` while we waited, if it is the one asked for."""
+    from reachgrasp.errors import FileFormatError
+    from reachgrasp.reachability.storage import load
+
+    try:
+        rmap = load(out, expect_model_hash=robot.model.model_hash, expect_robot=robot.name)
+    except FileFormatError:
+        return None
+    same = (rmap.spec == spec and rmap.build.get("seed") == args.seed and rmap.sdf is not None
+            and rmap.sdf_info.get("method") == args.sdf_method
+            and rmap.sdf_info.get("ratio") == args.ratio)
+    return rmap if same else None
+
+
 def cmd_build(args) -> int:
+    from reachgrasp.fileio import check_output, file_lock
     from reachgrasp.reachability.build import build_map
     from reachgrasp.reachability.grid import preset
     from reachgrasp.reachability.storage import save
     from reachgrasp.robots.registry import load_robot
 
+    out = check_output(args.output, "reachability file")
     spec = preset(args.grid)
     robot = load_robot(args.robot, tip=spec.link, base=args.base or spec.frame)
-    out = Path(args.output)
     chunks = out.with_name(out.name + ".chunks")
-    rmap = build_map(robot, spec, seed=args.seed, workers=args.workers, chunk_dir=chunks,
-                     progress=not args.no_progress, sdf_method=args.sdf_method,
-                     ratio=args.ratio)
-    save(rmap, out)
-    shutil.rmtree(chunks, ignore_errors=True)
+    before = _stamp(out)
+
+    def waiting() -> None:
+        print(f"reachgrasp: waiting for another build of {out} to finish", file=sys.stderr,
+              flush=True)
+
+    with file_lock(out, on_wait=waiting) as lock:
+        rmap = None
+        if lock.waited and _stamp(out) != before:
+            rmap = _written_meanwhile(out, robot, spec, args)
+        reused = rmap is not None
+        if rmap is None:
+            rmap = build_map(robot, spec, seed=args.seed, workers=args.workers,
+                             chunk_dir=chunks, progress=not args.no_progress,
+                             sdf_method=args.sdf_method, ratio=args.ratio)
+            save(rmap, out)
+            shutil.rmtree(chunks, ignore_errors=True)
     summary = {"output": str(out), "robot": rmap.robot, "grid": args.grid,
                "cells": rmap.spec.n_cells, "reachable": rmap.n_reachable,
                "build_seconds": round(rmap.timings["build_seconds"], 3),
                "sdf_seconds": round(rmap.timings["sdf_seconds"], 4),
-               "resumed_chunks": rmap.build["resumed_chunks"]}
+               "resumed_chunks": rmap.build["resumed_chunks"],
+               "built_by_another_process": reused}
     if args.json:
         print(json.dumps(summary))
     else:
+        how = " (built meanwhile by another process)" if reused else ""
         print(f"{summary['reachable']:,} of {summary['cells']:,} poses reachable "
               f"({summary['reachable'] / summary['cells']:.1%}); build "
-              f"{summary['build_seconds']:.1f} s, SDF {summary['sdf_seconds']:.2f} s -> {out}")
+              f"{summary['build_seconds']:.1f} s, SDF {summary['sdf_seconds']:.2f} s{how} "
+              f"-> {out}")
     return 0

@@ -11,6 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
+from reachgrasp.cli.options import coordinate, positive_real
+from reachgrasp.cli.outputs import check_outputs, check_picture
 from reachgrasp.errors import InputError
 
 __all__ = ["register"]
@@ -62,32 +64,51 @@ def _cmd_info(args) -> int:
     return 0
 
 
+def _read_poses(path: str) -> np.ndarray:
+    """The ``(N, 6)`` float array of a ``.npy`` file (InputError for anything else)."""
+    p = Path(path)
+    if not p.is_file():
+        raise InputError(f"poses file not found: {p}")
+    try:
+        poses = np.load(p, allow_pickle=False)
+    except (ValueError, OSError, EOFError) as exc:
+        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise InputError(f"cannot read {p} as .npy: {msg}") from None
+    if not isinstance(poses, np.ndarray):  # an .npz archive
+        poses.close()
+        raise InputError(f"{p}: expected one .npy array, got an .npz archive")
+    if poses.dtype.kind not in "iuf":
+        raise InputError(f"{p}: expected real numbers, got {poses.dtype} values")
+    if poses.ndim != 2 or poses.shape[1] != 6:
+        raise InputError(f"{p}: expected an (N, 6) xyz+rpy array, got {poses.shape}")
+    return poses.astype(np.float64)
+
+
 def _cmd_query(args) -> int:
-    rmap = _with_sdf(_load(args.file))
-    field = rmap.field()
     if args.poses is not None:
         if args.xyz is not None or args.rpy is not None:
             raise InputError("give either --poses or --xyz/--rpy, not both")
         if args.output is None:
             raise InputError("batch query needs -o OUT.npz")
-        p = Path(args.poses)
-        if not p.is_file():
-            raise InputError(f"poses file not found: {p}")
-        try:
-            poses = np.load(p, allow_pickle=False)
-        except (ValueError, OSError) as exc:
-            raise InputError(f"cannot read {p} as .npy: {exc}") from None
-        if poses.ndim != 2 or poses.shape[1] != 6:
-            raise InputError(f"{p}: expected an (N, 6) xyz+rpy array, got {poses.shape}")
+        check_outputs(args.output)
+        poses = _read_poses(args.poses)
+    elif args.xyz is None or args.rpy is None:
+        raise InputError("query needs --xyz X Y Z and --rpy R P Y (or --poses FILE.npy)")
+    elif args.output is not None:
+        raise InputError("-o is for batch queries (--poses)")
+    rmap = _with_sdf(_load(args.file))
+    field = rmap.field()
+    if args.poses is not None:
+        from reachgrasp.fileio import atomic_write
+
         sdf = field.value(poses)
         idx = rmap.spec.nearest_index(poses)
         reach = rmap.reachable.ravel()[idx]
-        np.savez(args.output, sdf=sdf, reachable=reach)
+        with atomic_write(args.output, "wb") as fh:  # exactly this name (np.savez adds .npz)
+            np.savez(fh, sdf=sdf, reachable=reach)
         print(f"{len(sdf)} poses: {int(np.count_nonzero(sdf > 0))} with sdf > 0, "
               f"{int(np.count_nonzero(reach))} in reachable cells -> {args.output}")
         return 0
-    if args.xyz is None or args.rpy is None:
-        raise InputError("query needs --xyz X Y Z and --rpy R P Y (or --poses FILE.npy)")
     pose = np.array(list(args.xyz) + list(args.rpy), dtype=float)
     value = float(field.value(pose))
     idx = rmap.spec.nearest_index(pose)
@@ -96,7 +117,7 @@ def _cmd_query(args) -> int:
     if q is not None:
         out["q"] = [float(v) for v in q]
     if args.json:
-        print(json.dumps(out))
+        print(json.dumps(out, allow_nan=False))
     else:
         print(f"sdf        {value:.4f}")
         print(f"reachable  {out['reachable']} (nearest cell {idx}, pose "
@@ -109,6 +130,7 @@ def _cmd_query(args) -> int:
 def _cmd_sdf(args) -> int:
     from reachgrasp.reachability.storage import save
 
+    check_outputs(args.output)
     rmap = _load(args.file).with_sdf(method=args.method, ratio=args.ratio)
     save(rmap, args.output)
     print(f"sdf ({args.method}, ratio {args.ratio}) in {rmap.sdf_info['seconds']:.3f} s "
@@ -117,24 +139,35 @@ def _cmd_sdf(args) -> int:
 
 
 def _load_hand(path):
+    """Hand spheres of a file: ``centers (K, 3)`` and ``radii (K,)`` float arrays."""
     p = Path(path)
     if not p.is_file():
         raise InputError(f"hand sphere file not found: {p}")
+    want = f"{p}: expected 'centers' (K, 3) and 'radii' (K,) numbers"
     if p.suffix == ".npz":
         try:
             with np.load(p, allow_pickle=False) as d:
-                return d["centers"], d["radii"]
-        except (KeyError, ValueError, OSError):
-            raise InputError(f"{p}: expected arrays 'centers' (K,3) and 'radii' (K,)") from None
-    import yaml
+                centers, radii = d["centers"], d["radii"]
+        except (KeyError, ValueError, OSError, EOFError, AttributeError):
+            raise InputError(want) from None
+    else:
+        import yaml
 
+        try:
+            d = yaml.safe_load(p.read_text())
+        except (yaml.YAMLError, UnicodeDecodeError) as exc:
+            raise InputError(f"cannot parse {p}: {str(exc).splitlines()[0]}") from None
+        if not isinstance(d, dict) or "centers" not in d or "radii" not in d:
+            raise InputError(f"{p}: expected a mapping with 'centers' and 'radii'")
+        centers, radii = d["centers"], d["radii"]
     try:
-        d = yaml.safe_load(p.read_text())
-    except yaml.YAMLError as exc:
-        raise InputError(f"cannot parse {p}: {str(exc).splitlines()[0]}") from None
-    if not isinstance(d, dict) or "centers" not in d or "radii" not in d:
-        raise InputError(f"{p}: expected a mapping with 'centers' and 'radii'")
-    return d["centers"], d["radii"]
+        c = np.asarray(centers, dtype=float)
+        r = np.asarray(radii, dtype=float)
+    except (TypeError, ValueError):  # ragged lists, strings
+        raise InputError(want) from None
+    if c.ndim != 2 or c.shape[1:] != (3,) or r.shape != (c.shape[0],) or not len(r):
+        raise InputError(f"{want}, got shapes {c.shape} and {r.shape}")
+    return c, r
 
 
 def _cmd_embed(args) -> int:
@@ -142,6 +175,7 @@ def _cmd_embed(args) -> int:
     from reachgrasp.reachability.obstacles import embed_obstacles
     from reachgrasp.reachability.storage import save
 
+    check_outputs(args.output)
     rmap = _load(args.file)
     shapes = load_shapes(args.obstacles)
     hand = _load_hand(args.hand_spheres) if args.hand_spheres else None
@@ -157,11 +191,21 @@ def _cmd_embed(args) -> int:
 def _cmd_plot(args) -> int:
     from reachgrasp.viewers.reach_slice import plot_slice
 
+    check_picture(args.output, "plot")
     rmap = _load(args.file)
     out = plot_slice(rmap, z=args.z, out=args.output, reduce=args.reduce, roll=args.roll,
                      pitch=args.pitch)
     print(f"slice z = {args.z} m -> {out}")
     return 0
+
+
+def _margin(text: str) -> float:
+    import argparse
+
+    v = coordinate(text)
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"must not be negative: {text}")
+    return v
 
 
 def register(subparsers) -> None:
@@ -177,8 +221,8 @@ def register(subparsers) -> None:
 
     s = sub.add_parser("query", help="SDF value and reachability at poses")
     s.add_argument("file")
-    s.add_argument("--xyz", nargs=3, type=float, metavar=("X", "Y", "Z"), help="metres")
-    s.add_argument("--rpy", nargs=3, type=float, metavar=("R", "P", "Y"), help="radians, ZYX")
+    s.add_argument("--xyz", nargs=3, type=coordinate, metavar=("X", "Y", "Z"), help="metres")
+    s.add_argument("--rpy", nargs=3, type=coordinate, metavar=("R", "P", "Y"), help="radians, ZYX")
     s.add_argument("--poses", help="batch: (N, 6) xyz+rpy .npy file")
     s.add_argument("-o", "--output", help="batch: output .npz with arrays sdf, reachable")
     s.add_argument("--json", action="store_true")
@@ -187,7 +231,7 @@ def register(subparsers) -> None:
     s = sub.add_parser("sdf", help="(re)compute the signed distance field")
     s.add_argument("file")
     s.add_argument("--method", choices=["edt", "fmm"], default="edt")
-    s.add_argument("--ratio", type=float, default=1.0,
+    s.add_argument("--ratio", type=positive_real, default=1.0,
                    help="rotation/translation metric ratio r (default 1)")
     s.add_argument("-o", "--output", required=True)
     s.set_defaults(func=_cmd_sdf)
@@ -195,7 +239,8 @@ def register(subparsers) -> None:
     s = sub.add_parser("embed", help="embed obstacles (YAML shapes) and regenerate the SDF")
     s.add_argument("file")
     s.add_argument("--obstacles", required=True, help="YAML list of shapes (robot frame)")
-    s.add_argument("--margin", type=float, default=0.0, help="metres (default 0)")
+    s.add_argument("--margin", type=_margin, default=0.0,
+                   help="metres (default 0)")
     s.add_argument("--hand-spheres", help=".npz or YAML with 'centers' (K,3) and 'radii' (K,) "
                    "in the reachability-link frame: also block poses where the hand collides")
     s.add_argument("-o", "--output", required=True)
@@ -203,10 +248,10 @@ def register(subparsers) -> None:
 
     s = sub.add_parser("plot", help="PNG cross-section at a height")
     s.add_argument("file")
-    s.add_argument("--z", type=float, required=True, help="metres")
+    s.add_argument("--z", type=coordinate, required=True, help="metres")
     s.add_argument("--reduce", choices=["max", "mean"], default="max")
-    s.add_argument("--roll", type=float, default=0.0)
-    s.add_argument("--pitch", type=float, default=0.0)
+    s.add_argument("--roll", type=coordinate, default=0.0, help="radians")
+    s.add_argument("--pitch", type=coordinate, default=0.0, help="radians")
     s.add_argument("-o", "--output", required=True)
     s.set_defaults(func=_cmd_plot)
 

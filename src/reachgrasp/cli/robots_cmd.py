@@ -7,6 +7,7 @@ import json
 
 import numpy as np
 
+from reachgrasp.cli.options import coordinate, limited
 from reachgrasp.errors import InputError
 
 
@@ -21,11 +22,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--base", default=None, help="base link (URDF robots)")
     p.add_argument("--tip", default=None, help="alias of --link for URDF robots")
     p.add_argument("--srdf", default=None, help="SRDF with disabled collision pairs")
-    p.add_argument("--xyz", nargs=3, type=float, required=True, metavar=("X", "Y", "Z"),
+    p.add_argument("--xyz", nargs=3, type=coordinate, required=True, metavar=("X", "Y", "Z"),
                    help="position in the base frame (m)")
-    p.add_argument("--rpy", nargs=3, type=float, default=[0.0, 0.0, 0.0],
+    p.add_argument("--rpy", nargs=3, type=coordinate, default=[0.0, 0.0, 0.0],
                    metavar=("R", "P", "Y"), help="ZYX roll pitch yaw (rad)")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=limited("seed"), default=0)
     p.add_argument("--no-collision", action="store_true", help="skip the collision check")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_ik)
@@ -74,7 +75,7 @@ def cmd_ik(args) -> int:
     if args.json:
         print(json.dumps(out))
     else:
-        print(f"{robot.name}: {robot.model.tip} at xyz={list(xyz)} rpy={list(rpy)} -> "
+        print(f"{robot.name}: {robot.model.tip} at xyz={xyz.tolist()} rpy={rpy.tolist()} -> "
               f"{'REACHABLE' if ok else 'unreachable'}")
         if ok:
             for n, v in zip(robot.model.joint_names, res.q[0], strict=True):

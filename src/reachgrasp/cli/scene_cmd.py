@@ -6,6 +6,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from reachgrasp.cli.options import coordinate
+from reachgrasp.cli.outputs import check_outputs
 from reachgrasp.errors import InputError
 
 
@@ -19,7 +21,7 @@ def register(sub) -> None:
     p.add_argument("grasps", help="grasps.json (ours) or a JSON list of hand poses")
     p.add_argument("--scene", required=True, help="scene file or bundled scene name")
     p.add_argument("--verify", action="store_true", help="run IK on every kept grasp")
-    p.add_argument("--threshold", type=float, default=0.0, help="SDF threshold (grid cells)")
+    p.add_argument("--threshold", type=coordinate, default=0.0, help="SDF threshold (grid cells)")
     p.add_argument("--no-embed", action="store_true", help="use the plain field")
     p.add_argument("--no-arm-rule", action="store_true",
                    help="embed obstacles by position only (the paper's rule)")
@@ -29,8 +31,11 @@ def register(sub) -> None:
 
 
 def cmd_scenes(args) -> int:
+    from reachgrasp.robots.registry import BUNDLED
     from reachgrasp.workspace.scene import bundled_scenes, load_scene
 
+    if args.robot is not None and args.robot not in BUNDLED:
+        raise InputError(f"unknown robot '{args.robot}' (bundled: {', '.join(BUNDLED)})")
     rows = []
     for name in bundled_scenes():
         if args.robot and not name.startswith(args.robot + "/"):
@@ -53,6 +58,7 @@ def cmd_rank(args) -> int:
     from reachgrasp.workspace.ranking import grasps_from_json, rank_grasps
     from reachgrasp.workspace.scene import load_scene
 
+    check_outputs(args.output)
     p = Path(args.grasps)
     if not p.is_file():
         raise InputError(f"grasp file not found: {p}")
@@ -60,6 +66,8 @@ def cmd_rank(args) -> int:
         data = json.loads(p.read_text())
     except json.JSONDecodeError as exc:
         raise InputError(f"{p} is not valid JSON: {exc.msg} (line {exc.lineno})") from None
+    except (UnicodeDecodeError, RecursionError):
+        raise InputError(f"{p} is not a JSON text file") from None
     grasps = grasps_from_json(data)
     ps = prepare(load_scene(args.scene), arm_rule=not args.no_arm_rule)
     ranking = rank_grasps(ps, grasps, verify=args.verify, embed=not args.no_embed,

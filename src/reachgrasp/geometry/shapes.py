@@ -23,6 +23,7 @@ import numpy as np
 
 from reachgrasp.errors import InputError, MeshError
 from reachgrasp.geometry.kernels import BOX, CAPSULE, CYLINDER, SPHERE, local_sdf_batch
+from reachgrasp.geometry.mesh_io import describe_size, read_mesh
 from reachgrasp.transforms import check_finite, invert, pose_from_xyz_rpy, pose_to_xyz_rpy
 
 __all__ = [
@@ -36,6 +37,12 @@ __all__ = [
     "shape_to_dict",
     "load_shapes",
 ]
+
+
+#: Largest sampled distance grid of a mesh shape (nodes; 8 bytes each).
+MAX_GRID_NODES = 20_000_000
+#: Largest size of a primitive shape (m): a bigger number is a unit mistake.
+MAX_SHAPE_SIZE = 1000.0
 
 
 def _identity() -> np.ndarray:
@@ -170,20 +177,13 @@ class Mesh(Shape):
     @property
     def mesh(self):
         if self._mesh is None:
-            import trimesh
-
-            p = Path(self.path)
-            if not p.is_file():
-                raise MeshError(f"mesh file not found: {self.path}")
-            try:
-                mesh = trimesh.load(p, force="mesh")
-            except Exception as exc:  # trimesh raises many types
-                raise MeshError(f"cannot read mesh {self.path}: {exc}") from None
-            if not hasattr(mesh, "vertices") or len(mesh.vertices) == 0:
-                raise MeshError(f"mesh {self.path} has no geometry")
-            mesh.apply_scale(self.scale)
+            mesh = read_mesh(self.path, self.scale, "mesh")
             if not mesh.is_watertight:
-                mesh = mesh.convex_hull
+                try:
+                    mesh = mesh.convex_hull
+                except Exception as exc:  # qhull: a flat or degenerate mesh
+                    raise MeshError(f"mesh {self.path} is not watertight and has no convex "
+                                    f"hull ({type(exc).__name__}): flat or degenerate") from None
             self._mesh = mesh
         return self._mesh
 
@@ -205,6 +205,12 @@ class Mesh(Shape):
         lo, hi = mesh.bounds
         pad = 3 * self.resolution
         lo, hi = lo - pad, hi + pad
+        n = np.floor((hi - lo) / self.resolution).astype(np.int64) + 1
+        if float(np.prod(n.astype(float))) > MAX_GRID_NODES:
+            raise MeshError(f"mesh '{self.name or self.path}' is {describe_size(hi - lo - 2 * pad)}"
+                            f": its distance grid at {self.resolution:g} m would need "
+                            f"{float(np.prod(n.astype(float))):.3g} nodes (limit "
+                            f"{MAX_GRID_NODES:,}); is it in millimetres? (scale: 0.001)")
         axes = [np.arange(lo[i], hi[i] + self.resolution, self.resolution) for i in range(3)]
         pts = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
         # trimesh: positive inside; we store negative inside.
@@ -241,35 +247,47 @@ def shape_from_dict(d: dict, base_dir: Path | None = None) -> Shape:
     kind = str(d["type"]).lower()
     if kind not in _TYPES:
         raise InputError(f"unknown shape type '{kind}' (expected one of {', '.join(_TYPES)})")
-    name = str(d.get("name", ""))
-    xyz = check_finite(f"shape '{name or kind}' xyz", d.get("xyz", [0, 0, 0]))
-    rpy = check_finite(f"shape '{name or kind}' rpy", d.get("rpy", [0, 0, 0]))
+    raw_name = d.get("name", "")
+    if not isinstance(raw_name, (str, int, float)) or isinstance(raw_name, bool):
+        raise InputError(f"shape name must be a string, got {raw_name!r}")
+    name = str(raw_name)
+    label = f"shape '{name or kind}'"
+    xyz = check_finite(f"{label} xyz", d.get("xyz", [0, 0, 0]))
+    rpy = check_finite(f"{label} rpy", d.get("rpy", [0, 0, 0]))
     if xyz.shape != (3,) or rpy.shape != (3,):
-        raise InputError(f"shape '{name or kind}': xyz and rpy need 3 numbers each")
+        raise InputError(f"{label}: xyz and rpy need 3 numbers each")
     pose = pose_from_xyz_rpy(xyz, rpy)
 
-    def positive(key):
+    def positive(key, n=1):
         if key not in d:
-            raise InputError(f"shape '{name or kind}' needs '{key}'")
-        v = check_finite(f"shape '{name or kind}' {key}", d[key])
+            raise InputError(f"{label} needs '{key}'")
+        v = check_finite(f"{label} {key}", d[key])
+        if v.shape != (() if n == 1 else (n,)):
+            raise InputError(f"{label}: {key} needs {n} number{'s' if n > 1 else ''}")
         if np.any(v <= 0):
-            raise InputError(f"shape '{name or kind}': {key} must be positive")
+            raise InputError(f"{label}: {key} must be positive")
+        if np.any(v > MAX_SHAPE_SIZE):
+            raise InputError(f"{label}: {key} {v.max():g} m is above {MAX_SHAPE_SIZE:g} m "
+                             "(sizes are metres)")
         return v
 
     if kind == "box":
-        size = positive("size")
-        if size.shape != (3,):
-            raise InputError(f"shape '{name or kind}': size needs 3 numbers")
-        return Box(pose=pose, name=name, size=size)
+        return Box(pose=pose, name=name, size=positive("size", 3))
     if kind == "sphere":
         return Sphere(pose=pose, name=name, radius=float(positive("radius")))
     if kind in ("cylinder", "capsule"):
         return _TYPES[kind](pose=pose, name=name, radius=float(positive("radius")),
                             length=float(positive("length")))
-    path = Path(str(d.get("path", "")))
+    raw_path = d.get("path")
+    if not isinstance(raw_path, str) or not raw_path:
+        raise InputError(f"{label} needs 'path' (a mesh file)")
+    path = Path(raw_path)
     if base_dir is not None and not path.is_absolute():
         path = base_dir / path
-    return Mesh(pose=pose, name=name, path=str(path), scale=float(d.get("scale", 1.0)))
+    scale = check_finite(f"{label} scale", d.get("scale", 1.0))
+    if scale.shape != () or not scale > 0:
+        raise InputError(f"{label}: scale must be one positive number")
+    return Mesh(pose=pose, name=name, path=str(path), scale=float(scale))
 
 
 def shape_to_dict(s: Shape) -> dict:
@@ -298,7 +316,7 @@ def load_shapes(path: str | Path) -> list[Shape]:
         raise InputError(f"obstacle file not found: {p}")
     try:
         data = yaml.safe_load(p.read_text())
-    except yaml.YAMLError as exc:
+    except (yaml.YAMLError, UnicodeDecodeError) as exc:
         raise InputError(f"cannot parse {p}: {str(exc).splitlines()[0]}") from None
     if isinstance(data, dict):
         data = data.get("obstacles", data.get("shapes"))

@@ -175,7 +175,7 @@ def load_hand(name_or_path: str | Path) -> Hand:
                          f"(available: {', '.join(available_hands())})")
     try:
         data = yaml.safe_load(p.read_text())
-    except yaml.YAMLError as exc:
+    except (yaml.YAMLError, UnicodeDecodeError) as exc:
         raise ModelError(f"cannot parse hand file {p}: {str(exc).splitlines()[0]}") from None
     try:
         return _build_hand(data, str(p), p.parent)
@@ -217,6 +217,7 @@ def _build_hand(data, src: str, base: Path) -> Hand:
         lsp = float(lk.get("sample_spacing", spacing))
         if not lsp > 0:
             raise ModelError(f"{src}: link '{n}' sample_spacing must be positive")
+        _check_link_size(src, n, shapes, lsp)
         pts = (np.vstack([surface_points(s, lsp) for s in shapes]) if shapes
                else np.zeros((0, 3)))
         pts = cluster_points(pts)[0]
@@ -239,7 +240,12 @@ def _build_hand(data, src: str, base: Path) -> Hand:
         raise ModelError(f"{src}: a DOF has lower limit above its upper limit")
     ddef = np.array([float(d.get("default", lo))
                      for d, (lo, _) in zip(raw_dofs, dlim, strict=True)])
-    dclose = np.array([float(np.sign(float(d.get("closing", 0)))) for d in raw_dofs])
+    if not np.all((ddef >= dlim[:, 0]) & (ddef <= dlim[:, 1])):
+        raise ModelError(f"{src}: a DOF default lies outside its limits (or is not finite)")
+    dclose = np.array([float(d.get("closing", 0)) for d in raw_dofs])
+    if not np.all(np.isfinite(dclose)):
+        raise ModelError(f"{src}: a DOF 'closing' direction is not a finite number")
+    dclose = np.sign(dclose)
 
     joints: list[HandJoint] = []
     child_seen: dict[int, int] = {}
@@ -269,6 +275,8 @@ def _build_hand(data, src: str, base: Path) -> Hand:
                 raise ModelError(f"{src}: joint '{jn}' is driven by unknown DOF '{dn}'")
             dof = dof_names.index(dn)
         ratio, offset = float(jd.get("ratio", 1.0)), float(jd.get("offset", 0.0))
+        if not (np.isfinite(ratio) and np.isfinite(offset)):
+            raise ModelError(f"{src}: joint '{jn}' ratio and offset must be finite numbers")
         if dof >= 0:
             ends = ratio * dlim[dof] + offset
             lim = np.array([ends.min(), ends.max()])
@@ -276,6 +284,8 @@ def _build_hand(data, src: str, base: Path) -> Hand:
             lim = np.zeros(2)
         if "limits" in jd:
             lim = _vec(src, f"joint '{jn}' limits", jd["limits"], 2)
+            if lim[0] > lim[1]:
+                raise ModelError(f"{src}: joint '{jn}' has lower limit above its upper limit")
         joints.append(HandJoint(jn, jtype, par, ch, origin, axis, dof, ratio, offset, lim))
     missing = [order[i] for i in range(1, len(order)) if i not in child_seen]
     if missing:
@@ -339,6 +349,8 @@ def _build_hand(data, src: str, base: Path) -> Hand:
     mt = data.get("mount", {}) or {}
     mount = pose_from_xyz_rpy(_vec(src, "mount xyz", mt.get("xyz", [0, 0, 0]), 3),
                               _vec(src, "mount rpy", mt.get("rpy", [0, 0, 0]), 3))
+    if not isinstance(data["name"], str) or not data["name"]:
+        raise ModelError(f"{src}: 'name' must be a non-empty string")
     hand = Hand(name=str(data["name"]), links=links, joints=joints, dof_names=dof_names,
                 dof_limits=dlim, dof_default=ddef, dof_closing=dclose, eigengrasps=E,
                 eg_origin=origin, eg_limits=elim, eg_max_jump=mj, eg_closing=closing,
@@ -346,6 +358,43 @@ def _build_hand(data, src: str, base: Path) -> Hand:
                 vc_normal=np.array(vn), approach=A, mount=mount, source=src)
     hand.arrays = pack_hand(hand)
     return hand
+
+
+#: Most surface samples of one hand link, and the largest link (m): beyond either, the
+#: spacing is mistyped or the sizes are not in metres.
+MAX_LINK_SAMPLES = 50_000
+MAX_LINK_SIZE = 1.0
+
+
+def _area(s: Shape) -> float:
+    """Surface area (m^2) of a collision shape, for the sample count."""
+    from reachgrasp.geometry.shapes import Box, Capsule, Cylinder, Mesh, Sphere
+
+    if isinstance(s, Box):
+        x, y, z = np.asarray(s.size, float)
+        return float(2 * (x * y + y * z + z * x))
+    if isinstance(s, Sphere):
+        return float(4 * np.pi * s.radius**2)
+    if isinstance(s, Capsule):
+        return float(2 * np.pi * s.radius * s.length + 4 * np.pi * s.radius**2)
+    if isinstance(s, Cylinder):
+        return float(2 * np.pi * s.radius * (s.length + s.radius))
+    if isinstance(s, Mesh):
+        return 0.0  # meshes are sampled with at most 5,000 points
+    return 0.0
+
+
+def _check_link_size(src: str, link: str, shapes: list[Shape], spacing: float) -> None:
+    for s in shapes:
+        size = 2.0 * s.support_radius()
+        if size > MAX_LINK_SIZE:
+            raise ModelError(f"{src}: link '{link}' has a collision shape {size:.3g} m across "
+                             f"(limit {MAX_LINK_SIZE:g} m); sizes are metres")
+    n = sum(_area(s) for s in shapes) / spacing**2
+    if n > MAX_LINK_SAMPLES:
+        raise ModelError(f"{src}: link '{link}' would get {n:,.0f} surface samples at "
+                         f"spacing {spacing:g} m (limit {MAX_LINK_SAMPLES:,}); raise "
+                         "sample_spacing")
 
 
 def _frame_with_z(z: np.ndarray) -> np.ndarray:

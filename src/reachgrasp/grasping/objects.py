@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 
 from reachgrasp.errors import InputError, MeshError
+from reachgrasp.geometry.mesh_io import check_size, describe_size, read_mesh
 from reachgrasp.grasping.distance_grid import DistanceGrid, grid_from_function
 
 __all__ = ["GraspObject", "load_object", "MATERIALS", "friction", "revolved_sdf"]
@@ -35,6 +36,13 @@ _MU = {
     ("metal", "plastic"): 0.3, ("glass", "plastic"): 0.3, ("glass", "metal"): 0.2,
 }
 MATERIALS = sorted({m for pair in _MU for m in pair})
+
+#: Largest and smallest extent of a graspable object along any axis (m). The distance grid
+#: of a 0.6 m object at the default 3 mm pitch has 1.4e7 nodes (about 450 MB with gradients).
+MAX_OBJECT_SIZE = 0.6
+MIN_OBJECT_SIZE = 0.001
+#: Largest object distance grid (nodes; 32 bytes each with the gradient).
+MAX_GRID_NODES = 20_000_000
 
 
 def friction(a: str, b: str) -> float:
@@ -162,11 +170,25 @@ def _repair(mesh, name: str):
         return m
     warnings.warn(f"mesh {name} is not watertight and could not be repaired; "
                   "using its convex hull", stacklevel=3)
-    return mesh.convex_hull
+    try:
+        return mesh.convex_hull
+    except Exception as exc:  # qhull: flat or degenerate
+        raise MeshError(f"mesh {name} is open and has no convex hull ({type(exc).__name__}):"
+                        " flat or degenerate") from None
+
+
+def _check_grid(name: str, lo, hi, pitch: float, pad: float) -> None:
+    """Refuse an object whose distance grid would exceed :data:`MAX_GRID_NODES`."""
+    n = np.floor((np.asarray(hi) - np.asarray(lo) + 2 * pad) / pitch) + 2
+    nodes = float(np.prod(n))
+    if nodes > MAX_GRID_NODES:
+        raise InputError(f"object {name}: its distance grid at pitch {pitch:g} m would need "
+                         f"{nodes:.3g} nodes (limit {MAX_GRID_NODES:,}); use a larger pitch")
 
 
 def _finish(name, spec, mesh, fn, pitch, pad, material, com=None) -> GraspObject:
     lo, hi = mesh.bounds
+    _check_grid(name, lo, hi, pitch, pad)
     if fn is None:
         grid = _mesh_grid(mesh, lo - pad, hi + pad, pitch)
     else:
@@ -190,6 +212,19 @@ def _num(spec: str, parts: list[str], n: int) -> list[float]:
         raise InputError(f"object spec '{spec}': not a number") from None
     if not all(np.isfinite(v) and v > 0 for v in vals):
         raise InputError(f"object spec '{spec}': sizes must be positive metres")
+    kind = spec.partition(":")[0].lower()
+    if kind == "sphere":
+        extent = [2 * vals[0]] * 3
+    elif kind == "box":
+        extent = list(vals)
+    else:  # cylinder, bottle: radius, height
+        extent = [2 * vals[0], 2 * vals[0], vals[1]]
+    metres = f"{kind}:{':'.join(f'{v / 1000:g}' for v in vals)}"
+    try:
+        check_size(extent, f"object '{spec}'", MAX_OBJECT_SIZE, MIN_OBJECT_SIZE,
+                   fix=f"give metres: {metres}")
+    except MeshError as exc:
+        raise InputError(str(exc)) from None
     return vals
 
 
@@ -314,16 +349,11 @@ def _tz(z: float) -> np.ndarray:
 
 def _mesh_object(path: Path, name: str, spec: str, pitch: float, pad: float,
                  material: str) -> GraspObject:
-    import trimesh
-
-    try:
-        mesh = trimesh.load(path, force="mesh")
-    except Exception as exc:  # trimesh raises many exception types
-        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise MeshError(f"cannot read mesh {path}: {msg}") from None
-    if not isinstance(mesh, trimesh.Trimesh) or len(mesh.vertices) < 4 or len(mesh.faces) < 4:
-        raise MeshError(f"mesh {path} has no usable triangles")
-    if not np.all(np.isfinite(mesh.vertices)):
-        raise MeshError(f"mesh {path} has non-finite vertices")
+    mesh = read_mesh(path, what="object mesh")
+    check_size(mesh.extents, f"object mesh {path.name}", MAX_OBJECT_SIZE, MIN_OBJECT_SIZE,
+               fix="convert it to metres: scale 0.001")
     mesh = _repair(mesh, name)
+    if not mesh.volume > MIN_OBJECT_SIZE**3:
+        raise MeshError(f"object mesh {path.name} encloses no volume ({describe_size(mesh.extents)}"
+                        "): a flat or open surface cannot be grasped as a solid")
     return _finish(name, spec, mesh, None, pitch, pad, material)

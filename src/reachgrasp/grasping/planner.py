@@ -30,7 +30,30 @@ from reachgrasp.grasping.search_state import PlanningContext, SearchSpace
 from reachgrasp.grasping.world import CollisionWorld, table_plane
 from reachgrasp.transforms import check_finite
 
-__all__ = ["PlannerConfig", "GraspPlanner", "plan_grasps"]
+__all__ = ["PlannerConfig", "GraspPlanner", "plan_grasps", "LIMITS"]
+
+#: Accepted range of each integer :class:`PlannerConfig` field (inclusive). The upper ends
+#: keep a mistyped value from allocating without bound (the energy trace holds ``steps``
+#: floats; the best lists ``candidates`` states) or from running for days.
+LIMITS: dict[str, tuple[int, int]] = {
+    "steps": (1, 10_000_000), "seed": (0, 2**32 - 1), "max_tries": (1, 1000),
+    "best_size": (1, 10_000), "candidates": (1, 40_000), "restarts": (0, 100),
+    "chains": (1, 256), "processes": (1, 1024), "n_edges": (3, 64),
+    "contact_points": (1, 64), "finalize_threads": (1, 1024)}
+
+
+def check_int(name: str, value, what: str | None = None) -> int:
+    """``value`` as an int within :data:`LIMITS` ``[name]``, else :class:`InputError`."""
+    lo, hi = LIMITS[name]
+    label = what or name
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise InputError(f"{label} must be an integer, got {value!r}")
+    v = int(value)
+    if v < lo:
+        raise InputError(f"{label} must be at least {lo:,}, got {v:,}")
+    if v > hi:
+        raise InputError(f"{label} {v:,} is above the limit {hi:,}")
+    return v
 
 
 @dataclass
@@ -67,6 +90,14 @@ class PlannerConfig:
     #: contact (4 mm steps, up to 4 cm) and autograsped again; kept when that grasp is in
     #: force closure and still admissible (:meth:`Energy.rescore`). Off: GraspIt's rule.
     approach_retry: bool = False
+
+    def __post_init__(self) -> None:
+        for name in LIMITS:
+            v = getattr(self, name)
+            if v is not None or name not in ("processes", "finalize_threads"):
+                setattr(self, name, check_int(name, v))
+        if not isinstance(self.schedule, AnnealingSchedule):
+            raise InputError("schedule must be an AnnealingSchedule")
 
 
 class GraspPlanner:
@@ -106,12 +137,8 @@ class GraspPlanner:
     def plan(self, steps: int | None = None, seed: int | None = None) -> PlanResult:
         """Anneal, merge chains, autograsp the best states and score them (6-D epsilon)."""
         cfg = self.config
-        steps = cfg.steps if steps is None else int(steps)
-        seed = cfg.seed if seed is None else int(seed)
-        if steps < 1:
-            raise InputError("steps must be at least 1")
-        if cfg.chains < 1:
-            raise InputError("chains must be at least 1")
+        steps = cfg.steps if steps is None else check_int("steps", steps)
+        seed = cfg.seed if seed is None else check_int("seed", seed)
         t0 = time.perf_counter()
         chains: list[ChainResult] = []
         finalized: dict[int, Grasp] = {}  # id(state) -> grasp, reused across restarts

@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from reachgrasp.fileio import atomic_write
 from reachgrasp.grasping.contacts import Contact
 
 __all__ = ["Grasp", "PlanResult", "PlanStats", "Contact", "write_json_atomic"]
@@ -144,17 +143,10 @@ class PlanResult:
 
 
 def write_json_atomic(path: str | Path, data: dict) -> Path:
-    """Write ``data`` as JSON to ``path`` via a temporary file and ``os.replace``."""
+    """Write ``data`` as JSON to ``path`` atomically (:func:`reachgrasp.fileio.atomic_write`:
+    temporary file, fsync, ``os.replace``, umask permissions); the folder must exist."""
     p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
-    try:
-        with os.fdopen(fd, "w") as fh:
-            json.dump(data, fh, indent=1, allow_nan=False)
-            fh.write("\n")
-        os.replace(tmp, p)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    text = json.dumps(data, indent=1, allow_nan=False) + "\n"  # fails before any file exists
+    with atomic_write(p, "w", what="grasp file") as fh:
+        fh.write(text)
     return p

@@ -3,15 +3,21 @@
 ``cached_map("fetch", "fetch-paper")`` loads ``$REACHGRASP_CACHE`` (default
 ``~/.cache/reachgrasp``) ``/fetch-fetch-paper-<model hash>.reach`` or builds it once (about a
 minute for fetch-paper on two cores) and saves it atomically. A map built for an older robot
-model is never reused: the model hash is part of the name and checked on load.
+model is never reused: the model hash is part of the name and checked on load; a damaged
+file is built again. Processes
+that want the same missing map at once build it once: the first holds a lock
+(:func:`reachgrasp.fileio.file_lock`), the others wait for it and then load its map.
 """
 
 from __future__ import annotations
 
 import os
 import shutil
+import sys
 from pathlib import Path
 
+from reachgrasp.errors import FileFormatError, InputError
+from reachgrasp.fileio import file_lock
 from reachgrasp.reachability.build import build_map
 from reachgrasp.reachability.grid import preset
 from reachgrasp.reachability.storage import ReachabilityMap, load, save
@@ -21,7 +27,11 @@ __all__ = ["cache_dir", "cached_map"]
 
 def cache_dir() -> Path:
     d = Path(os.environ.get("REACHGRASP_CACHE", Path.home() / ".cache" / "reachgrasp"))
-    d.mkdir(parents=True, exist_ok=True)
+    try:
+        d.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"cannot create the map cache {d}: {exc.strerror or exc} (set "
+                         "REACHGRASP_CACHE to a writable folder)") from None
     return d
 
 
@@ -32,10 +42,28 @@ def cached_map(robot_name: str, grid: str, progress: bool = True) -> Reachabilit
     spec = preset(grid)
     robot = load_robot(robot_name, tip=spec.link)
     path = cache_dir() / f"{robot_name}-{grid}-{robot.model.model_hash[:12]}.reach"
-    if path.exists():
+
+    def cached() -> ReachabilityMap:
         return load(path, expect_model_hash=robot.model.model_hash, expect_robot=robot.name)
-    chunks = path.with_name(path.name + ".chunks")
-    rmap = build_map(robot, spec, chunk_dir=chunks, progress=progress)
-    save(rmap, path)
-    shutil.rmtree(chunks, ignore_errors=True)
+
+    if path.exists():
+        try:
+            return cached()
+        except FileFormatError as exc:  # damaged: built again below, under the lock
+            print(f"reachgrasp: rebuilding the damaged cached map ({exc})", file=sys.stderr)
+
+    def waiting() -> None:
+        print(f"reachgrasp: waiting for another process building {path}", file=sys.stderr,
+              flush=True)
+
+    with file_lock(path, on_wait=waiting):
+        if path.exists():  # built by the process we waited for (or damaged)
+            try:
+                return cached()
+            except FileFormatError:
+                pass
+        chunks = path.with_name(path.name + ".chunks")
+        rmap = build_map(robot, spec, chunk_dir=chunks, progress=progress)
+        save(rmap, path)
+        shutil.rmtree(chunks, ignore_errors=True)
     return rmap

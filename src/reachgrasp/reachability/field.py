@@ -27,7 +27,7 @@ import numpy as np
 from numba import njit, prange
 
 from reachgrasp.errors import InputError
-from reachgrasp.reachability.grid import GridSpec
+from reachgrasp.reachability.grid import GridSpec, check_coordinates
 from reachgrasp.transforms import matrix_to_rpy, quat_to_matrix
 
 __all__ = ["ReachabilityField", "FieldArrays", "as_xyzrpy", "query_kernel", "query_value"]
@@ -63,14 +63,20 @@ def as_xyzrpy(poses) -> tuple[np.ndarray, bool]:
     """Poses in any supported layout to a C-contiguous ``(N, 6)`` float64 array.
 
     Returns ``(array, single)``; ``single`` is True when one pose was given. Raises
-    :class:`InputError` for NaN/inf or an unsupported shape.
+    :class:`InputError` for NaN/inf, coordinates beyond
+    :data:`~reachgrasp.reachability.grid.COORD_LIMIT` or an unsupported shape.
     """
-    p = np.asarray(poses, dtype=np.float64)
+    try:
+        a = np.asarray(poses)
+    except (TypeError, ValueError):
+        a = np.zeros(0, dtype=object)
+    if a.dtype.kind not in "iuf":  # strings, objects, ragged lists, complex numbers
+        raise InputError(f"poses must be an array of real numbers, got {a.dtype} values")
+    p = np.asarray(a, dtype=np.float64)
     single = p.ndim == 1 or p.shape == (4, 4)
     if single:
         p = p[None]
-    if not np.all(np.isfinite(p)):
-        raise InputError("poses contain NaN or infinite values")
+    check_coordinates(p)
     if p.ndim == 3 and p.shape[1:] == (4, 4):
         out = np.empty((p.shape[0], 6))
         _matrices_to_xyzrpy(np.ascontiguousarray(p), out)

@@ -19,10 +19,23 @@ import numpy as np
 from reachgrasp.errors import InputError
 from reachgrasp.transforms import check_finite, pose_from_xyz_rpy
 
-__all__ = ["GridSpec", "preset", "PRESETS", "AXIS_NAMES"]
+__all__ = ["GridSpec", "preset", "PRESETS", "AXIS_NAMES", "COORD_LIMIT", "check_coordinates"]
 
 AXIS_NAMES = ("x", "y", "z", "roll", "pitch", "yaw")
 TWO_PI = 2.0 * np.pi
+#: Largest pose coordinate accepted by queries (metres or radians): beyond it a distance in
+#: cells squared overflows and an angle's cell is lost to rounding.
+COORD_LIMIT = 1e6
+
+
+def check_coordinates(p: np.ndarray, what: str = "poses") -> None:
+    """Raise :class:`InputError` unless every entry of ``p`` is finite and within
+    :data:`COORD_LIMIT`."""
+    if p.size and not float(np.abs(p).max()) <= COORD_LIMIT:
+        if not np.all(np.isfinite(p)):
+            raise InputError(f"{what} contain NaN or infinite values")
+        raise InputError(f"{what} have coordinates beyond +-{COORD_LIMIT:g} (metres or "
+                         "radians)")
 
 
 def _count(lo: float, hi: float, step: float) -> int:
@@ -132,12 +145,14 @@ class GridSpec:
         p = check_finite("pose", xyzrpy)
         single = p.ndim == 1
         p = np.atleast_2d(p)
-        if p.shape[-1] != 6:
+        if p.ndim != 2 or p.shape[-1] != 6:
             raise InputError(f"nearest_index needs (N, 6) xyz+rpy poses, got {p.shape}")
+        check_coordinates(p)
         sh = np.array(self.shape)
-        f = (p - self.mins) / self.steps
-        i = np.rint(f).astype(np.int64)
         per = np.array(self.periodic)
+        f = (p - self.mins) / self.steps
+        f = np.where(per, np.mod(f, sh), np.clip(f, 0, sh - 1))  # in range before rounding
+        i = np.rint(f).astype(np.int64)
         i = np.where(per, np.mod(i, sh), np.clip(i, 0, sh - 1))
         flat = np.ravel_multi_index(tuple(i.T), self.shape).astype(np.int64)
         return int(flat[0]) if single else flat
@@ -155,6 +170,11 @@ class GridSpec:
         unknown = set(d) - known
         if unknown:
             raise InputError(f"unknown grid spec keys: {', '.join(sorted(unknown))}")
+        for k, v in d.items():
+            text = k in ("frame", "link", "rotation")
+            if text != isinstance(v, str) or isinstance(v, bool):
+                raise InputError(f"grid spec '{k}' must be {'a string' if text else 'a number'},"
+                                 f" got {v!r}")
         try:
             return cls(**d)
         except TypeError as exc:

@@ -55,9 +55,13 @@ _RING_MAX = 16  # periodic lines up to this length use the brute-force O(n^2) pa
 
 def axis_spacing(spec: GridSpec, ratio: float = 1.0, res_trans: float | None = None,
                  res_rot: float | None = None) -> np.ndarray:
-    """Per-axis cell spacing in SDF units (see module docstring)."""
+    """Per-axis cell spacing in SDF units (see module docstring). The ratio and every
+    spacing must lie in [1e-3, 1e3]: beyond, distances in float32 lose all but the largest
+    axis (or overflow)."""
     if not np.isfinite(ratio) or ratio <= 0:
         raise InputError(f"metric ratio must be a positive number, got {ratio}")
+    if not 1e-3 <= ratio <= 1e3:
+        raise InputError(f"metric ratio {ratio:g} is outside [0.001, 1000]")
     for name, v in (("res_trans", res_trans), ("res_rot", res_rot)):
         if v is not None and (not np.isfinite(v) or v <= 0):
             raise InputError(f"{name} must be a positive number, got {v}")
@@ -65,6 +69,9 @@ def axis_spacing(spec: GridSpec, ratio: float = 1.0, res_trans: float | None = N
     sp = np.empty(6)
     sp[:3] = 1.0 if res_trans is None else st[:3] / res_trans
     sp[3:] = ratio * (1.0 if res_rot is None else st[3:] / res_rot)
+    if not np.all((sp >= 1e-3) & (sp <= 1e3)):
+        raise InputError(f"SDF cell spacing {sp.min():g} .. {sp.max():g} is outside "
+                         "[0.001, 1000] (check res_trans, res_rot and the ratio)")
     return sp
 
 

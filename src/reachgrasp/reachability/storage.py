@@ -10,7 +10,8 @@ zip tool; members stored with deflate) holding
        "joint_names": [str], "fixtures": [shape dicts], "build": {...}, "timings": {...},
        "sdf_info": {...},
        "arrays": {NAME: {"member": "NAME.npy", "dtype": str, "shape": [int],
-                         "sha256": hex digest of the member's bytes}}}
+                         "sha256": hex digest of the member's bytes}},
+       "header_sha256": hex digest of the rest of the header}
 
 * one ``NAME.npy`` member (numpy ``.npy`` format) per array: ``reachable`` (bool, grid shape,
   C order), ``joint_indices`` (int64, flat C-order cell indices), ``joint_values`` (float32,
@@ -18,10 +19,11 @@ zip tool; members stored with deflate) holding
   (float32, grid shape, SDF units, see :mod:`reachgrasp.reachability.sdf`).
 
 Positions are metres and angles radians in the grid's robot frame (``spec.frame``), for the
-reachability link ``spec.link``. ``save`` writes atomically (temporary file in the target
-directory, fsync, ``os.replace``). ``load`` checks the format name, version, members, dtypes,
-shapes and checksums, and optionally the robot name and model hash; every failure is a
-one-line :class:`~reachgrasp.errors.FileFormatError`.
+reachability link ``spec.link``. ``save`` writes atomically with the umask's permissions
+(:func:`reachgrasp.fileio.atomic_write`). ``load`` checks the format name, version, header
+checksum and metadata types, members, dtypes, shapes and checksums, and that the arrays agree
+(:mod:`reachgrasp.reachability.header`), and optionally the robot name and model hash; every
+failure is a one-line :class:`~reachgrasp.errors.FileFormatError`.
 """
 
 from __future__ import annotations
@@ -30,18 +32,23 @@ import dataclasses
 import hashlib
 import io
 import json
-import os
-import tempfile
 import zipfile
-import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from reachgrasp.errors import FileFormatError, InputError
+from reachgrasp.fileio import atomic_write
 from reachgrasp.reachability.field import ReachabilityField
 from reachgrasp.reachability.grid import GridSpec
+from reachgrasp.reachability.header import (
+    DIGEST_KEY,
+    check_arrays,
+    check_digest,
+    check_metadata,
+    header_digest,
+)
 from reachgrasp.reachability.sdf import compute_sdf
 
 __all__ = ["ReachabilityMap", "save", "load", "read_header", "FORMAT_NAME", "FORMAT_VERSION"]
@@ -178,32 +185,12 @@ def save(rmap: ReachabilityMap, path: str | Path) -> Path:
                           "sha256": hashlib.sha256(b).hexdigest()}
                    for name, b in blobs.items()},
     }
-    directory = path.parent if str(path.parent) else Path(".")
-    if not directory.is_dir():
-        raise InputError(f"output directory does not exist: {directory}")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            with zipfile.ZipFile(fh, "w", compression=zipfile.ZIP_DEFLATED,
-                                 compresslevel=1) as zf:
-                zf.writestr(_HEADER, json.dumps(header, indent=1, allow_nan=False))
-                for name, b in blobs.items():
-                    zf.writestr(f"{name}.npy", b)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    try:  # make the rename durable
-        dfd = os.open(directory, os.O_RDONLY)
-        try:
-            os.fsync(dfd)
-        finally:
-            os.close(dfd)
-    except OSError:
-        pass
+    header[DIGEST_KEY] = header_digest(header)
+    with atomic_write(path, "wb", what="reachability file") as fh:
+        with zipfile.ZipFile(fh, "w", compression=zipfile.ZIP_DEFLATED, compresslevel=1) as zf:
+            zf.writestr(_HEADER, json.dumps(header, indent=1, allow_nan=False))
+            for name, b in blobs.items():
+                zf.writestr(f"{name}.npy", b)
     return path
 
 
@@ -221,11 +208,11 @@ def _open(path: Path) -> zipfile.ZipFile:
         raise FileFormatError(f"not a file: {path}")
     try:
         return zipfile.ZipFile(path, "r")
-    except zipfile.BadZipFile:
-        raise FileFormatError(f"{path}: not a reachgrasp reachability file "
-                              "(not a zip container, or truncated)") from None
     except OSError as exc:
         raise FileFormatError(f"cannot read {path}: {exc.strerror or exc}") from None
+    except Exception:  # BadZipFile, and what a damaged directory makes zipfile raise
+        raise FileFormatError(f"{path}: not a reachgrasp reachability file "
+                              "(not a zip container, or truncated)") from None
 
 
 def _header(zf: zipfile.ZipFile, path: Path) -> dict:
@@ -234,11 +221,11 @@ def _header(zf: zipfile.ZipFile, path: Path) -> dict:
     except KeyError:
         raise FileFormatError(f"{path}: not a reachgrasp reachability file (no {_HEADER})"
                               ) from None
-    except (zipfile.BadZipFile, OSError, EOFError, ValueError) as exc:
-        raise FileFormatError(f"{path}: corrupt or truncated file ({exc})") from None
+    except Exception as exc:  # BadZipFile, zlib.error, EOFError, NotImplementedError, ...
+        raise FileFormatError(f"{path}: corrupt or truncated file ({_one_line(exc)})") from None
     try:
         h = json.loads(raw.decode("utf-8"))
-    except (UnicodeDecodeError, json.JSONDecodeError):
+    except (UnicodeDecodeError, ValueError, RecursionError):
         raise FileFormatError(f"{path}: corrupt header ({_HEADER} is not JSON)") from None
     if not isinstance(h, dict) or h.get("format") != FORMAT_NAME:
         fmt = h.get("format") if isinstance(h, dict) else None
@@ -248,10 +235,17 @@ def _header(zf: zipfile.ZipFile, path: Path) -> dict:
     if v != FORMAT_VERSION:
         raise FileFormatError(f"{path}: unsupported format_version {v!r} "
                               f"(this reachgrasp reads {FORMAT_VERSION})")
+    check_digest(h, path)
     for key in ("spec", "arrays"):
         if not isinstance(h.get(key), dict):
             raise FileFormatError(f"{path}: header lacks '{key}'")
+    check_metadata(h, path)
     return h
+
+
+def _one_line(exc: BaseException) -> str:
+    text = str(exc).splitlines()
+    return text[0] if text and text[0] else type(exc).__name__
 
 
 def load(path: str | Path, expect_model_hash: str | None = None,
@@ -269,7 +263,7 @@ def load(path: str | Path, expect_model_hash: str | None = None,
                                   f"{expect_model_hash[:12]}...)")
         try:
             spec = GridSpec.from_dict(h["spec"])
-        except InputError as exc:
+        except (InputError, TypeError, ValueError, OverflowError) as exc:
             raise FileFormatError(f"{path}: bad grid spec in header: {exc}") from None
         arrays = {}
         for name in ("reachable", "joint_indices", "joint_values", "sdf"):
@@ -284,6 +278,8 @@ def load(path: str | Path, expect_model_hash: str | None = None,
         if name in arrays and arrays[name].shape != shape:
             raise FileFormatError(f"{path}: array '{name}' has shape {arrays[name].shape}, "
                                   f"grid is {shape}")
+    check_arrays(path, arrays["reachable"], arrays["joint_indices"], arrays["joint_values"],
+                 arrays.get("sdf"))
     try:
         return ReachabilityMap(
             spec=spec, reachable=arrays["reachable"], sdf=arrays.get("sdf"),
@@ -304,16 +300,16 @@ def _read_array(zf: zipfile.ZipFile, path: Path, name: str, meta: dict) -> np.nd
         raw = zf.read(member)
     except KeyError:
         raise FileFormatError(f"{path}: missing member {member}") from None
-    except (zipfile.BadZipFile, OSError, EOFError, ValueError, zlib.error) as exc:
-        raise FileFormatError(f"{path}: corrupt or truncated member {member} ({exc})"
-                              ) from None
+    except Exception as exc:  # BadZipFile, zlib.error, EOFError, NotImplementedError, ...
+        raise FileFormatError(f"{path}: corrupt or truncated member {member} "
+                              f"({_one_line(exc)})") from None
     if hashlib.sha256(raw).hexdigest() != meta.get("sha256"):
         raise FileFormatError(f"{path}: checksum mismatch in member {member}")
     try:
         a = np.lib.format.read_array(io.BytesIO(raw), allow_pickle=False)
-    except (ValueError, OSError, EOFError) as exc:
-        raise FileFormatError(f"{path}: member {member} is not a valid .npy array ({exc})"
-                              ) from None
+    except Exception as exc:
+        raise FileFormatError(f"{path}: member {member} is not a valid .npy array "
+                              f"({_one_line(exc)})") from None
     if str(a.dtype) != _DTYPES[name] or list(a.shape) != list(meta.get("shape", [])):
         raise FileFormatError(f"{path}: array '{name}' is {a.dtype}{list(a.shape)}, header "
                               f"says {meta.get('dtype')}{meta.get('shape')}")

@@ -22,8 +22,10 @@ from pathlib import Path
 
 import numpy as np
 
-from reachgrasp.errors import ModelError
+from reachgrasp.errors import MeshError, ModelError
+from reachgrasp.geometry.mesh_io import check_size, read_mesh
 from reachgrasp.geometry.shapes import Box, Cylinder, Mesh, Shape, Sphere
+from reachgrasp.robots.urdf_checks import check_primitive, check_tree
 
 __all__ = ["JointInfo", "LinkGeometry", "RobotModel", "JOINT_REVOLUTE", "JOINT_PRISMATIC"]
 
@@ -31,6 +33,8 @@ log = logging.getLogger(__name__)
 
 JOINT_REVOLUTE = 0
 JOINT_PRISMATIC = 1
+#: Largest collision mesh of a link (m): a bigger one is most likely in millimetres.
+MAX_LINK_SIZE = 10.0
 
 
 @dataclass(frozen=True)
@@ -116,6 +120,7 @@ class RobotModel:
         links = {lk.name: lk for lk in robot.links}
         if not links:
             raise ModelError("URDF has no links")
+        check_tree(robot)
         for which, lname in (("base", base), ("tip", tip)):
             if lname not in links:
                 known = ", ".join(sorted(links))
@@ -156,6 +161,10 @@ class RobotModel:
         pending = np.eye(4)
         for j in path:
             T0 = np.eye(4) if j.origin is None else np.asarray(j.origin, float)
+            if j.type in ("floating", "planar"):
+                raise ModelError(f"joint '{j.name}' between '{base}' and '{tip}' is "
+                                 f"{j.type}: a chain has revolute, continuous, prismatic and "
+                                 "fixed joints only")
             if j.type == "fixed":
                 pending = pending @ T0
                 continue
@@ -284,23 +293,33 @@ class RobotModel:
     def _shape(self, link: str, col) -> Shape | None:
         g = col.geometry
         T = np.eye(4) if col.origin is None else np.asarray(col.origin, float)
+        if not np.all(np.isfinite(T)):
+            raise ModelError(f"link '{link}': collision origin is not finite")
         if g.box is not None:
-            return Box(pose=T, name=link, size=np.asarray(g.box.size, float))
+            size = np.asarray(g.box.size, float)
+            if size.shape != (3,):
+                raise ModelError(f"link '{link}': box collision size needs 3 numbers")
+            check_primitive(link, "box", size)
+            return Box(pose=T, name=link, size=size)
         if g.cylinder is not None:
+            check_primitive(link, "cylinder", [g.cylinder.radius, g.cylinder.length])
             return Cylinder(pose=T, name=link, radius=float(g.cylinder.radius),
                             length=float(g.cylinder.length))
         if g.sphere is not None:
+            check_primitive(link, "sphere", [g.sphere.radius])
             return Sphere(pose=T, name=link, radius=float(g.sphere.radius))
         if g.mesh is not None:
-            import trimesh
-
             mp = _resolve_mesh(g.mesh.filename, self.urdf_dir)
+            scale = 1.0 if g.mesh.scale is None else g.mesh.scale
             try:
-                mesh = trimesh.load(mp, force="mesh")
-            except Exception as exc:
-                raise ModelError(f"cannot read mesh {mp} of link '{link}': {exc}") from None
-            if g.mesh.scale is not None:
-                mesh.apply_scale(np.broadcast_to(np.asarray(g.mesh.scale, float), (3,)))
+                mesh = read_mesh(mp, scale, f"mesh of link '{link}'")
+            except MeshError as exc:
+                raise ModelError(str(exc)) from None
+            try:
+                check_size(mesh.extents, f"the mesh {mp.name} of link '{link}'",
+                           MAX_LINK_SIZE, fix='give <mesh scale="0.001 0.001 0.001"/>')
+            except MeshError as exc:
+                raise ModelError(str(exc)) from None
             return Mesh.from_trimesh(mesh, pose=T, name=link)
         return None
 

@@ -27,7 +27,7 @@ from reachgrasp.robots.collision import CollisionModel
 from reachgrasp.robots.ik import IKSolver
 from reachgrasp.robots.registry import Robot, load_robot
 from reachgrasp.transforms import invert
-from reachgrasp.workspace.scene import Scene
+from reachgrasp.workspace.scene import Scene, check_object_clear, check_object_in_workspace
 
 __all__ = ["PreparedScene", "prepare", "hand_to_link"]
 
@@ -111,7 +111,9 @@ def prepare(scene: Scene, rmap: ReachabilityMap | None = None, margin: float = 0
     if rmap is None:
         rmap = _load_map(scene, robot)
     H = hand_to_link(robot, scene.hand_link)
+    check_object_in_workspace(scene, rmap.spec)
     obj = load_object(scene.object_spec)
+    check_object_clear(scene, obj, robot.fixtures)
     shapes = scene.world_shapes()
     obj_shape = Mesh.from_trimesh(obj.mesh, pose=scene.object_pose, name="object")
     # The hand's contact with the object, table and obstacles is the planner's legality test,

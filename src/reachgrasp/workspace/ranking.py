@@ -76,9 +76,21 @@ def grasps_from_json(data) -> list[dict]:
     out = []
     for i, g in enumerate(items):
         d = g if isinstance(g, dict) else {"pose_object": g}
-        T = np.asarray(d.get("pose_object"), dtype=float)
+        try:
+            T = np.asarray(d.get("pose_object"), dtype=float)
+        except (TypeError, ValueError):
+            T = np.zeros(0)
         if T.shape != (4, 4) or not np.all(np.isfinite(T)):
             raise InputError(f"grasp {i}: 'pose_object' must be a finite 4x4 matrix")
+        R = T[:3, :3]
+        if (not np.allclose(R @ R.T, np.eye(3), atol=1e-4) or np.linalg.det(R) < 0
+                or not np.allclose(T[3], [0, 0, 0, 1], atol=1e-9)):
+            raise InputError(f"grasp {i}: 'pose_object' is not a rigid transform (rotation "
+                             "block orthonormal, last row 0 0 0 1)")
+        eps = d.get("epsilon", 0.0)
+        if eps is not None and (isinstance(eps, bool) or not isinstance(eps, (int, float))
+                                or not np.isfinite(eps)):
+            raise InputError(f"grasp {i}: 'epsilon' must be a finite number, got {eps!r}")
         out.append(dict(d, pose_object=T))
     return out
 

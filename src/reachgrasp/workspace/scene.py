@@ -73,6 +73,13 @@ def scene_from_dict(d: dict, base_dir: Path | None = None, name: str = "") -> Sc
 
     if not isinstance(d, dict):
         raise InputError("a scene must be a mapping")
+    for key in ("name", "robot", "reachability", "hand", "hand_link"):
+        if key in d and not isinstance(d[key], str):
+            raise InputError(f"scene '{key}' must be a string, got {d[key]!r}")
+    if d.get("obstacles") is not None and not isinstance(d["obstacles"], list):
+        raise InputError("scene 'obstacles' must be a list of shapes")
+    if d.get("table") is not None and not isinstance(d["table"], dict):
+        raise InputError("scene 'table' must be a shape mapping")
     robot = str(d.get("robot", ""))
     if robot not in BUNDLED:
         raise InputError(f"scene robot '{robot}' is not a bundled robot "
@@ -81,7 +88,9 @@ def scene_from_dict(d: dict, base_dir: Path | None = None, name: str = "") -> Sc
     obj = d.get("object")
     if not isinstance(obj, dict) or "spec" not in obj:
         raise InputError("scene needs 'object' with a 'spec' (e.g. ycb:006_mustard_bottle)")
-    spec = str(obj["spec"])
+    if not isinstance(obj["spec"], str) or not obj["spec"]:
+        raise InputError(f"scene object 'spec' must be a string, got {obj['spec']!r}")
+    spec = obj["spec"]
     if base_dir is not None and ":" not in spec and (base_dir / spec).is_file():
         spec = str(base_dir / spec)  # a mesh file next to the scene
     reach = str(d.get("reachability", ""))
@@ -116,6 +125,62 @@ def _check_object_clear(scene: Scene) -> None:
         raise InputError(f"scene '{scene.name}': the object is inside the table")
 
 
+#: How deep (m) the object may reach into an obstacle or the table and still be "clear":
+#: meshes resting on a table touch it, and the distance grids are sampled at 3 mm.
+CLEAR_TOLERANCE = 0.005
+
+
+#: How far (m) the object may lie outside the box of the map's grid positions: about the
+#: longest hand's reach from the reachability link to a grasped surface.
+WORKSPACE_MARGIN = 0.5
+
+
+def check_object_in_workspace(scene: Scene, spec, margin: float = WORKSPACE_MARGIN) -> None:
+    """Refuse a scene whose object origin lies more than ``margin`` m outside the box of
+    the reachability grid's positions (``spec``, a GridSpec): no grasp there can be
+    reachable, and planning would return none without saying why."""
+    p = scene.object_pose[:3, 3]
+    lo, hi = spec.mins[:3], spec.maxs[:3]
+    if np.any(p < lo - margin) or np.any(p > hi + margin):
+        box = ", ".join(f"{a} {lo[i]:g}..{hi[i]:g}" for i, a in enumerate("xyz"))
+        raise InputError(f"scene '{scene.name}': the object at "
+                         f"{' '.join(f'{v:.3g}' for v in p)} m is outside the reachability "
+                         f"map's workspace ({box} m, +{margin:g} m)")
+
+
+def check_object_clear(scene: Scene, obj, fixtures: list[Shape] | None = None,
+                       tolerance: float = CLEAR_TOLERANCE) -> None:
+    """Refuse a scene whose object (a loaded :class:`GraspObject` of ``scene.object_spec``)
+    overlaps the table, an obstacle or one of the robot's ``fixtures`` (base frame) by more
+    than ``tolerance`` m.
+
+    Both ways: the object's vertices and surface samples against each shape's signed
+    distance, and the object's distance-grid nodes more than ``tolerance`` inside it against
+    each shape (a small obstacle inside a large object).
+    """
+    import trimesh
+
+    T = scene.object_pose
+    surface = np.vstack([np.asarray(obj.mesh.vertices, float),
+                         trimesh.sample.sample_surface(obj.mesh, 2000, seed=0)[0]])
+    g = obj.distance_grid
+    deep = g.lo + g.pitch * np.argwhere(g.values < -tolerance)
+    shapes = [(s, "the table" if s is scene.table else f"obstacle '{s.name}'")
+              for s in scene.world_shapes()]
+    shapes += [(f, f"the robot's fixture '{f.name}'") for f in fixtures or []]
+    for s, what in shapes:
+        for pts in (surface, deep):
+            if not len(pts):
+                continue
+            d = s.signed_distance(pts @ T[:3, :3].T + T[:3, 3])
+            depth = -float(d.min()) if pts is surface else (np.inf if d.min() < 0 else 0.0)
+            if depth > tolerance:
+                how = (f"by {1000 * depth:.0f} mm" if np.isfinite(depth)
+                       else f"by more than {1000 * tolerance:g} mm")
+                raise InputError(f"scene '{scene.name}': the object overlaps {what} {how} "
+                                 "(check their poses and sizes)")
+
+
 def load_scene(name_or_path: str) -> Scene:
     """Load a scene file, or a bundled scene by name (``fetch/crowded``)."""
     import yaml
@@ -130,7 +195,7 @@ def load_scene(name_or_path: str) -> Scene:
                              "(see 'reachgrasp scenes')")
     try:
         data = yaml.safe_load(p.read_text())
-    except yaml.YAMLError as exc:
+    except (yaml.YAMLError, UnicodeDecodeError) as exc:
         raise InputError(f"cannot parse scene {p}: {str(exc).splitlines()[0]}") from None
     default = f"{p.parent.name}/{p.stem}"
     return scene_from_dict(data, p.parent, name=default)
