@@ -1,6 +1,9 @@
 """The numba cache directory follows the source tree (stale kernels never run)."""
 
 import os
+import subprocess
+import sys
+from pathlib import Path
 
 import numba
 
@@ -60,3 +63,64 @@ def test_other_installed_copies_keep_their_kernels(tmp_path, monkeypatch):
         assert (other / "kernel.nbi").exists()  # another copy's kernels are kept
     finally:
         numba.config.CACHE_DIR = before
+
+
+def _copy_package(root, name):
+    """A minimal installed copy of the package: just its cache module, in its own folder."""
+    import shutil
+
+    pkg = root / name / "reachgrasp"
+    pkg.mkdir(parents=True)
+    shutil.copy(Path(reachgrasp.__file__).parent / "_jit_cache.py", pkg / "_jit_cache.py")
+    (pkg / "__init__.py").write_text("")
+    return pkg
+
+
+_CONFIGURE = """
+import sys, time
+sys.path.insert(0, sys.argv[1])
+import numba
+from reachgrasp._jit_cache import configure
+d = configure()
+open(d + "/kernel.nbi", "w").write(sys.argv[1])
+print(d, flush=True)
+time.sleep(float(sys.argv[2]))
+"""
+
+
+def test_two_copies_importing_at_once_keep_both_caches(tmp_path):
+    """Two worktrees (and two processes of each) configure at the same moment: each copy
+    gets its own directory, and neither removes the other's."""
+    env = dict(os.environ, REACHGRASP_CACHE=str(tmp_path / "cache"))
+    env.pop("NUMBA_CACHE_DIR", None)
+    copies = [_copy_package(tmp_path, n) for n in ("wt1", "wt2")]
+    procs = [subprocess.Popen([sys.executable, "-c", _CONFIGURE, str(c.parent), "0.5"],
+                              env=env, stdout=subprocess.PIPE, text=True)
+             for c in copies for _ in range(2)]
+    dirs = [p.communicate(timeout=120)[0].strip() for p in procs]
+    assert all(p.returncode == 0 for p in procs)
+    assert dirs[0] == dirs[1] and dirs[2] == dirs[3] and dirs[0] != dirs[2]
+    for d, c in ((dirs[0], copies[0]), (dirs[2], copies[1])):
+        assert Path(d, "kernel.nbi").read_text() == str(c.parent)
+
+
+def test_a_key_in_use_is_not_pruned(tmp_path):
+    """A process still running an older source version keeps its kernels until it exits."""
+    env = dict(os.environ, REACHGRASP_CACHE=str(tmp_path / "cache"))
+    env.pop("NUMBA_CACHE_DIR", None)
+    pkg = _copy_package(tmp_path, "wt")
+    old = subprocess.Popen([sys.executable, "-c", _CONFIGURE, str(pkg.parent), "30"],
+                           env=env, stdout=subprocess.PIPE, text=True)
+    try:
+        old_dir = Path(old.stdout.readline().strip())
+        (pkg / "new_module.py").write_text("x = 1\n")  # the source changes: a new key
+        new = subprocess.run([sys.executable, "-c", _CONFIGURE, str(pkg.parent), "0"],
+                             env=env, capture_output=True, text=True, timeout=120)
+        assert Path(new.stdout.strip()) != old_dir
+        assert (old_dir / "kernel.nbi").exists()  # in use: kept
+    finally:
+        old.kill()
+        old.wait(30)
+    again = subprocess.run([sys.executable, "-c", _CONFIGURE, str(pkg.parent), "0"],
+                           env=env, capture_output=True, text=True, timeout=120)
+    assert again.returncode == 0 and not old_dir.exists()  # unused now: pruned

@@ -53,7 +53,7 @@ def check_output(path: str | Path, what: str = "output") -> Path:
         raise InputError(f"{what} {p} is a directory")
     folder = p.parent
     if not folder.exists():
-        raise InputError(f"{what} folder {folder} does not exist")
+        raise InputError(f"{what} {p}: its folder {folder} does not exist")
     if not folder.is_dir():
         raise InputError(f"{what} {p}: {folder} is not a folder")
     try:
@@ -94,7 +94,7 @@ def atomic_write(path: str | Path, mode: str = "wb", what: str = "output") -> It
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=folder)
     except FileNotFoundError:
-        raise InputError(f"{what} folder {folder} does not exist") from None
+        raise InputError(f"{what} {p}: its folder {folder} does not exist") from None
     except OSError as exc:
         raise InputError(f"cannot write {what} {p}: {_reason(exc)}") from None
     try:

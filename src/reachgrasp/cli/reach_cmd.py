@@ -92,25 +92,14 @@ def _cmd_query(args) -> int:
             raise InputError("batch query needs -o OUT.npz")
         check_outputs(args.output)
         poses = _read_poses(args.poses)
-    elif args.xyz is None or args.rpy is None:
+        return _query_batch(_with_sdf(_load(args.file)), poses, str(args.output))
+    if args.xyz is None or args.rpy is None:
         raise InputError("query needs --xyz X Y Z and --rpy R P Y (or --poses FILE.npy)")
-    elif args.output is not None:
+    if args.output is not None:
         raise InputError("-o is for batch queries (--poses)")
     rmap = _with_sdf(_load(args.file))
-    field = rmap.field()
-    if args.poses is not None:
-        from reachgrasp.fileio import atomic_write
-
-        sdf = field.value(poses)
-        idx = rmap.spec.nearest_index(poses)
-        reach = rmap.reachable.ravel()[idx]
-        with atomic_write(args.output, "wb") as fh:  # exactly this name (np.savez adds .npz)
-            np.savez(fh, sdf=sdf, reachable=reach)
-        print(f"{len(sdf)} poses: {int(np.count_nonzero(sdf > 0))} with sdf > 0, "
-              f"{int(np.count_nonzero(reach))} in reachable cells -> {args.output}")
-        return 0
-    pose = np.array(list(args.xyz) + list(args.rpy), dtype=float)
-    value = float(field.value(pose))
+    pose = np.array([*args.xyz, *args.rpy], dtype=float)
+    value = float(rmap.field().value(pose))
     idx = rmap.spec.nearest_index(pose)
     out: dict = {"sdf": value, "reachable": bool(rmap.reachable.ravel()[idx])}
     q = rmap.joint_solution(idx)
@@ -124,6 +113,19 @@ def _cmd_query(args) -> int:
               f"{np.round(rmap.spec.poses_of([idx])[0], 4).tolist()})")
         if q is not None:
             print(f"q          {np.round(q, 4).tolist()}")
+    return 0
+
+
+def _query_batch(rmap, poses: np.ndarray, output: str) -> int:
+    from reachgrasp.fileio import atomic_write
+
+    sdf = rmap.field().value(poses)
+    idx = rmap.spec.nearest_index(poses)
+    reach = rmap.reachable.ravel()[idx]
+    with atomic_write(output, "wb") as fh:  # exactly this name (np.savez would add .npz)
+        np.savez(fh, sdf=sdf, reachable=reach)
+    print(f"{len(sdf)} poses: {int(np.count_nonzero(sdf > 0))} with sdf > 0, "
+          f"{int(np.count_nonzero(reach))} in reachable cells -> {output}")
     return 0
 
 

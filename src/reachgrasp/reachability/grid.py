@@ -34,7 +34,7 @@ def check_coordinates(p: np.ndarray, what: str = "poses") -> None:
     if p.size and not float(np.abs(p).max()) <= COORD_LIMIT:
         if not np.all(np.isfinite(p)):
             raise InputError(f"{what} contain NaN or infinite values")
-        raise InputError(f"{what} have coordinates beyond +-{COORD_LIMIT:g} (metres or "
+        raise InputError(f"{what} have coordinates beyond +-1e6 (metres or "
                          "radians)")
 
 

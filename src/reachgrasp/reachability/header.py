@@ -7,7 +7,8 @@
   byte that matters is covered: a hand edit or a flipped bit is refused, not read as a
   shifted grid. Files written before it existed have none; their metadata is still checked
   for types.
-* Metadata types: ``robot`` and ``model_hash`` strings, ``joint_names`` a list of strings,
+* Metadata types: array entries (member, dtype, shape, sha256), ``robot`` and ``model_hash``
+  strings, ``joint_names`` a list of strings,
   ``fixtures`` a list of shape mappings, ``build``, ``timings`` and ``sdf_info`` mappings
   (``build.embedded_obstacles`` a list of mappings, timings numbers or null).
 * Arrays: the SDF and the joint values are finite; joint solutions are stored for
@@ -18,6 +19,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import numbers
 from pathlib import Path
 
@@ -51,7 +53,7 @@ def check_digest(h: dict, path: Path) -> None:
 
 
 def _number(v) -> bool:
-    return isinstance(v, numbers.Real) and not isinstance(v, bool) and bool(np.isfinite(v))
+    return isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(float(v))
 
 
 def check_metadata(h: dict, path: Path) -> None:
@@ -83,6 +85,14 @@ def check_metadata(h: dict, path: Path) -> None:
                                   f"{info[k]!r}")
     if "method" in info and not isinstance(info["method"], str):
         raise FileFormatError(f"{path}: header 'sdf_info.method' must be a string")
+    for name, meta in (h.get("arrays") or {}).items():
+        shape = meta.get("shape") if isinstance(meta, dict) else None
+        if not (isinstance(meta, dict) and isinstance(meta.get("member"), str)
+                and isinstance(meta.get("dtype"), str) and isinstance(meta.get("sha256"), str)
+                and isinstance(shape, list)
+                and all(isinstance(n, int) and not isinstance(n, bool) and n >= 0
+                        for n in shape)):
+            raise FileFormatError(f"{path}: header entry for array '{name}' is malformed")
     fixtures = h.get("fixtures", [])
     if fixtures is None:
         fixtures = []
