@@ -46,6 +46,9 @@ CASES = [
     ("scene mesh obstacle in mm", SCENE + ["{d}/scene_obstacle_mm.yaml"], "millimetres"),
     ("scene mesh obstacle of random bytes", SCENE + ["{d}/scene_obstacle_rand.yaml"],
      "no usable"),
+    ("scene flat mesh obstacle", SCENE + ["{d}/scene_obstacle_flat.yaml"], "encloses no volume"),
+    ("embed flat mesh obstacle", EMBED[:4] + ["{d}/obstacles_flat.yaml"] + EMBED[5:],
+     "encloses no volume"),
     ("hand link mesh in mm", PLAN + ["--object", "sphere:0.04", "--hand",
                                      "{d}/hand_mesh_mm.yaml"], "limit 1 m"),
     # URDF
@@ -247,6 +250,11 @@ CASES = [
                                        "{d}/scene_ok.yaml", "-o", "{d}/nodir/r.json"],
      "does not exist"),
     ("scenes --robot unknown", ["scenes", "--robot", "nope"], "unknown robot"),
+    ("plan --hand ''", PLAN + ["--object", "sphere:0.04", "--hand", ""], "unknown hand ''"),
+    ("plan --energy ''", PLAN + ["--object", "sphere:0.04", "--energy", ""], "unknown energy"),
+    ("plan --material ''", PLAN + ["--object", "sphere:0.04", "--material", ""],
+     "unknown material ''"),
+    ("plan -o ''", PLAN + ["--object", "sphere:0.04", "-o", ""], "not a file name"),
     ("no command", [], "required"),
 ]
 
@@ -274,6 +282,7 @@ def files(tmp_path_factory, coarse_reach):
     np.save(d / "poses_1d.npy", np.zeros(6))
     np.save(d / "poses_int.npy", np.zeros((2, 6), dtype=np.int64))
     np.save(d / "poses_big.npy", np.full((2, 6), 1e300))
+    (d / "obstacles_flat.yaml").write_text("- {type: mesh, path: flat.stl, xyz: [0.5, 0, 0.5]}\n")
     (d / "obstacles.yaml").write_text("- {type: box, size: [0.1, 0.1, 0.1], xyz: [0.5, 0, 0.5]}\n")
     for name, body in {"ragged": "centers: [[0, 0], [0, 0, 0]]\nradii: [0.1, 0.1]\n",
                        "text": "centers: abc\nradii: [0.1]\n",
@@ -309,6 +318,8 @@ def files(tmp_path_factory, coarse_reach):
         "hand_link_num": {"hand_link": 5},
         "obstacle_mm": {"obstacles": [{"type": "mesh", "path": "mm_cube.stl",
                                        "xyz": [3, 3, 3]}]},
+        "obstacle_flat": {"obstacles": [{"type": "mesh", "path": "flat.stl",
+                                         "xyz": [0.6, 0.3, 0.7]}]},
         "obstacle_rand": {"obstacles": [{"type": "mesh", "path": "rand.stl",
                                          "xyz": [0.6, 0.3, 0.7]}]},
         "nan_map": {"reachability": str(d / "fetch" / "a_nan_sdf.reach")},

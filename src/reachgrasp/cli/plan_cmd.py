@@ -92,9 +92,10 @@ def _run_object(args: argparse.Namespace) -> int:
     from reachgrasp.grasping.planner import GraspPlanner
 
     t0 = time.perf_counter()
-    hand = load_hand(args.hand or "barrett")
-    obj = load_object(args.object, material=args.material or "plastic")
-    planner = GraspPlanner(hand, obj, args.energy or "contact_potential", table=args.table,
+    hand = load_hand("barrett" if args.hand is None else args.hand)
+    obj = load_object(args.object, material="plastic" if args.material is None else args.material)
+    energy = "contact_potential" if args.energy is None else args.energy
+    planner = GraspPlanner(hand, obj, energy, table=args.table,
                            config=planner_config(args))
     result = planner.plan()
     result.write_json(args.output)
@@ -121,7 +122,7 @@ def _run_scene(args: argparse.Namespace) -> int:
     scene = load_scene(args.scene)
     if args.hand is not None and args.hand != scene.hand:
         raise InputError(f"scene '{scene.name}' uses hand '{scene.hand}', not '{args.hand}'")
-    energy = canonical_name(args.energy or "reachability")
+    energy = canonical_name("reachability" if args.energy is None else args.energy)
     ps = prepare(scene, arm_rule=not args.no_arm_rule)
     res = plan_scene(ps, energy=energy, embed=not args.no_embed, config=planner_config(args),
                      select=args.select)

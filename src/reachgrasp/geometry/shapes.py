@@ -184,6 +184,9 @@ class Mesh(Shape):
                 except Exception as exc:  # qhull: a flat or degenerate mesh
                     raise MeshError(f"mesh {self.path} is not watertight and has no convex "
                                     f"hull ({type(exc).__name__}): flat or degenerate") from None
+            if not (float(np.min(mesh.extents)) > 1e-4 and abs(float(mesh.volume)) > 1e-12):
+                raise MeshError(f"mesh {self.path} ({describe_size(mesh.extents)}) encloses no "
+                                "volume: a flat surface is no solid obstacle")
             self._mesh = mesh
         return self._mesh
 
