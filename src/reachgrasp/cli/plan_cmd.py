@@ -16,9 +16,9 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from pathlib import Path
 
 from reachgrasp.cli.options import add_planner_arguments, planner_config
+from reachgrasp.cli.outputs import check_outputs, check_picture
 from reachgrasp.errors import InputError
 
 __all__ = ["register", "run"]
@@ -69,8 +69,8 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.output and Path(args.output).is_dir():
-        raise InputError(f"output {args.output} is a directory")
+    check_outputs(args.output, args.plot_energy)
+    check_picture(args.plot_energy, "--plot-energy")
     if args.scene is not None:
         if args.object is not None:
             raise InputError("give either --scene or --object, not both")
@@ -95,9 +95,10 @@ def _run_object(args: argparse.Namespace) -> int:
     from reachgrasp.grasping.planner import GraspPlanner
 
     t0 = time.perf_counter()
-    hand = load_hand(args.hand or "barrett")
-    obj = load_object(args.object, material=args.material or "plastic")
-    planner = GraspPlanner(hand, obj, args.energy or "contact_potential", table=args.table,
+    hand = load_hand("barrett" if args.hand is None else args.hand)
+    obj = load_object(args.object, material="plastic" if args.material is None else args.material)
+    energy = "contact_potential" if args.energy is None else args.energy
+    planner = GraspPlanner(hand, obj, energy, table=args.table,
                            config=planner_config(args))
     result = planner.plan()
     result.write_json(args.output)
@@ -124,7 +125,7 @@ def _run_scene(args: argparse.Namespace) -> int:
     scene = load_scene(args.scene)
     if args.hand is not None and args.hand != scene.hand:
         raise InputError(f"scene '{scene.name}' uses hand '{scene.hand}', not '{args.hand}'")
-    energy = canonical_name(args.energy or "reachability")
+    energy = canonical_name("reachability" if args.energy is None else args.energy)
     ps = prepare(scene, arm_rule=not args.no_arm_rule)
     cfg = planner_config(args, USEFUL_CONFIG if args.select == "useful" else None)
     res = plan_scene(ps, energy=energy, embed=not args.no_embed, config=cfg,
