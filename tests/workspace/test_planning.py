@@ -12,12 +12,14 @@ from reachgrasp.workspace.planning import plan_scene
 
 
 def test_sa_ours_finds_reachable_grasps_and_truth_is_real(prepared):
-    ours = plan_scene(prepared, energy="reachability", steps=3000, seed=1)
-    cp = plan_scene(prepared, energy="contact_potential", steps=3000, seed=1)
-    sdf_ours = np.mean([c.sdf for c in ours.checks])
-    sdf_cp = np.mean([c.sdf for c in cp.checks])
-    assert sdf_ours > sdf_cp
-    assert ours.reachable_fraction >= cp.reachable_fraction
+    # three seeds: one short annealing run of either energy can end in a poor basin
+    runs = {e: [plan_scene(prepared, energy=e, steps=3000, seed=s) for s in (1, 2, 3)]
+            for e in ("reachability", "contact_potential")}
+    ours = runs["reachability"][0]
+    sdf = {e: np.mean([c.sdf for r in rs for c in r.checks]) for e, rs in runs.items()}
+    frac = {e: np.mean([r.reachable_fraction for r in rs]) for e, rs in runs.items()}
+    assert sdf["reachability"] > sdf["contact_potential"]
+    assert frac["reachability"] >= frac["contact_potential"]
     R = [g.terms["reachability"] > 0 for g in ours.grasps]
     assert R == sorted(R, reverse=True)  # inside the map's reachable region first
     model = prepared.robot.model

@@ -62,3 +62,34 @@ def test_hand_to_link_comes_from_the_model(fetch):
         hand_to_link(fetch, "shoulder_lift_link")
 
 
+
+
+def test_obstacle_updates_equal_preparing_the_changed_scene(tmp_path, coarse_reach):
+    from reachgrasp.geometry.shapes import Box
+    from reachgrasp.transforms import pose_from_xyz_rpy
+
+    ps = prepare(load_scene(str(scene_file(tmp_path, coarse_reach))))
+    new = Box(size=np.array([0.08, 0.08, 0.3]), pose=pose_from_xyz_rpy([0.5, -0.3, 0.75],
+                                                                       [0, 0, 0.4]), name="n")
+    ps.add_obstacle(new)
+    ps.move_obstacle("b", pose_from_xyz_rpy([0.6, 0.35, 0.7], [0, 0, 0]))
+    up = ps.remove_obstacle("n")
+    assert up.positions == 6 * 6 * 5
+    d = {"obstacles": [{"type": "box", "name": "b", "size": [0.06, 0.06, 0.2],
+                        "xyz": [0.6, 0.35, 0.7]}]}
+    (tmp_path / "fresh").mkdir()
+    fresh = prepare(load_scene(str(scene_file(tmp_path / "fresh", coarse_reach, **d))))
+    a, b = ps.rmap_embedded, fresh.rmap_embedded
+    assert np.array_equal(a.reachable, b.reachable) and np.array_equal(a.sdf, b.sdf)
+    assert np.array_equal(a.joint_values, b.joint_values)
+    assert [o.name for o in ps.scene.obstacles] == ["b"]
+    assert "fixture:n" not in ps.collision.e.owner and "fixture:b" in ps.collision.e.owner
+    with pytest.raises(InputError, match="no obstacle named 'n'"):
+        ps.remove_obstacle("n")
+    with pytest.raises(InputError, match="inside obstacle"):
+        ps.add_obstacle(Box(size=np.array([0.3, 0.3, 0.3]), pose=ps.scene.object_pose, name="x"))
+    # a copy's updates leave the original alone
+    c = ps.copy()
+    c.remove_obstacle("b")
+    assert [o.name for o in ps.scene.obstacles] == ["b"] and not c.scene.obstacles
+    assert np.count_nonzero(c.rmap_embedded.reachable) > np.count_nonzero(a.reachable)

@@ -14,7 +14,7 @@ import sys
 from reachgrasp.errors import ReachgraspError
 
 #: Modules (under reachgrasp.cli) that contribute commands, in help order.
-COMMAND_MODULES = ["demo_cmd", "robots_cmd", "reach_cmd", "plan_cmd", "scene_cmd"]
+COMMAND_MODULES = ["demo_cmd", "robots_cmd", "reach_cmd", "plan_cmd", "scene_cmd", "serve_cmd"]
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -56,6 +56,9 @@ def _add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--plot-energy", metavar="PNG", default=None,
                    help="write a plot of the annealing energy over steps")
     p.add_argument("--quiet", action="store_true", help="print nothing on success")
+    p.add_argument("--server", metavar="URL", default=None,
+                   help="with --scene: ask a running 'reachgrasp serve' at URL (e.g. "
+                        "http://127.0.0.1:8642) instead of planning here; same grasps.json")
 
 
 def register(subparsers) -> None:
@@ -68,6 +71,8 @@ def register(subparsers) -> None:
 def run(args: argparse.Namespace) -> int:
     if args.output and Path(args.output).is_dir():
         raise InputError(f"output {args.output} is a directory")
+    if args.server is not None:
+        return _run_server(args)
     if args.scene is not None:
         if args.object is not None:
             raise InputError("give either --scene or --object, not both")
@@ -135,4 +140,39 @@ def _run_scene(args: argparse.Namespace) -> int:
               f"force closure; planning {res.plan.seconds:.2f} s, verify "
               f"{res.verify_seconds:.2f} s ({time.perf_counter() - t0:.1f} s total)"
               f" -> {args.output}", file=sys.stdout)
+    return 0
+
+
+def _run_server(args: argparse.Namespace) -> int:
+    """The scene plan of a running service (see :mod:`reachgrasp.service.schema`)."""
+    from reachgrasp.grasping.results import write_json_atomic
+    from reachgrasp.service.client import request
+
+    if args.scene is None or args.object is not None:
+        raise InputError("--server plans a --scene (not an --object)")
+    local_only = {"--no-arm-rule": args.no_arm_rule, "--plot-energy": args.plot_energy,
+                  "--table": args.table, "--material": args.material is not None,
+                  "--chains": args.chains != 1, "--processes": args.processes is not None,
+                  "--schedule": args.schedule != "default"}
+    bad = [k for k, v in local_only.items() if v]
+    if bad:
+        raise InputError(f"{', '.join(bad)} cannot be used with --server")
+    t0 = time.perf_counter()
+    scene = args.scene
+    if Path(scene).is_file():  # a local scene file travels as its contents
+        import yaml
+
+        scene = yaml.safe_load(Path(scene).read_text())
+    body = {"scene": scene, "steps": args.steps, "seed": args.seed, "best": args.best,
+            "candidates": args.candidates, "restarts": args.restarts, "select": args.select,
+            "embed": not args.no_embed, "approach_retry": args.approach_retry}
+    if args.energy:
+        body["energy"] = args.energy
+    res = request(args.server, "/plan", body)
+    write_json_atomic(args.output, res)
+    if not args.quiet:
+        g = res.get("grasps", [])
+        reach = sum(bool(x.get("ik_reachable")) for x in g)
+        print(f"{res.get('scene')}: {len(g)} grasps from {args.server}, {reach}/{len(g)} "
+              f"reachable by IK ({time.perf_counter() - t0:.2f} s) -> {args.output}")
     return 0

@@ -12,6 +12,11 @@ independent *chunks*, one per (x, y) column (all z and orientations), so that:
   a second pass inside the chunk retries failed cells from the joint solution of a reachable
   neighbour cell (z +- 1 and each angle +- 1, wrapped), so the map is identical whatever the
   number of workers.
+
+After the chunks, :func:`solve_alternatives` stores up to ``alternatives`` further arm
+configurations per reachable cell (random restarts, one batch per alternative with its own
+seed, near-duplicates dropped), so that the scene's arm rule can usually swap a configuration
+that hits an obstacle for another stored one instead of solving IK again.
 """
 
 from __future__ import annotations
@@ -38,9 +43,15 @@ from reachgrasp.robots.registry import Robot
 #: IK budget of the map build: fewer random restarts than a one-off query, because the
 #: propagation passes retry every failed cell from its reachable neighbours' solutions.
 BUILD_IK_SETTINGS = IKSettings(restarts=6, collision_restarts=12)
+#: further arm configurations stored per reachable cell, and the IK budget of each
+ALTERNATIVES = 4
+ALTERNATIVE_IK_SETTINGS = IKSettings(restarts=2, collision_restarts=4)
+#: two configurations closer than this on every joint (rad or m) count as the same
+_SAME_Q = 1e-2
 
-__all__ = ["BUILD_IK_SETTINGS", "ChunkResult", "ChunkExecutor", "LocalExecutor", "solve_chunk",
-           "build_map", "chunk_count", "propagate_xy"]
+__all__ = ["BUILD_IK_SETTINGS", "ALTERNATIVES", "build_key", "ChunkResult", "ChunkExecutor",
+           "LocalExecutor", "solve_chunk", "build_map", "chunk_count", "propagate_xy",
+           "solve_alternatives", "with_alternatives"]
 
 
 @dataclass
@@ -196,7 +207,50 @@ def propagate_xy(solver: IKSolver, spec: GridSpec, reachable: np.ndarray, q: np.
     return added
 
 
-def _build_key(robot: Robot, spec: GridSpec, seed: int, settings: IKSettings) -> str:
+def solve_alternatives(solver: IKSolver, spec: GridSpec, flat: np.ndarray, q: np.ndarray,
+                       seed: int, alternatives: int = ALTERNATIVES,
+                       settings: IKSettings | None = None) -> np.ndarray:
+    """Up to ``alternatives`` further configurations ``(len(flat), A, dof)`` float32 of the
+    cells ``flat`` (sorted flat indices) whose first configurations are ``q (len(flat), dof)``.
+
+    Alternative ``a`` solves every cell from random restarts in one batch with IK seed
+    ``seed * 1_000_003 + 500_000 + 977 * a``; a solution within ``_SAME_Q`` on every joint of one
+    already kept becomes a NaN row, as does a failure. Deterministic for a given seed.
+    """
+    n, dof = len(flat), q.shape[1]
+    out = np.full((n, alternatives, dof), np.nan, dtype=np.float32)
+    if n == 0 or alternatives == 0:
+        return out
+    T = spec.matrices_of(flat)
+    kept = [np.asarray(q, dtype=np.float32)]
+    s = settings or ALTERNATIVE_IK_SETTINGS
+    for a in range(alternatives):
+        r = solver.solve(T, seed=seed * 1_000_003 + 500_000 + 977 * a, settings=s)
+        qa = r.q.astype(np.float32)
+        new = r.success.copy()
+        for prev in kept:
+            new &= ~np.all(np.abs(qa - prev) < _SAME_Q, axis=1)
+        qa[~new] = np.nan
+        out[:, a] = qa
+        kept.append(qa)
+    return out
+
+
+def with_alternatives(rmap: ReachabilityMap, robot: Robot, alternatives: int = ALTERNATIVES,
+                      settings: IKSettings | None = None) -> ReachabilityMap:
+    """``rmap`` with :func:`solve_alternatives` added for its build seed (the same arrays a
+    build with that seed stores, so an older map without them can be brought up to date)."""
+    seed = int(rmap.build.get("seed", 0))
+    t = time.perf_counter()
+    solver = IKSolver(robot.model, robot.collision, settings or BUILD_IK_SETTINGS)
+    alt = solve_alternatives(solver, rmap.spec, rmap.joint_indices,
+                             rmap.joint_values.astype(np.float64), seed, alternatives)
+    build = dict(rmap.build, alternatives=int(alternatives))
+    timings = dict(rmap.timings, alternatives_seconds=time.perf_counter() - t)
+    return replace(rmap, joint_alternatives=alt, build=build, timings=timings)
+
+
+def build_key(robot: Robot, spec: GridSpec, seed: int, settings: IKSettings) -> str:
     blob = json.dumps({"model": robot.model.model_hash, "spec": spec.to_dict(), "seed": seed,
                        "ik": asdict(settings), "margin": robot.collision.margin,
                        "fixtures": [shape_to_dict(f) for f in robot.fixtures]},
@@ -238,12 +292,16 @@ def _read_chunks(d: Path, key: str, m: int, dof: int) -> dict[int, ChunkResult]:
 def build_map(robot: Robot, spec: GridSpec, *, seed: int = 0, workers: int | None = None,
               settings: IKSettings | None = None, chunk_dir: str | Path | None = None,
               executor: ChunkExecutor | None = None, progress: bool = True,
-              sdf_method: str = "edt", ratio: float = 1.0) -> ReachabilityMap:
+              sdf_method: str = "edt", ratio: float = 1.0,
+              alternatives: int = ALTERNATIVES) -> ReachabilityMap:
     """Build the reachability map of ``robot`` over ``spec`` (see module docstring).
 
     ``chunk_dir`` holds finished chunks for resuming (None: no resume, nothing on disk).
-    The returned map carries the SDF (``sdf_method``, ``ratio``) and build metadata.
+    The returned map carries the SDF (``sdf_method``, ``ratio``), ``alternatives`` further
+    configurations per reachable cell and build metadata.
     """
+    if alternatives < 0:
+        raise InputError(f"alternatives must not be negative, got {alternatives}")
     model = robot.model
     if spec.link != model.tip or spec.frame != model.base:
         raise InputError(f"grid is for link '{spec.link}' in frame '{spec.frame}' but the robot "
@@ -253,7 +311,7 @@ def build_map(robot: Robot, spec: GridSpec, *, seed: int = 0, workers: int | Non
     solver = IKSolver(model, robot.collision, settings)
     n_chunks = chunk_count(spec)
     m = _cells_per_chunk(spec)
-    key = _build_key(robot, spec, seed, settings)
+    key = build_key(robot, spec, seed, settings)
     done: dict[int, ChunkResult] = {}
     cdir = Path(chunk_dir) if chunk_dir is not None else None
     if cdir is not None:
@@ -294,20 +352,25 @@ def build_map(robot: Robot, spec: GridSpec, *, seed: int = 0, workers: int | Non
     try:
         added = propagate_xy(solver, spec, reachable, q, seed,
                              replace(settings, restarts=0, collision_restarts=2))
+        flat = np.nonzero(reachable)[0]
+        t_alt = time.perf_counter()
+        alt = solve_alternatives(solver, spec, flat, q[flat].astype(np.float64), seed,
+                                 alternatives)
+        alt_seconds = time.perf_counter() - t_alt
     finally:
         numba.set_num_threads(prev)
     reachable = reachable.reshape(spec.shape)
-    flat = np.nonzero(reachable.ravel())[0]
     build_seconds = time.perf_counter() - t_start
     rmap = ReachabilityMap(
         spec=spec, reachable=reachable, joint_indices=flat, joint_values=q[flat],
+        joint_alternatives=alt,
         joint_names=model.joint_names, robot=robot.name, model_hash=model.model_hash,
         fixtures=[shape_to_dict(f) for f in robot.fixtures],
         build={"seed": seed, "workers": workers, "ik": asdict(settings),
                "collision_margin": robot.collision.margin, "chunks": n_chunks,
                "resumed_chunks": n_chunks - len(todo), "key": key,
-               "cells_added_by_xy_propagation": added},
-        timings={"build_seconds": build_seconds,
+               "cells_added_by_xy_propagation": added, "alternatives": int(alternatives)},
+        timings={"build_seconds": build_seconds, "alternatives_seconds": alt_seconds,
                  "chunk_seconds_sum": float(sum(r.seconds for r in done.values())),
                  "cells_per_second": spec.n_cells / build_seconds})
     return rmap.with_sdf(method=sdf_method, ratio=ratio)

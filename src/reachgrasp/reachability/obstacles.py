@@ -201,7 +201,8 @@ def embed_obstacles(rmap: ReachabilityMap, obstacles: list[Shape], margin: float
     new = dataclasses.replace(
         rmap, reachable=reachable, sdf=None, sdf_info={},
         joint_indices=rmap.joint_indices[keep], joint_values=joint_values[keep],
-        fixtures=list(rmap.fixtures), build=build)
+        joint_alternatives=rmap.joint_alternatives[keep], fixtures=list(rmap.fixtures),
+        build=build)
     info = rmap.sdf_info or {}
     r = float(info.get("ratio", 1.0)) if ratio is None else float(ratio)
     new = new.with_sdf(method=method, ratio=r, res_trans=info.get("res_trans"),

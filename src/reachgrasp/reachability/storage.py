@@ -1,11 +1,12 @@
 """Reachability maps in memory and on disk (the ``.reach`` file format).
 
-File format "reachgrasp-reachability", ``format_version`` 1: a ZIP container (readable by any
-zip tool; members stored with deflate) holding
+File format "reachgrasp-reachability", ``format_version`` 2 (version 1 files, which have no
+``joint_alternatives``, are still read): a ZIP container (readable by any zip tool; members
+stored with deflate) holding
 
 * ``header.json`` -- UTF-8 JSON object::
 
-      {"format": "reachgrasp-reachability", "format_version": 1,
+      {"format": "reachgrasp-reachability", "format_version": 2,
        "spec": GridSpec.to_dict(), "robot": str, "model_hash": str,
        "joint_names": [str], "fixtures": [shape dicts], "build": {...}, "timings": {...},
        "sdf_info": {...},
@@ -14,8 +15,10 @@ zip tool; members stored with deflate) holding
 
 * one ``NAME.npy`` member (numpy ``.npy`` format) per array: ``reachable`` (bool, grid shape,
   C order), ``joint_indices`` (int64, flat C-order cell indices), ``joint_values`` (float32,
-  ``len(joint_indices) x dof``, radians / metres per joint) and, when present, ``sdf``
-  (float32, grid shape, SDF units, see :mod:`reachgrasp.reachability.sdf`).
+  ``len(joint_indices) x dof``, radians / metres per joint), ``joint_alternatives`` (float32,
+  ``len(joint_indices) x A x dof``: up to ``A`` further arm configurations per cell, NaN rows
+  where there are fewer; version 2) and, when present, ``sdf`` (float32, grid shape, SDF
+  units, see :mod:`reachgrasp.reachability.sdf`).
 
 Positions are metres and angles radians in the grid's robot frame (``spec.frame``), for the
 reachability link ``spec.link``. ``save`` writes atomically (temporary file in the target
@@ -47,15 +50,21 @@ from reachgrasp.reachability.sdf import compute_sdf
 __all__ = ["ReachabilityMap", "save", "load", "read_header", "FORMAT_NAME", "FORMAT_VERSION"]
 
 FORMAT_NAME = "reachgrasp-reachability"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
+_READABLE_VERSIONS = (1, 2)
 _HEADER = "header.json"
 _DTYPES = {"reachable": "bool", "joint_indices": "int64", "joint_values": "float32",
-           "sdf": "float32"}
+           "joint_alternatives": "float32", "sdf": "float32"}
 
 
 @dataclass
 class ReachabilityMap:
-    """A 6-D binary reachability space with optional SDF and per-cell IK solutions."""
+    """A 6-D binary reachability space with optional SDF and per-cell IK solutions.
+
+    ``joint_values[i]`` is the arm configuration of cell ``joint_indices[i]`` found first;
+    ``joint_alternatives[i]`` ``(A, dof)`` holds further, different configurations of the same
+    cell (NaN rows where there are fewer; ``A = 0`` for maps without them).
+    """
 
     spec: GridSpec
     reachable: np.ndarray
@@ -64,6 +73,8 @@ class ReachabilityMap:
     joint_indices: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
     joint_values: np.ndarray = field(default_factory=lambda: np.zeros((0, 0), np.float32))
     joint_names: list[str] = field(default_factory=list)
+    joint_alternatives: np.ndarray = field(
+        default_factory=lambda: np.zeros((0, 0, 0), np.float32))
     robot: str = ""
     model_hash: str = ""
     fixtures: list[dict] = field(default_factory=list)
@@ -93,13 +104,20 @@ class ReachabilityMap:
                              f"{len(self.joint_names)} joint names")
         if len(ji) and (ji.min() < 0 or ji.max() >= self.spec.n_cells):
             raise InputError("joint_indices out of the grid's flat index range")
+        ja = np.asarray(self.joint_alternatives, dtype=np.float32)
+        if ja.size == 0 and (ja.ndim != 3 or ja.shape[0] != len(ji) or ja.shape[2] != jv.shape[1]):
+            ja = np.zeros((len(ji), 0, jv.shape[1]), np.float32)  # none
+        if ja.ndim != 3 or ja.shape[0] != len(ji) or ja.shape[2] != jv.shape[1]:
+            raise InputError(f"joint_alternatives must be (len(joint_indices), A, dof); got "
+                             f"{ja.shape} for {len(ji)} indices and {jv.shape[1]} joints")
         if len(ji) > 1 and np.any(np.diff(ji) <= 0):
             order = np.argsort(ji, kind="stable")
-            ji, jv = ji[order], jv[order]
+            ji, jv, ja = ji[order], jv[order], ja[order]
             if np.any(np.diff(ji) == 0):
                 raise InputError("joint_indices contains duplicates")
         self.joint_indices = ji
         self.joint_values = np.ascontiguousarray(jv)
+        self.joint_alternatives = np.ascontiguousarray(ja)
         self.joint_names = [str(n) for n in self.joint_names]
 
     # ------------------------------------------------------------------ queries
@@ -158,7 +176,7 @@ def save(rmap: ReachabilityMap, path: str | Path) -> Path:
     """Write ``rmap`` to ``path`` atomically; returns the path."""
     path = Path(path)
     arrays = {"reachable": rmap.reachable, "joint_indices": rmap.joint_indices,
-              "joint_values": rmap.joint_values}
+              "joint_values": rmap.joint_values, "joint_alternatives": rmap.joint_alternatives}
     if rmap.sdf is not None:
         arrays["sdf"] = rmap.sdf
     blobs = {name: _npy_bytes(a) for name, a in arrays.items()}
@@ -245,9 +263,9 @@ def _header(zf: zipfile.ZipFile, path: Path) -> dict:
         raise FileFormatError(f"{path}: file of another format ({fmt!r}, expected "
                               f"{FORMAT_NAME!r})")
     v = h.get("format_version")
-    if v != FORMAT_VERSION:
-        raise FileFormatError(f"{path}: unsupported format_version {v!r} "
-                              f"(this reachgrasp reads {FORMAT_VERSION})")
+    if v not in _READABLE_VERSIONS:
+        raise FileFormatError(f"{path}: unsupported format_version {v!r} (this reachgrasp "
+                              f"reads {', '.join(map(str, _READABLE_VERSIONS))})")
     for key in ("spec", "arrays"):
         if not isinstance(h.get(key), dict):
             raise FileFormatError(f"{path}: header lacks '{key}'")
@@ -260,6 +278,7 @@ def load(path: str | Path, expect_model_hash: str | None = None,
     path = Path(path)
     with _open(path) as zf:
         h = _header(zf, path)
+        v = h["format_version"]
         if expect_robot is not None and h.get("robot") != expect_robot:
             raise FileFormatError(f"{path}: built for robot {h.get('robot')!r}, "
                                   f"expected {expect_robot!r}")
@@ -272,10 +291,10 @@ def load(path: str | Path, expect_model_hash: str | None = None,
         except InputError as exc:
             raise FileFormatError(f"{path}: bad grid spec in header: {exc}") from None
         arrays = {}
-        for name in ("reachable", "joint_indices", "joint_values", "sdf"):
+        for name in ("reachable", "joint_indices", "joint_values", "joint_alternatives", "sdf"):
             meta = h["arrays"].get(name)
             if meta is None:
-                if name == "sdf":
+                if name == "sdf" or (name == "joint_alternatives" and v == 1):
                     continue
                 raise FileFormatError(f"{path}: missing array '{name}'")
             arrays[name] = _read_array(zf, path, name, meta)
@@ -289,6 +308,7 @@ def load(path: str | Path, expect_model_hash: str | None = None,
             spec=spec, reachable=arrays["reachable"], sdf=arrays.get("sdf"),
             sdf_info=h.get("sdf_info") or {}, joint_indices=arrays["joint_indices"],
             joint_values=arrays["joint_values"], joint_names=h.get("joint_names") or [],
+            joint_alternatives=arrays.get("joint_alternatives", np.zeros((0, 0, 0), np.float32)),
             robot=str(h.get("robot", "")), model_hash=str(h.get("model_hash", "")),
             fixtures=h.get("fixtures") or [], build=h.get("build") or {},
             timings=h.get("timings") or {})

@@ -273,11 +273,34 @@ class CollisionModel:
         """A new checker with ``extra`` fixtures (e.g. runtime obstacles) added.
 
         ``ignore`` adds (link, ``"fixture:NAME"``) pairs that are not checked, e.g. the hand's
-        links against the object it grasps.
+        links against the object it grasps. With the same margin the link spheres and the
+        pairs disabled at the default configuration are reused (fixture pairs are never
+        disabled), so the result equals a new model built with all the fixtures.
         """
-        return CollisionModel(self.model, self.fixtures + list(extra),
-                              self.margin if margin is None else margin,
-                              ignore=self.ignore | set(ignore or set()))
+        if margin is not None and float(margin) != self.margin:
+            return CollisionModel(self.model, self.fixtures + list(extra), margin,
+                                  ignore=self.ignore | set(ignore or set()))
+        new = copy.copy(self)
+        new.fixtures = self.fixtures + list(extra)
+        new.ignore = self.ignore | set(ignore or set())
+        frames, kinds, params, poses, owners = [], [], [], [], []
+        for i, fx in enumerate(extra, start=len(self.fixtures)):
+            kind, prm, pose = primitive_of(fx)
+            frames.append(0)
+            kinds.append(kind)
+            params.append(prm)
+            poses.append(pose)
+            owners.append(f"fixture:{fx.name or i}")
+        e = self.e
+        new.e = _Elements(np.concatenate([e.frame, np.array(frames, dtype=np.int64)]),
+                          np.concatenate([e.kind, np.array(kinds, dtype=np.int64)]),
+                          np.concatenate([e.params, np.array(params, float).reshape(-1, 3)]),
+                          np.concatenate([e.pose, np.array(poses, float).reshape(-1, 4, 4)]),
+                          e.owner + owners)
+        new.link_pairs = [p for p in new._candidate_pairs()
+                          if frozenset(p) not in self.default_disabled]
+        new._build_pairs()
+        return new
 
     def against_fixtures(self, names: list[str]) -> CollisionModel:
         """A copy that checks only the robot against the named fixtures (no self pairs):

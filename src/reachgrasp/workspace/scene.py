@@ -101,11 +101,11 @@ def scene_from_dict(d: dict, base_dir: Path | None = None, name: str = "") -> Sc
                   hand_link=str(d.get("hand_link", link_default)), object_spec=spec,
                   object_pose=_pose(obj, "object"), table=table, obstacles=obstacles,
                   source=base_dir)
-    _check_object_clear(scene)
+    check_object_clear(scene)
     return scene
 
 
-def _check_object_clear(scene: Scene) -> None:
+def check_object_clear(scene: Scene) -> None:
     """The object's origin and centre must not lie inside the table or an obstacle."""
     p = scene.object_pose[:3, 3]
     for s in scene.obstacles:

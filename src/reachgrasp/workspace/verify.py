@@ -3,7 +3,8 @@
 For each grasp the reachability link's pose in the robot base frame is solved by
 :class:`~reachgrasp.robots.ik.IKSolver` with the scene's checker (arm against table,
 obstacles and object; self-collision; the robot's fixtures), seeded from the stored joint
-solution of the nearest map cell.
+solution of the nearest map cell (the configuration the embedding kept, which misses the
+table and obstacles, else the plain map's).
 """
 
 from __future__ import annotations
@@ -45,7 +46,9 @@ def verify(ps: PreparedScene, link_poses: np.ndarray, seed: int = 0) -> IKResult
     if len(T):
         idx = spec.nearest_index(pose_to_xyz_rpy(T))
         for i, k in enumerate(np.atleast_1d(idx)):
-            q = ps.rmap.joint_solution(int(k))
+            q = ps.rmap_embedded.joint_solution(int(k))
+            if q is None:
+                q = ps.rmap.joint_solution(int(k))
             if q is not None:
                 seeds[i] = q
     return ps.solver().solve(T, seeds=seeds, seed=seed)
