@@ -4,9 +4,12 @@ from them (the one place that turns arguments into a :class:`PlannerConfig`)."""
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING
 
-from reachgrasp.grasping.planner import PlannerConfig
 from reachgrasp.grasping.schedule import SCHEDULES
+
+if TYPE_CHECKING:  # the planner (and numba) is imported only when a command plans
+    from reachgrasp.grasping.planner import PlannerConfig
 
 __all__ = ["positive_int", "non_negative_int", "add_planner_arguments", "planner_config"]
 
@@ -61,6 +64,8 @@ def add_planner_arguments(p: argparse.ArgumentParser) -> None:
 
 def planner_config(args: argparse.Namespace) -> PlannerConfig:
     """The :class:`PlannerConfig` of parsed :func:`add_planner_arguments` options."""
+    from reachgrasp.grasping.planner import PlannerConfig
+
     return PlannerConfig(steps=args.steps, seed=args.seed, schedule=SCHEDULES[args.schedule],
                          chains=args.chains, processes=args.processes, best_size=args.best,
                          candidates=max(args.candidates, args.best), restarts=args.restarts,

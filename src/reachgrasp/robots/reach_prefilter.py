@@ -1,6 +1,7 @@
 """A cheap necessary condition for IK targets: the tip's sampled reach.
 
-From the tip poses of many random configurations (cached per model): the tip position lies
+From the tip poses of many random configurations (cached per model, in the process and in
+``$REACHGRASP_CACHE/prefilter``): the tip position lies
 in a seen voxel, and the direction of the last joint's axis (rotation about it is free, so
 it is ignored) lies in a direction bin seen in a coarser position voxel (0.1 m; 8 polar
 bands of equal area x 16 azimuth sectors); both masks are dilated by one bin in every
@@ -8,6 +9,11 @@ direction. Poses in the base frame, metres.
 """
 
 from __future__ import annotations
+
+import hashlib
+import os
+import tempfile
+from pathlib import Path
 
 import numpy as np
 
@@ -37,9 +43,10 @@ class ReachPrefilter:
         coarser position voxel (0.1 m; 8 polar bands, equal area, x 16 azimuth sectors).
         """
         key = (self.model.model_hash, n, self._voxel)
-        hit = _WS_CACHE.get(key)
+        hit = _WS_CACHE.get(key) or _read_disk(key)
         if hit is not None:
             self._ws, self._dws = hit
+            _WS_CACHE[key] = hit
             return
         rng = np.random.default_rng(12345)
         Q = self.model.random_configurations(n, rng)
@@ -53,6 +60,7 @@ class ReachPrefilter:
             d = F[:, :3, :3] @ axis
             self._dws = (axis, _dilated_mask(pts, _DIR_VOXEL, _direction_bins(d)))
         _WS_CACHE[key] = (self._ws, self._dws)
+        _write_disk(key, self._ws, self._dws)
 
     def maybe_reachable(self, targets: np.ndarray) -> np.ndarray:
         """Cheap necessary condition for ``targets`` ``(N, 4, 4)`` (or positions ``(N, 3)``):
@@ -69,6 +77,42 @@ class ReachPrefilter:
 
 
 _WS_CACHE: dict = {}
+_DISK_VERSION = 1
+
+
+def _disk_path(key: tuple) -> Path:
+    """``$REACHGRASP_CACHE`` (default ``~/.cache/reachgrasp``) ``/prefilter/<key>.npz``."""
+    base = Path(os.environ.get("REACHGRASP_CACHE", Path.home() / ".cache" / "reachgrasp"))
+    h = hashlib.sha1(repr((_DISK_VERSION,) + key).encode()).hexdigest()[:20]
+    return base / "prefilter" / f"{h}.npz"
+
+
+def _read_disk(key: tuple) -> tuple | None:
+    """The masks saved by an earlier process (None if absent or unreadable)."""
+    try:
+        with np.load(_disk_path(key)) as z:
+            ws = (z["lo"], float(z["v"]), z["mask"])
+            dws = ((z["axis"], (z["dlo"], float(z["dv"]), z["dmask"])) if "axis" in z.files
+                   else None)
+            return ws, dws
+    except (OSError, KeyError, ValueError):
+        return None
+
+
+def _write_disk(key: tuple, ws: tuple, dws: tuple | None) -> None:
+    """Save the masks atomically; a read-only cache is no error."""
+    p = _disk_path(key)
+    arrays = {"lo": ws[0], "v": ws[1], "mask": ws[2]}
+    if dws is not None:
+        arrays.update(axis=dws[0], dlo=dws[1][0], dv=dws[1][1], dmask=dws[1][2])
+    try:
+        p.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=p.parent, suffix=".tmp")
+        with os.fdopen(fd, "wb") as fh:
+            np.savez(fh, **arrays)
+        os.replace(tmp, p)
+    except OSError:
+        pass
 
 
 _DIR_VOXEL = 0.1  # m, position voxel of the direction mask

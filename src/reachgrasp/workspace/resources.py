@@ -80,9 +80,15 @@ def arm_index(robot_name: str, rmap: ReachabilityMap) -> ArmIndex:
     return _get(("arm", robot_name, id(rmap)), lambda: (rmap, ArmIndex(checker, rmap)))[1]
 
 
-def sdf_state(rmap: ReachabilityMap) -> IncrementalSdf:
+def sdf_state(rmap: ReachabilityMap) -> IncrementalSdf | None:
     """The updatable SDF of ``rmap``'s plain reachability (one per map object; read-only:
-    scenes work on copies)."""
+    scenes work on copies), from the second scene on: a process that prepares one scene
+    computes its embedded SDF directly instead."""
+    with _LOCK:
+        uses = _CACHE.get(("sdf-uses", id(rmap)), 0) + 1
+        _CACHE[("sdf-uses", id(rmap))] = uses
+    if uses < 2:
+        return None
     return _get(("sdf", id(rmap)), lambda: (rmap, plain_sdf(rmap)))[1]
 
 
