@@ -42,7 +42,7 @@ def test_info_json(capsys, reach_file):
     assert rc == 0
     assert d["shape"] == list(m.spec.shape) and d["cells"] == m.spec.n_cells
     assert d["reachable"] == int(m.reachable.sum()) and d["robot"] == "fetch"
-    assert d["build_seconds"] == 4.0 and d["sdf_method"] == "edt" and d["format_version"] == 1
+    assert d["build_seconds"] == 4.0 and d["sdf_method"] == "edt" and d["format_version"] == 2
     assert d["model_hash"] == "f00d" and d["sdf_seconds"] > 0
 
 

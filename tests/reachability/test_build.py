@@ -44,6 +44,31 @@ def test_same_map_whatever_the_number_of_workers(fetch, coarse_map):
                       progress=False)
     np.testing.assert_array_equal(other.reachable, coarse_map.reachable)
     np.testing.assert_array_equal(other.joint_values, coarse_map.joint_values)
+    np.testing.assert_array_equal(other.joint_alternatives, coarse_map.joint_alternatives)
+
+
+def test_alternatives_are_other_valid_configurations_and_reproducible(fetch, coarse_map):
+    from reachgrasp.reachability.build import ALTERNATIVES, with_alternatives
+
+    A = coarse_map.joint_alternatives
+    assert A.shape == (len(coarse_map.joint_indices), ALTERNATIVES, fetch.model.dof)
+    ok = np.isfinite(A).all(axis=2)
+    assert ok.sum(axis=1).mean() > 1.5  # most cells have several
+    rows, k = np.nonzero(ok)
+    q = A[rows, k].astype(float)
+    T = coarse_map.spec.matrices_of(coarse_map.joint_indices[rows])
+    F = forward_kinematics(fetch.model, q)
+    assert np.linalg.norm(F[:, :3, 3] - T[:, :3, 3], axis=1).max() < 1.1e-3
+    assert rotation_angle(F[:, :3, :3], T[:, :3, :3]).max() < 1.1e-2
+    assert not fetch.collision.in_collision(q).any()
+    differ = np.abs(q - coarse_map.joint_values[rows]).max(axis=1)
+    assert differ.min() >= 1e-2  # not a copy of the first configuration
+    # a map without them (format 1) gets the same arrays for its build seed
+    import dataclasses
+
+    bare = dataclasses.replace(coarse_map, joint_alternatives=np.zeros((0, 0, 0), np.float32))
+    assert bare.joint_alternatives.shape[1] == 0
+    np.testing.assert_array_equal(with_alternatives(bare, fetch).joint_alternatives, A)
 
 
 def test_far_cells_are_unreachable(coarse_map):

@@ -140,3 +140,31 @@ def test_error_messages_are_one_line(rmap, tmp_path):
     with pytest.raises(FileFormatError) as e:
         load(p)
     assert "\n" not in str(e.value)
+
+
+def test_alternatives_roundtrip_and_format_1_files_still_load(rmap, tmp_path):
+    import dataclasses
+
+    rng = np.random.default_rng(2)
+    alt = rng.normal(size=(len(rmap.joint_indices), 3, 7)).astype(np.float32)
+    alt[::3, 1] = np.nan
+    m = dataclasses.replace(rmap, joint_alternatives=alt)
+    p = save(m, tmp_path / "m.reach")
+    assert read_header(p)["format_version"] == 2
+    back = load(p)
+    np.testing.assert_array_equal(back.joint_alternatives, alt)
+
+    def to_v1(h):
+        h["format_version"] = 1
+        del h["arrays"]["joint_alternatives"]
+
+    _rewrite(p, to_v1, lambda items: items.pop("joint_alternatives.npy"))
+    old = load(p)
+    assert old.joint_alternatives.shape == (len(rmap.joint_indices), 0, 7)
+    np.testing.assert_array_equal(old.joint_values, rmap.joint_values)
+    _rewrite(p, lambda h: h.update(format_version=3))
+    with pytest.raises(FileFormatError, match="unsupported format_version 3 .*reads 1, 2"):
+        load(p)
+    with pytest.raises(InputError, match="joint_alternatives must be"):
+        ReachabilityMap(rmap.spec, rmap.reachable, joint_indices=rmap.joint_indices,
+                        joint_values=rmap.joint_values, joint_alternatives=alt[:, :, :3])

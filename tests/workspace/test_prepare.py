@@ -74,7 +74,7 @@ def test_obstacle_updates_equal_preparing_the_changed_scene(tmp_path, coarse_rea
     ps.add_obstacle(new)
     ps.move_obstacle("b", pose_from_xyz_rpy([0.6, 0.35, 0.7], [0, 0, 0]))
     up = ps.remove_obstacle("n")
-    assert up.positions == 6 * 6 * 5
+    assert up.columns == 6 * 6
     d = {"obstacles": [{"type": "box", "name": "b", "size": [0.06, 0.06, 0.2],
                         "xyz": [0.6, 0.35, 0.7]}]}
     (tmp_path / "fresh").mkdir()
