@@ -2,8 +2,9 @@
 
 For every ``--every``-th bundled scene per robot, embeds the table and obstacles into the
 robot's cached map twice: with the paper's position rule only (``arm_rule=False``) and with
-our arm rule added (cells whose stored arm configuration hits the table or an obstacle are
-re-solved by IK in the scene). Reports the median and largest embedding times (SDF included)
+our arm rule added (each cell keeps the first of its stored arm configurations that misses the
+table and the obstacles, or becomes unreachable; benchmarks/online.py compares it with the
+earlier IK re-solve). Reports the median and largest embedding times (SDF included)
 and the number of cells the arm rule removes.
 
     python benchmarks/scene_embedding.py [--every 3]

@@ -33,8 +33,13 @@ def test_hits_equal_the_collision_models_fixture_pairs(fetch):
     assert 0.05 < want.mean() < 0.95
     np.testing.assert_array_equal(got, want)
     # the float32 cull never drops a configuration that hits
-    cand = chk.candidates(chk.link_centres(Q), np.arange(len(Q)), obs)
+    centres = chk.link_centres(Q)
+    cand = chk.candidates(centres, np.arange(len(Q)), obs)
     assert np.all(cand[want]) and cand.mean() < 1.0
+    # the voxel-bucketed cull visits fewer rows and finds the same candidates
+    for cell in (0.05, 0.1, 0.3):
+        grid = chk.centre_grid(centres, cell)
+        np.testing.assert_array_equal(chk.grid_candidates(centres, grid, obs), cand)
     # one obstacle at a time: a configuration hits the set iff it hits one of them
     each = np.stack([chk.hits(Q, obstacle_arrays([o])) for o in obstacles])
     np.testing.assert_array_equal(each.any(axis=0), want)

@@ -33,7 +33,8 @@ from reachgrasp.robots.collision import CollisionModel
 from reachgrasp.robots.kinematics import ChainArrays, chain_arrays, chain_frames
 from reachgrasp.transforms import invert
 
-__all__ = ["ArmSpheres", "ObstacleArrays", "ArmChecker", "obstacle_arrays", "threads_for"]
+__all__ = ["ArmSpheres", "ObstacleArrays", "CentreGrid", "ArmChecker", "obstacle_arrays",
+           "threads_for"]
 
 _SLACK = 1e-5  # m: float32 centres are within ~2e-7 m of the float64 ones
 
@@ -188,6 +189,73 @@ def _candidates(centres, rows, arm, obs, out):
         out[k] = hit
 
 
+class CentreGrid(NamedTuple):
+    """Precomputed bounding-sphere centres bucketed per link in one voxel grid (origin
+    ``lo (3,)``, ``cell`` m, ``dims (3,)``): link ``l``'s rows sorted by voxel are
+    ``order[l]``, those of voxel ``v`` are ``order[l, start[l, v]:start[l, v + 1]]``."""
+
+    lo: np.ndarray
+    cell: float
+    dims: np.ndarray
+    order: np.ndarray
+    start: np.ndarray
+
+
+@nb.njit(cache=True)
+def _bucket(centres, lo, cell, dims, order, start):
+    """Counting sort of every (row, link) centre by voxel (see :class:`CentreGrid`)."""
+    R, L = centres.shape[0], centres.shape[1]
+    V = dims[0] * dims[1] * dims[2]
+    key = np.empty(R, dtype=np.int64)
+    for li in range(L):
+        for v in range(V + 1):
+            start[li, v] = 0
+        for r in range(R):
+            k = 0
+            for a in range(3):
+                i = int((centres[r, li, a] - lo[a]) / cell)
+                i = min(max(i, 0), dims[a] - 1)
+                k = k * dims[a] + i
+            key[r] = k
+            start[li, k + 1] += 1
+        for v in range(V):
+            start[li, v + 1] += start[li, v]
+        fill = start[li, :V].copy()
+        for r in range(R):
+            order[li, fill[key[r]]] = r
+            fill[key[r]] += 1
+
+
+@nb.njit(cache=True)
+def _grid_candidates(centres, grid_lo, cell, dims, order, start, arm, obs, out):
+    """``out[r]`` |= some link centre of row ``r`` within reach of an obstacle (a cull that
+    only visits the voxels near each obstacle; the same test as :func:`_candidates`)."""
+    L = arm.link_frame.shape[0]
+    M = obs.kind.shape[0]
+    i0 = np.empty(3, dtype=np.int64)
+    i1 = np.empty(3, dtype=np.int64)
+    for li in range(L):
+        rad = arm.link_radius[li] + _SLACK
+        for m in range(M):
+            for a in range(3):  # voxels the grown obstacle box touches (one cell of play)
+                i0[a] = min(max(int(np.floor((obs.lo[m, a] - rad - 2 * _SLACK - grid_lo[a])
+                                             / cell)) - 1, 0), dims[a] - 1)
+                i1[a] = min(max(int(np.floor((obs.hi[m, a] + rad + 2 * _SLACK - grid_lo[a])
+                                             / cell)) + 1, 0), dims[a] - 1)
+            for ix in range(i0[0], i1[0] + 1):
+                for iy in range(i0[1], i1[1] + 1):
+                    for iz in range(i0[2], i1[2] + 1):
+                        v = (ix * dims[1] + iy) * dims[2] + iz
+                        for e in range(start[li, v], start[li, v + 1]):
+                            r = order[li, e]
+                            if out[r]:
+                                continue
+                            if _link_may_hit(np.float64(centres[r, li, 0]),
+                                             np.float64(centres[r, li, 1]),
+                                             np.float64(centres[r, li, 2]), rad, obs, m):
+                                out[r] = True
+
+
 class ArmChecker:
     """The arm-versus-obstacle test of a robot (see module docstring).
 
@@ -246,6 +314,30 @@ class ArmChecker:
             with threads_for(len(Q), 2048):
                 _link_centres(Q, self.chain, self.arm, out)
         return out.astype(np.float32)
+
+    def centre_grid(self, centres: np.ndarray, cell: float = 0.1) -> CentreGrid:
+        """Bucket precomputed :meth:`link_centres` ``(R, n_links, 3)`` for
+        :meth:`grid_candidates`."""
+        R = centres.shape[0]
+        flat = centres.reshape(-1, 3) if R else np.zeros((1, 3), np.float32)
+        lo = flat.min(axis=0).astype(np.float64) - cell
+        dims = np.maximum(np.ceil((flat.max(axis=0) - lo) / cell).astype(np.int64) + 2, 1)
+        V = int(np.prod(dims))
+        order = np.empty((self.n_links, R), dtype=np.int64)
+        start = np.empty((self.n_links, V + 1), dtype=np.int64)
+        if R and self.n_links:
+            _bucket(centres, lo, float(cell), dims, order, start)
+        return CentreGrid(lo, float(cell), dims, order, start)
+
+    def grid_candidates(self, centres: np.ndarray, grid: CentreGrid,
+                        obstacles: ObstacleArrays) -> np.ndarray:
+        """Boolean ``(R,)`` over every row of ``centres``: as :meth:`candidates` for all
+        rows, visiting only the rows bucketed near the obstacles."""
+        out = np.zeros(centres.shape[0], dtype=np.bool_)
+        if len(out) and len(obstacles.kind) and self.n_links:
+            _grid_candidates(centres, grid.lo, grid.cell, grid.dims, grid.order, grid.start,
+                             self.arm, obstacles, out)
+        return out
 
     def candidates(self, centres: np.ndarray, rows: np.ndarray,
                    obstacles: ObstacleArrays) -> np.ndarray:

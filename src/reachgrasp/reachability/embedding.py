@@ -73,6 +73,7 @@ class ArmIndex:
         self.n_rows = len(self.q0)
         self.n_configs = 1 + self.alt.shape[1]
         self._centres = [checker.link_centres(self.q0)]
+        self._grid = checker.centre_grid(self._centres[0])
         L = checker.n_links
         # alternatives' centres on demand (np.empty does not touch memory until written)
         self._alt_centres = np.empty((self.n_rows, max(self.alt.shape[1], 1), L, 3),
@@ -117,7 +118,10 @@ class ArmIndex:
             return out
         vr = np.flatnonzero(valid)
         centres = self._centres_of(rows[vr], k)
-        cand = vr[self.checker.candidates(centres, rows[vr], obs)]
+        if k == 0 and len(rows) > self.n_rows // 8:  # many rows: visit only those near
+            cand = vr[self.checker.grid_candidates(centres, self._grid, obs)[rows[vr]]]
+        else:
+            cand = vr[self.checker.candidates(centres, rows[vr], obs)]
         if len(cand):
             Q = self._configs(rows[cand], k).astype(np.float64)
             out[cand] = self.checker.hits(Q, obs)
