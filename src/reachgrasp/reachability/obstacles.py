@@ -21,6 +21,11 @@ box, as in collision checking; :mod:`reachgrasp.geometry.packing`). The rules:
   new solution, or becomes unreachable when the IK finds none. This catches the arm, not just
   the hand, running into the named fixtures (scene planning names the table and obstacles).
 
+Scene preparation uses :mod:`reachgrasp.reachability.embedding` instead: the same position
+rule, and an arm rule that picks among the stored configurations (no IK at scene time) and
+follows obstacle updates. Rule (c) here, the IK re-solve, remains for ``reach embed``-style
+one-off use and as the reference that ``benchmarks/online.py`` compares it with.
+
 Joint solutions of cells that become unreachable are dropped. The result is a new map (the
 input is untouched) with the SDF recomputed and the embedding recorded in
 ``build["embedded_obstacles"]`` and ``timings["embed_seconds"]``.
