@@ -10,13 +10,16 @@ from __future__ import annotations
 import argparse
 import math
 from collections.abc import Callable
+from typing import TYPE_CHECKING
 
-from reachgrasp.grasping.planner import LIMITS, PlannerConfig
+from reachgrasp.grasping.limits import LIMITS
 from reachgrasp.grasping.schedule import SCHEDULES
 
+if TYPE_CHECKING:  # the planner (and numba) is imported only when a command plans
+    from reachgrasp.grasping.planner import PlannerConfig
+
 __all__ = ["positive_int", "non_negative_int", "int_in", "limited", "real", "coordinate",
-           "positive_real",
-           "non_negative_real", "add_planner_arguments", "planner_config"]
+           "positive_real", "non_negative_real", "add_planner_arguments", "planner_config"]
 
 
 def _int(text: str) -> int:
@@ -117,6 +120,8 @@ def add_planner_arguments(p: argparse.ArgumentParser) -> None:
 def planner_config(args: argparse.Namespace, defaults: dict | None = None) -> PlannerConfig:
     """The :class:`PlannerConfig` of parsed :func:`add_planner_arguments` options; options
     left unset take ``defaults`` (e.g. a selection's settings), else PlannerConfig's."""
+    from reachgrasp.grasping.planner import PlannerConfig
+
     base = PlannerConfig(**(defaults or {}))
     restarts = base.restarts if args.restarts is None else args.restarts
     retry = base.approach_retry if args.approach_retry is None else args.approach_retry

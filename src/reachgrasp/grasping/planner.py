@@ -28,6 +28,7 @@ from reachgrasp.grasping.closing import close_candidate
 from reachgrasp.grasping.contacts import hand_mu
 from reachgrasp.grasping.energies import Energy, get_energy
 from reachgrasp.grasping.hands import Hand, load_hand
+from reachgrasp.grasping.limits import LIMITS, check_int
 from reachgrasp.grasping.objects import GraspObject, friction, load_object
 from reachgrasp.grasping.quality import epsilon_6d
 from reachgrasp.grasping.results import Grasp, PlanResult, PlanStats
@@ -41,28 +42,6 @@ __all__ = ["PlannerConfig", "GraspPlanner", "plan_grasps", "Verifier", "LIMITS"]
 #: truth check of final grasps: one flag per grasp (True = acceptable, e.g. reachable by IK)
 Verifier = Callable[[Sequence[Grasp]], Sequence[bool]]
 
-#: Accepted range of each integer :class:`PlannerConfig` field (inclusive). The upper ends
-#: keep a mistyped value from allocating without bound (the energy trace holds ``steps``
-#: floats; the best lists ``candidates`` states) or from running for days.
-LIMITS: dict[str, tuple[int, int]] = {
-    "steps": (1, 10_000_000), "seed": (0, 2**32 - 1), "max_tries": (1, 1000),
-    "best_size": (1, 10_000), "candidates": (1, 40_000), "restarts": (0, 100),
-    "chains": (1, 256), "processes": (1, 1024), "n_edges": (3, 64),
-    "contact_points": (1, 64), "finalize_threads": (1, 1024)}
-
-
-def check_int(name: str, value, what: str | None = None) -> int:
-    """``value`` as an int within :data:`LIMITS` ``[name]``, else :class:`InputError`."""
-    lo, hi = LIMITS[name]
-    label = what or name
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
-        raise InputError(f"{label} must be an integer, got {value!r}")
-    v = int(value)
-    if v < lo:
-        raise InputError(f"{label} must be at least {lo:,}, got {v:,}")
-    if v > hi:
-        raise InputError(f"{label} {v:,} is above the limit {hi:,}")
-    return v
 
 
 @dataclass

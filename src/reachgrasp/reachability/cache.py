@@ -4,9 +4,12 @@
 ``~/.cache/reachgrasp``) ``/fetch-fetch-paper-<model hash>.reach`` or builds it once (about a
 minute for fetch-paper on two cores) and saves it atomically. A map built for an older robot
 model is never reused: the model hash is part of the name and checked on load; a damaged
-file is built again. Processes
-that want the same missing map at once build it once: the first holds a lock
-(:func:`reachgrasp.fileio.file_lock`), the others wait for it and then load its map.
+file is built again. Maps of format 2 (with alternative arm configurations) carry ``-v2`` in
+their name; a format-1 map of the same build key is brought up to date once
+(:func:`~.build.with_alternatives`) rather than built again, and left in place for older
+copies of reachgrasp. Processes that want the same missing map at once build it once: the
+first holds a lock (:func:`reachgrasp.fileio.file_lock`), the others wait for it and then
+load its map.
 """
 
 from __future__ import annotations
@@ -18,7 +21,12 @@ from pathlib import Path
 
 from reachgrasp.errors import FileFormatError, InputError
 from reachgrasp.fileio import file_lock
-from reachgrasp.reachability.build import build_map
+from reachgrasp.reachability.build import (
+    BUILD_IK_SETTINGS,
+    build_key,
+    build_map,
+    with_alternatives,
+)
 from reachgrasp.reachability.grid import preset
 from reachgrasp.reachability.storage import ReachabilityMap, load, save
 
@@ -41,14 +49,15 @@ def cached_map(robot_name: str, grid: str, progress: bool = True) -> Reachabilit
 
     spec = preset(grid)
     robot = load_robot(robot_name, tip=spec.link)
-    path = cache_dir() / f"{robot_name}-{grid}-{robot.model.model_hash[:12]}.reach"
+    stem = f"{robot_name}-{grid}-{robot.model.model_hash[:12]}"
+    path = cache_dir() / f"{stem}-v2.reach"  # format 2: with alternative configurations
 
-    def cached() -> ReachabilityMap:
-        return load(path, expect_model_hash=robot.model.model_hash, expect_robot=robot.name)
+    def cached(p: Path) -> ReachabilityMap:
+        return load(p, expect_model_hash=robot.model.model_hash, expect_robot=robot.name)
 
     if path.exists():
         try:
-            return cached()
+            return cached(path)
         except FileFormatError as exc:  # damaged: built again below, under the lock
             print(f"reachgrasp: rebuilding the damaged cached map ({exc})", file=sys.stderr)
 
@@ -59,9 +68,20 @@ def cached_map(robot_name: str, grid: str, progress: bool = True) -> Reachabilit
     with file_lock(path, on_wait=waiting):
         if path.exists():  # built by the process we waited for (or damaged)
             try:
-                return cached()
+                return cached(path)
             except FileFormatError:
                 pass
+        old = cache_dir() / f"{stem}.reach"  # format 1, built with the same seed: add them
+        if old.exists():
+            try:
+                rmap = cached(old)
+            except FileFormatError:
+                rmap = None
+            if rmap is not None and rmap.build.get("key") == build_key(robot, spec, 0,
+                                                                       BUILD_IK_SETTINGS):
+                rmap = with_alternatives(rmap, robot)
+                save(rmap, path)
+                return rmap
         chunks = path.with_name(path.name + ".chunks")
         rmap = build_map(robot, spec, chunk_dir=chunks, progress=progress)
         save(rmap, path)

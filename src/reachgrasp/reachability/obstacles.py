@@ -21,6 +21,11 @@ box, as in collision checking; :mod:`reachgrasp.geometry.packing`). The rules:
   new solution, or becomes unreachable when the IK finds none. This catches the arm, not just
   the hand, running into the named fixtures (scene planning names the table and obstacles).
 
+Scene preparation uses :mod:`reachgrasp.reachability.embedding` instead: the same position
+rule, and an arm rule that picks among the stored configurations (no IK at scene time) and
+follows obstacle updates. Rule (c) here, the IK re-solve, remains for ``reach embed``-style
+one-off use and as the reference that ``benchmarks/online.py`` compares it with.
+
 Joint solutions of cells that become unreachable are dropped. The result is a new map (the
 input is untouched) with the SDF recomputed and the embedding recorded in
 ``build["embedded_obstacles"]`` and ``timings["embed_seconds"]``.
@@ -201,7 +206,8 @@ def embed_obstacles(rmap: ReachabilityMap, obstacles: list[Shape], margin: float
     new = dataclasses.replace(
         rmap, reachable=reachable, sdf=None, sdf_info={},
         joint_indices=rmap.joint_indices[keep], joint_values=joint_values[keep],
-        fixtures=list(rmap.fixtures), build=build)
+        joint_alternatives=rmap.joint_alternatives[keep], fixtures=list(rmap.fixtures),
+        build=build)
     info = rmap.sdf_info or {}
     r = float(info.get("ratio", 1.0)) if ratio is None else float(ratio)
     new = new.with_sdf(method=method, ratio=r, res_trans=info.get("res_trans"),

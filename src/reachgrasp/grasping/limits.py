@@ -1,0 +1,33 @@
+"""Accepted ranges of the planner's integer settings (light: no numba, so the CLI can check
+arguments before it imports the planner)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from reachgrasp.errors import InputError
+
+__all__ = ["LIMITS", "check_int"]
+
+#: Accepted range of each integer :class:`PlannerConfig` field (inclusive). The upper ends
+#: keep a mistyped value from allocating without bound (the energy trace holds ``steps``
+#: floats; the best lists ``candidates`` states) or from running for days.
+LIMITS: dict[str, tuple[int, int]] = {
+    "steps": (1, 10_000_000), "seed": (0, 2**32 - 1), "max_tries": (1, 1000),
+    "best_size": (1, 10_000), "candidates": (1, 40_000), "restarts": (0, 100),
+    "chains": (1, 256), "processes": (1, 1024), "n_edges": (3, 64),
+    "contact_points": (1, 64), "finalize_threads": (1, 1024)}
+
+
+def check_int(name: str, value, what: str | None = None) -> int:
+    """``value`` as an int within :data:`LIMITS` ``[name]``, else :class:`InputError`."""
+    lo, hi = LIMITS[name]
+    label = what or name
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise InputError(f"{label} must be an integer, got {value!r}")
+    v = int(value)
+    if v < lo:
+        raise InputError(f"{label} must be at least {lo:,}, got {v:,}")
+    if v > hi:
+        raise InputError(f"{label} {v:,} is above the limit {hi:,}")
+    return v
