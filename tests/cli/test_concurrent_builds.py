@@ -18,6 +18,7 @@ import yaml
 from bad_files import scene_dict
 
 from reachgrasp.fileio import file_lock
+from reachgrasp.reachability.cache import cached_map_path
 from reachgrasp.reachability.grid import preset
 from reachgrasp.reachability.storage import load
 from reachgrasp.robots.registry import load_robot
@@ -57,16 +58,18 @@ def _strip_times(obj):
     return obj
 
 
-def test_eight_scene_plans_build_the_preset_map_once(tmp_path):
+def test_eight_scene_plans_build_the_preset_map_once(tmp_path, monkeypatch):
     cache = tmp_path / "cache"
     cache.mkdir()
     scene = scene_dict("test-coarse")  # a grid preset: the map comes from the cache
     (tmp_path / "scene.yaml").write_text(yaml.safe_dump(scene))
     env = _env(cache)
     spec = preset("test-coarse")
-    digest = load_robot("fetch", tip=spec.link).model.model_hash[:12]
+    model_hash = load_robot("fetch", tip=spec.link).model.model_hash
     t0 = time.perf_counter()
-    with file_lock(cache / f"fetch-test-coarse-{digest}.reach"):
+    monkeypatch.setenv("REACHGRASP_CACHE", str(cache))
+    path = cached_map_path("fetch", "test-coarse", model_hash)
+    with file_lock(path):
         procs = [_start(["plan", "--scene", "scene.yaml", "--steps", "100", "--best", "2",
                          "--candidates", "4", "--restarts", "0", "--no-arm-rule",
                          "--select", "energy", "-o", f"g{i}.json"], env, tmp_path)

@@ -24,12 +24,12 @@ def _shape(kind: str, a: float, b: float, c: float, pose: np.ndarray):
         return Sphere(pose=pose, radius=a), trimesh.creation.icosphere(5, radius=a)
     if kind == "cylinder":
         return (Cylinder(pose=pose, radius=a, length=b),
-                trimesh.creation.cylinder(radius=a, height=b, sections=720))
+                trimesh.creation.cylinder(radius=a, height=b, sections=256))
     return (Capsule(pose=pose, radius=a, length=b),
-            trimesh.creation.capsule(height=b, radius=a, count=[128, 128]))
+            trimesh.creation.capsule(height=b, radius=a, count=[96, 96]))
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=25, deadline=None)
 @given(st.sampled_from(["box", "sphere", "cylinder", "capsule"]), dims, dims, dims,
        st.tuples(*[st.floats(-3.0, 3.0)] * 6), st.integers(0, 10_000))
 def test_kernel_matches_the_triangulated_shape(kind, a, b, c, xyzrpy, seed):

@@ -30,7 +30,7 @@ from reachgrasp.reachability.build import (
 from reachgrasp.reachability.grid import preset
 from reachgrasp.reachability.storage import ReachabilityMap, load, save
 
-__all__ = ["cache_dir", "cached_map"]
+__all__ = ["cache_dir", "cached_map", "cached_map_path"]
 
 
 def cache_dir() -> Path:
@@ -43,14 +43,20 @@ def cache_dir() -> Path:
     return d
 
 
+def cached_map_path(robot_name: str, grid: str, model_hash: str, version: int = 2) -> Path:
+    """Where the cache keeps the map of ``robot_name`` (model hash ``model_hash``) on preset
+    ``grid``: format 2 maps (with alternative configurations) carry ``-v2`` in the name."""
+    stem = f"{robot_name}-{grid}-{model_hash[:12]}"
+    return cache_dir() / (f"{stem}-v2.reach" if version == 2 else f"{stem}.reach")
+
+
 def cached_map(robot_name: str, grid: str, progress: bool = True) -> ReachabilityMap:
     """The reachability map of a bundled robot on a grid preset, built on first use."""
     from reachgrasp.robots.registry import load_robot
 
     spec = preset(grid)
     robot = load_robot(robot_name, tip=spec.link)
-    stem = f"{robot_name}-{grid}-{robot.model.model_hash[:12]}"
-    path = cache_dir() / f"{stem}-v2.reach"  # format 2: with alternative configurations
+    path = cached_map_path(robot_name, grid, robot.model.model_hash)
 
     def cached(p: Path) -> ReachabilityMap:
         return load(p, expect_model_hash=robot.model.model_hash, expect_robot=robot.name)
@@ -71,7 +77,8 @@ def cached_map(robot_name: str, grid: str, progress: bool = True) -> Reachabilit
                 return cached(path)
             except FileFormatError:
                 pass
-        old = cache_dir() / f"{stem}.reach"  # format 1, built with the same seed: add them
+        # format 1, built with the same seed: add the alternatives
+        old = cached_map_path(robot_name, grid, robot.model.model_hash, version=1)
         if old.exists():
             try:
                 rmap = cached(old)
