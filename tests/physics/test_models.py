@@ -81,10 +81,8 @@ def test_arm_model_matches_robot_kinematics(robot):
     from reachgrasp.robots.registry import load_robot
     from reachgrasp.transforms import invert
     from reachgrasp.workspace.prepare import hand_to_link
-    from reachgrasp.workspace.scene import HAND_MOUNTS
-
     r = load_robot(robot)
-    hand, link = HAND_MOUNTS[robot]
+    hand, link = r.spec.hand.hand, r.spec.hand.link
     T_obj = pose_from_xyz_rpy([0.6, 0.0, 0.8], [0, 0, 0])
     ex = ArmExecution(r, hand, CYLINDER, T_obj, link)
     H_inv = invert(hand_to_link(r, link))

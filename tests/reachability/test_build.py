@@ -54,7 +54,8 @@ def test_far_cells_are_unreachable(coarse_map):
 
 def test_grid_for_another_link_is_refused(staubli):
     with pytest.raises(InputError, match="grid is for link"):
-        build_map(staubli, preset("test-coarse"), progress=False)
+        build_map(staubli, preset("test-coarse").bind("base_link", "wrist_roll_link"),
+                  progress=False)
 
 
 def test_resume_after_kill_9(tmp_path, coarse_map):

@@ -14,9 +14,10 @@ def test_paper_preset_sizes():
     assert preset("fetch-dense").shape == (24, 44, 40, 2, 16, 16)
     assert preset("fetch-dense").n_cells == 21_626_880
     s = preset("staubli-barrett-paper")
-    assert s.shape == (20, 20, 16, 4, 8, 8) and s.link == "link_6"
+    assert s.shape == (20, 20, 16, 4, 8, 8) and not s.is_bound  # bounds and steps only
     f = preset("fetch-paper")
-    assert (f.frame, f.link) == ("base_link", "wrist_roll_link")
+    assert (f.frame, f.link) == ("", "")
+    assert f.bind("base_link", "wrist_roll_link").is_bound
     assert all(preset(n).periodic[3:] == (True, True, True) for n in PRESETS)
     assert preset("fetch-paper").periodic[:3] == (False, False, False)
 

@@ -139,7 +139,7 @@ def load_maps(scenes: Iterable[str], progress: bool = True) -> dict[tuple[str, s
             out[key] = load(sc.reachability, expect_model_hash=robot.model.model_hash,
                             expect_robot=robot.name)
         else:
-            out[key] = cached_map(sc.robot, sc.reachability, progress=progress)
+            out[key] = cached_map(sc.robot, sc.reachability or None, progress=progress)
     return out
 
 

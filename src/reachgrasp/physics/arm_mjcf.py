@@ -13,6 +13,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from reachgrasp.physics.hand_mjcf import add_hand
 from reachgrasp.physics.mjcf import MJCF, fmt, pose_attrs
 from reachgrasp.robots.model import JOINT_PRISMATIC
@@ -32,8 +34,10 @@ class ArmHandles:
     tip_body: str
 
 
-def add_arm(doc: MJCF, model, hand, hand_link: str) -> ArmHandles:
-    """Append the arm (base in the world frame) and the hand on its last frame to ``doc``."""
+def add_arm(doc: MJCF, model, hand, hand_link: str,
+            mount: np.ndarray | None = None) -> ArmHandles:
+    """Append the arm (base in the world frame) and the hand on its last frame to ``doc``;
+    the hand root is ``mount`` (4x4, default identity) in ``hand_link``'s frame."""
     a = doc.params.arm
     last = model.n_frames - 1
     by_frame: dict[int, list] = {}
@@ -46,6 +50,8 @@ def add_arm(doc: MJCF, model, hand, hand_link: str) -> ArmHandles:
             doc.world.append(doc.geom(s, "arm", f"arm_{g.link}_{i}_{k}", T_extra=g.offset))
     gravcomp = 'gravcomp="1"' if a.gravity_compensation else ""
     k_hand, T_hand = model.frame_of(hand_link)
+    if mount is not None:
+        T_hand = T_hand @ mount
     if k_hand != last:
         from reachgrasp.errors import ModelError
 

@@ -80,14 +80,15 @@ class ArmExecution:
     path and a grasp.
 
     ``robot``: a bundled robot name or :class:`~reachgrasp.robots.registry.Robot`;
-    ``hand_link``: the robot link that coincides with the hand's root frame; ``object_pose``:
+    ``hand_link``: the robot link the hand is mounted on (``hand_mount``, 4x4: the hand root
+    in that link's frame, default identity); ``object_pose``:
     object frame in the robot base frame (4x4); ``static``: fixed shapes in the base frame
     (default: the robot's fixtures).
     """
 
     def __init__(self, robot, hand, obj, object_pose: np.ndarray, hand_link: str,
                  static: list[Shape] | None = None, contact: ContactModel | None = None,
-                 params: PhysicsParams | None = None):
+                 params: PhysicsParams | None = None, hand_mount: np.ndarray | None = None):
         from reachgrasp.robots.registry import load_robot
 
         self.params = params or load_params()
@@ -104,7 +105,7 @@ class ArmExecution:
         doc = MJCF(self.params, self.contact)
         doc.static(self.static)
         mass = doc.object_body(self.obj, self.parts, self.object_pose)
-        self.arm = add_arm(doc, self.robot.model, self.hand, hand_link)
+        self.arm = add_arm(doc, self.robot.model, self.hand, hand_link, hand_mount)
         hh = handles(self.hand, False, self.params.hand.for_hand(self.hand.name).coupling)
         self.rig = Rig(doc.xml(f"arm_{self.robot.name}"), self.hand, hh, self.params,
                        self.contact, mass)
@@ -133,7 +134,7 @@ class ArmExecution:
         if obstacles:
             static += list(scene.obstacles)
         return cls(robot, hand or scene.hand, obj or scene.object_spec, scene.object_pose,
-                   scene.hand_link, static, contact, params)
+                   scene.hand_link, static, contact, params, scene.hand_mount)
 
     def _set_arm(self, d, q: np.ndarray) -> None:
         d.qpos[self._qadr] = self._off + self._mult * np.asarray(q)[self._var]

@@ -263,12 +263,15 @@ def build_map(robot: Robot, spec: GridSpec, *, seed: int = 0, workers: int | Non
               settings: IKSettings | None = None, chunk_dir: str | Path | None = None,
               executor: ChunkExecutor | None = None, progress: bool = True,
               sdf_method: str = "edt", ratio: float = 1.0) -> ReachabilityMap:
-    """Build the reachability map of ``robot`` over ``spec`` (see module docstring).
+    """Build the reachability map of ``robot`` over ``spec`` (see module docstring); an
+    unbound ``spec`` is bound to the robot's base and reachability link.
 
     ``chunk_dir`` holds finished chunks for resuming (None: no resume, nothing on disk).
     The returned map carries the SDF (``sdf_method``, ``ratio``) and build metadata.
     """
     model = robot.model
+    if not spec.is_bound:  # a preset (bounds and steps only): this robot's frames
+        spec = spec.bind(spec.frame or model.base, spec.link or model.tip)
     if spec.link != model.tip or spec.frame != model.base:
         raise InputError(f"grid is for link '{spec.link}' in frame '{spec.frame}' but the robot "
                          f"model is {model.base} -> {model.tip}")

@@ -1,8 +1,9 @@
-"""On-disk cache of reachability maps for bundled robots and grid presets.
+"""On-disk cache of reachability maps of robots on grid presets or custom grids.
 
 ``cached_map("fetch", "fetch-paper")`` loads ``$REACHGRASP_CACHE`` (default
 ``~/.cache/reachgrasp``) ``/fetch-fetch-paper-<model hash>.reach`` or builds it once (about a
-minute for fetch-paper on two cores) and saves it atomically. A map built for an older robot
+minute for fetch-paper on two cores) and saves it atomically. Any robot (a robot file) and
+any grid work the same way. A map built for an older robot
 model is never reused: the model hash is part of the name and checked on load.
 """
 
@@ -13,8 +14,11 @@ import shutil
 from pathlib import Path
 
 from reachgrasp.reachability.build import build_map
-from reachgrasp.reachability.grid import preset
+from reachgrasp.reachability.grid import GridSpec
+from reachgrasp.reachability.grid_default import robot_grid
+from reachgrasp.reachability.grid_file import grid_key
 from reachgrasp.reachability.storage import ReachabilityMap, load, save
+from reachgrasp.robots.registry import Robot
 
 __all__ = ["cache_dir", "cached_map"]
 
@@ -25,17 +29,21 @@ def cache_dir() -> Path:
     return d
 
 
-def cached_map(robot_name: str, grid: str, progress: bool = True) -> ReachabilityMap:
-    """The reachability map of a bundled robot on a grid preset, built on first use."""
+def cached_map(robot: str | Robot, grid: str | dict | GridSpec | None = None,
+               progress: bool = True) -> ReachabilityMap:
+    """The reachability map of ``robot`` (a bundled name, a robot file or a loaded robot) on
+    ``grid`` (preset name, grid file, mapping or spec; default: the robot's default grid),
+    built on first use. Files are named ``ROBOT-GRID-<model hash>.reach`` with GRID the
+    preset's name (or a digest of the bounds and steps, :func:`grid_key`)."""
     from reachgrasp.robots.registry import load_robot
 
-    spec = preset(grid)
-    robot = load_robot(robot_name, tip=spec.link)
-    path = cache_dir() / f"{robot_name}-{grid}-{robot.model.model_hash[:12]}.reach"
+    rob = load_robot(robot) if isinstance(robot, str) else robot
+    spec = robot_grid(rob, grid)
+    path = cache_dir() / f"{rob.name}-{grid_key(spec)}-{rob.model.model_hash[:12]}.reach"
     if path.exists():
-        return load(path, expect_model_hash=robot.model.model_hash, expect_robot=robot.name)
+        return load(path, expect_model_hash=rob.model.model_hash, expect_robot=rob.name)
     chunks = path.with_name(path.name + ".chunks")
-    rmap = build_map(robot, spec, chunk_dir=chunks, progress=progress)
+    rmap = build_map(rob, spec, chunk_dir=chunks, progress=progress)
     save(rmap, path)
     shutil.rmtree(chunks, ignore_errors=True)
     return rmap

@@ -54,8 +54,8 @@ class GridSpec:
     yaw_min: float = -np.pi
     yaw_max: float = np.pi
     yaw_step: float = np.pi / 4
-    frame: str = "base_link"
-    link: str = "wrist_roll_link"
+    frame: str = ""
+    link: str = ""
     rotation: str = "zyx-rpy"
 
     def __post_init__(self):
@@ -69,6 +69,22 @@ class GridSpec:
                 raise InputError(f"grid axis {a}: angle range exceeds 2 pi")
         if self.rotation != "zyx-rpy":
             raise InputError(f"unsupported rotation convention '{self.rotation}' (zyx-rpy)")
+
+    # ------------------------------------------------------------------ frames
+    @property
+    def is_bound(self) -> bool:
+        """True when the grid names its robot frame and reachability link."""
+        return bool(self.frame) and bool(self.link)
+
+    def bind(self, frame: str, link: str) -> GridSpec:
+        """The same bounds and steps for reachability link ``link`` in robot frame ``frame``."""
+        from dataclasses import replace
+
+        return replace(self, frame=frame, link=link)
+
+    def unbound(self) -> GridSpec:
+        """Bounds and steps only (frame and link cleared)."""
+        return self.bind("", "")
 
     # ------------------------------------------------------------------ geometry
     @property
@@ -163,10 +179,10 @@ class GridSpec:
 
 def _fetch(step: float, ang: float) -> GridSpec:
     return GridSpec(0.0, 1.2, step, -1.1, 1.1, step, 0.0, 2.0, step,
-                    -np.pi, np.pi, np.pi, -np.pi, np.pi, ang, -np.pi, np.pi, ang,
-                    frame="base_link", link="wrist_roll_link")
+                    -np.pi, np.pi, np.pi, -np.pi, np.pi, ang, -np.pi, np.pi, ang)
 
 
+#: Named grids: bounds and steps only (unbound), usable with any robot.
 PRESETS: dict[str, GridSpec] = {
     # The paper's Fetch grid: 12 x 22 x 20 x 2 x 8 x 8 = 675,840 poses.
     "fetch-paper": _fetch(0.1, np.pi / 4),
@@ -175,13 +191,11 @@ PRESETS: dict[str, GridSpec] = {
     # Staubli TX60 + Barrett: 20 x 20 x 16 x 4 x 8 x 8 = 1,638,400 poses.
     "staubli-barrett-paper": GridSpec(-1.0, 1.0, 0.1, -1.0, 1.0, 0.1, 0.0, 1.6, 0.1,
                                       -np.pi, np.pi, np.pi / 2, -np.pi, np.pi, np.pi / 4,
-                                      -np.pi, np.pi, np.pi / 4, frame="base_link",
-                                      link="link_6"),
+                                      -np.pi, np.pi, np.pi / 4),
     # Small grid for tests: 6 x 6 x 5 x 2 x 4 x 4 = 5,760 poses.
     "test-coarse": GridSpec(0.0, 1.2, 0.2, -0.6, 0.6, 0.2, 0.0, 1.0, 0.2,
                             -np.pi, np.pi, np.pi, -np.pi, np.pi, np.pi / 2,
-                            -np.pi, np.pi, np.pi / 2, frame="base_link",
-                            link="wrist_roll_link"),
+                            -np.pi, np.pi, np.pi / 2),
 }
 
 

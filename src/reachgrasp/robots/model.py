@@ -113,6 +113,7 @@ class RobotModel:
         except Exception as exc:  # yourdfpy raises assorted errors on bad content
             raise ModelError(f"invalid URDF content: {exc}") from None
         self._robot = robot
+        self.urdf_joint_names = [j.name for j in robot.joints]  # every joint of the URDF
         links = {lk.name: lk for lk in robot.links}
         if not links:
             raise ModelError("URDF has no links")

@@ -1,9 +1,11 @@
-"""Bundled robots and loading of any URDF robot with its fixtures.
+"""Robots: bundled description files and loading of any robot file or URDF.
 
 A :class:`Robot` bundles the kinematic chain (:class:`RobotModel`), the fixed fixtures of its
-environment (floor, table, walls; shapes in the base frame, metres) and a collision checker.
+environment (floor, table, walls; shapes in the base frame, metres), its description
+(:class:`~reachgrasp.robots.description.RobotSpec`) and a collision checker.
 
-Bundled robots (files in ``reachgrasp/robots/data``):
+Bundled robots are description files in ``reachgrasp/robots/data`` (``*.yaml``), read like
+any user's file (see :mod:`reachgrasp.robots.description`):
 
 * ``fetch``: fixed base, torso lift + 7-DOF arm; base ``base_link``; reachability link
   ``wrist_roll_link``; tool point ``gripper_link``; fingers held open; floor fixture.
@@ -14,7 +16,7 @@ Bundled robots (files in ``reachgrasp/robots/data``):
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property
 from importlib import resources
 from pathlib import Path
@@ -24,68 +26,52 @@ import numpy as np
 from reachgrasp.errors import ModelError
 from reachgrasp.geometry.shapes import Shape, shape_from_dict
 from reachgrasp.robots.collision import CollisionModel
+from reachgrasp.robots.description import HandMount, RobotSpec, load_description
 from reachgrasp.robots.model import RobotModel
 
-__all__ = ["RobotSpec", "Robot", "BUNDLED", "load_robot", "bundled_names"]
+__all__ = ["RobotSpec", "HandMount", "Robot", "BUNDLED", "load_robot", "bundled_names",
+           "resolve_spec", "is_robot_file"]
 
 
-@dataclass(frozen=True)
-class RobotSpec:
-    """Description of a bundled robot (frames are URDF link names)."""
-
-    name: str
-    urdf: str
-    srdf: str | None
-    base: str
-    reach_link: str
-    tool_link: str
-    defaults: dict[str, float] = field(default_factory=dict)
-    fixtures: tuple[dict, ...] = ()
-    description: str = ""
-    ready: dict[str, float] = field(default_factory=dict)  # named start pose (rad or m)
+def _data_dir() -> Path:
+    return Path(str(resources.files("reachgrasp.robots") / "data"))
 
 
-_WALL_H = 1.5
-BUNDLED: dict[str, RobotSpec] = {
-    "fetch": RobotSpec(
-        name="fetch", urdf="fetch.urdf", srdf="fetch.srdf", base="base_link",
-        reach_link="wrist_roll_link", tool_link="gripper_link",
-        defaults={"r_gripper_finger_joint": 0.05, "l_gripper_finger_joint": 0.05},
-        fixtures=({"type": "box", "name": "floor", "size": [6.0, 6.0, 0.1],
-                   "xyz": [0.0, 0.0, -0.05]},),
-        description="Fetch mobile manipulator (torso + 7-DOF arm, parallel gripper)",
-        # arm raised beside the body, clear of any table in front (fetch_ros "disco" pose)
-        ready={"torso_lift_joint": 0.2, "shoulder_pan_joint": 1.32,
-               "shoulder_lift_joint": 0.7, "upperarm_roll_joint": 0.0,
-               "elbow_flex_joint": -2.0, "forearm_roll_joint": 0.0,
-               "wrist_flex_joint": -0.57, "wrist_roll_joint": 0.0}),
-    "staubli_barrett": RobotSpec(
-        name="staubli_barrett", urdf="staubli_barrett.urdf", srdf="staubli_barrett.srdf",
-        base="base_link", reach_link="link_6", tool_link="bh_grasp_frame",
-        fixtures=(
-            {"type": "box", "name": "table", "size": [1.5, 1.3, 0.05], "xyz": [0.3, 0.0, -0.025]},
-            {"type": "box", "name": "wall_back", "size": [0.05, 1.3, _WALL_H],
-             "xyz": [-0.45, 0.0, _WALL_H / 2]},
-            {"type": "box", "name": "wall_front", "size": [0.05, 1.3, _WALL_H],
-             "xyz": [1.05, 0.0, _WALL_H / 2]},
-            {"type": "box", "name": "wall_left", "size": [1.5, 0.05, _WALL_H],
-             "xyz": [0.3, 0.65, _WALL_H / 2]},
-            {"type": "box", "name": "wall_right", "size": [1.5, 0.05, _WALL_H],
-             "xyz": [0.3, -0.65, _WALL_H / 2]},
-        ),
-        description="Staubli TX60L + Barrett BH8-282 on a table in a walled cell",
-        # forearm level, palm facing down about 0.6 m above the table
-        ready={"joint_1": 0.0, "joint_2": 0.0, "joint_3": 1.57, "joint_4": 0.0,
-               "joint_5": 1.57, "joint_6": 0.0}),
-}
+def _data_path(name: str) -> Path:
+    return _data_dir() / name
+
+
+def _bundled() -> dict[str, RobotSpec]:
+    specs = [load_description(p) for p in sorted(_data_dir().glob("*.yaml"))]
+    return {s.name: s for s in specs}
+
+
+#: The bundled robots' descriptions by name (read from ``robots/data/*.yaml``).
+BUNDLED: dict[str, RobotSpec] = _bundled()
 
 
 def bundled_names() -> list[str]:
     return list(BUNDLED)
 
 
-def _data_path(name: str) -> Path:
-    return Path(str(resources.files("reachgrasp.robots") / "data" / name))
+def is_robot_file(name_or_path: str) -> bool:
+    """True for a path to a robot description file (``.yaml`` / ``.yml``)."""
+    return str(name_or_path).lower().endswith((".yaml", ".yml"))
+
+
+def resolve_spec(name_or_path: str, base_dir: Path | None = None) -> RobotSpec:
+    """The description of a bundled robot (by name) or of a robot file (a path, relative
+    to ``base_dir`` when given and not absolute)."""
+    spec = BUNDLED.get(name_or_path)
+    if spec is not None:
+        return spec
+    if not is_robot_file(name_or_path):
+        raise ModelError(f"unknown robot '{name_or_path}' (bundled: {', '.join(BUNDLED)}; "
+                         "or give a robot file .yaml or a URDF path)")
+    p = Path(name_or_path).expanduser()
+    if base_dir is not None and not p.is_absolute():
+        p = base_dir / p
+    return load_description(p)
 
 
 @dataclass
@@ -122,24 +108,56 @@ class Robot:
         return q
 
 
-def load_robot(name_or_path: str, *, tip: str | None = None, base: str | None = None,
-               srdf: str | None = None, margin: float = 0.01) -> Robot:
-    """Load a bundled robot by name, or any URDF file (then ``base`` and ``tip`` are required).
+def load_robot(name_or_path: str | RobotSpec, *, tip: str | None = None,
+               base: str | None = None, srdf: str | None = None,
+               margin: float | None = None) -> Robot:
+    """Load a bundled robot by name, a robot description file (``.yaml``), a parsed
+    :class:`RobotSpec`, or a bare URDF file (then ``base`` and ``tip`` are required).
 
-    ``tip`` defaults to the bundled robot's reachability link.
+    ``tip`` defaults to the description's reachability link, ``base`` to its base, ``srdf``
+    to its SRDF, ``margin`` (collision margin, m) to its margin (0.01 for a bare URDF).
     """
-    spec = BUNDLED.get(name_or_path)
-    if spec is not None:
-        model = RobotModel.from_urdf(
-            _data_path(spec.urdf), base=base or spec.base, tip=tip or spec.reach_link,
-            name=spec.name, srdf=_data_path(spec.srdf) if spec.srdf else None,
-            defaults=spec.defaults)
-        return Robot(model, [shape_from_dict(d) for d in spec.fixtures], spec, margin)
+    if isinstance(name_or_path, RobotSpec) or name_or_path in BUNDLED \
+            or is_robot_file(name_or_path):
+        spec = name_or_path if isinstance(name_or_path, RobotSpec) \
+            else resolve_spec(name_or_path)
+        return _from_spec(spec, tip=tip, base=base, srdf=srdf, margin=margin)
     p = Path(name_or_path)
     if not p.suffix.lower() == ".urdf" and not p.exists():
         raise ModelError(f"unknown robot '{name_or_path}' (bundled: {', '.join(BUNDLED)}; "
-                         "or give a URDF path)")
+                         "or give a robot file .yaml or a URDF path)")
     if base is None or tip is None:
-        raise ModelError("a URDF robot needs --base and --tip link names")
+        raise ModelError("a URDF robot needs --base and --tip link names (or write a robot "
+                         "file: reachgrasp robots init)")
     model = RobotModel.from_urdf(p, base=base, tip=tip, srdf=srdf)
-    return Robot(model, [], None, margin)
+    return Robot(model, [], None, 0.01 if margin is None else margin)
+
+
+def _from_spec(spec: RobotSpec, *, tip: str | None, base: str | None, srdf: str | None,
+               margin: float | None) -> Robot:
+    bundled = BUNDLED.get(spec.name) is spec
+    try:
+        model = RobotModel.from_urdf(spec.urdf, base=base or spec.base,
+                                     tip=tip or spec.reach_link, name=spec.name,
+                                     srdf=srdf or spec.srdf, defaults=spec.defaults)
+        _check_links(spec, model)
+        fixtures = [shape_from_dict(dict(d), spec.base_dir) for d in spec.fixtures]
+    except ModelError as exc:
+        if bundled:
+            raise
+        raise ModelError(f"robot file {spec.source}: {exc}") from None
+    except Exception as exc:  # InputError of a fixture
+        raise ModelError(f"robot file {spec.source}: fixture: {exc}") from None
+    return Robot(model, fixtures, spec, spec.margin if margin is None else margin)
+
+
+def _check_links(spec: RobotSpec, model: RobotModel) -> None:
+    links = set(model.link_names())
+    named = [("tool", spec.tool_link)] + ([("hand", spec.hand.link)] if spec.hand else [])
+    for what, link in named:
+        if link not in links:
+            raise ModelError(f"unknown {what} link '{link}' (links: {', '.join(sorted(links))})")
+    joints = set(model.urdf_joint_names)
+    for jn in spec.ready:
+        if jn not in joints:
+            raise ModelError(f"ready pose names unknown joint '{jn}'")

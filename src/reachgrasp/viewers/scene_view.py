@@ -283,8 +283,9 @@ def _robot_view(scene, robot) -> RobotView:
                           ROBOT_COLOR))
         frames.append(g.frame)
         offsets.append(g.offset)
+    mount = getattr(scene, "hand_mount", np.eye(4))
     return RobotView(m, links, np.asarray(frames, np.int64), np.asarray(offsets), hand_links,
-                     _rest(m), invert(off_h) @ m.tip_offset)
+                     _rest(m), invert(off_h @ mount) @ m.tip_offset)
 
 
 def _world_parts(scene, robot) -> tuple[list[Part], bool]:
@@ -323,7 +324,7 @@ def _load_field(map_src, scene, model):
     else:
         from reachgrasp.reachability.cache import cached_map
 
-        rmap = cached_map(scene.robot, src)
+        rmap = cached_map(scene.robot, src or None)
     if rmap.robot and rmap.robot != model.name:
         raise FileFormatError(f"map {src} is for robot '{rmap.robot}', not '{model.name}'")
     if rmap.spec.link != model.tip:

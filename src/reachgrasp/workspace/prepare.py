@@ -71,22 +71,24 @@ class PreparedScene:
         return (self.rmap_embedded if embed else self.rmap).field()
 
 
-def hand_to_link(robot: Robot, hand_link: str) -> np.ndarray:
-    """Pose of the reachability link (the model tip) in the frame of ``hand_link`` (4x4)."""
+def hand_to_link(robot: Robot, hand_link: str, mount: np.ndarray | None = None) -> np.ndarray:
+    """Pose of the reachability link (the model tip) in the hand root frame (4x4); the hand
+    root is ``mount`` (4x4, default identity) in the frame of robot link ``hand_link``."""
     m = robot.model
     k_h, off_h = m.frame_of(hand_link)
     k_t = m.n_frames - 1
     if k_h != k_t:
         raise InputError(f"hand link '{hand_link}' does not move rigidly with the "
                          f"reachability link '{m.tip}'")
-    return invert(off_h) @ m.tip_offset
+    root = off_h if mount is None else off_h @ mount
+    return invert(root) @ m.tip_offset
 
 
 def _load_map(scene: Scene, robot: Robot) -> ReachabilityMap:
     if scene.reachability.endswith(".reach"):
         rmap = load(scene.reachability)
-    else:
-        rmap = cached_map(scene.robot, scene.reachability)
+    else:  # a preset or grid file, or the robot's default grid
+        rmap = cached_map(robot, scene.reachability or None)
     if rmap.robot != robot.name or rmap.model_hash != robot.model.model_hash:
         raise FileFormatError(f"reachability file {scene.reachability} was built for robot "
                               f"'{rmap.robot}' (model {rmap.model_hash[:12]}), not for the "
@@ -110,7 +112,7 @@ def prepare(scene: Scene, rmap: ReachabilityMap | None = None, margin: float = 0
     robot = load_robot(scene.robot)
     if rmap is None:
         rmap = _load_map(scene, robot)
-    H = hand_to_link(robot, scene.hand_link)
+    H = hand_to_link(robot, scene.hand_link, scene.hand_mount)
     obj = load_object(scene.object_spec)
     shapes = scene.world_shapes()
     obj_shape = Mesh.from_trimesh(obj.mesh, pose=scene.object_pose, name="object")

@@ -3,9 +3,11 @@
 A scene file is YAML (all poses in the robot's base frame, metres, ZYX rpy in radians)::
 
     name: fetch/demo
-    robot: fetch                      # bundled robot name (its fixtures come with it)
-    reachability: fetch-paper         # a grid preset (cached build) or a .reach path
-    hand: fetch_gripper               # optional: the robot's default hand
+    robot: fetch                      # bundled robot name or robot file (its fixtures come
+                                      # with it)
+    reachability: fetch-paper         # optional: a grid preset or grid file (cached build)
+                                      # or a .reach path; default the robot's default grid
+    hand: fetch_gripper               # optional: the robot file's hand
     object: {spec: "cylinder:0.0375:0.25", xyz: [0.7, 0.0, 0.72], rpy: [0, 0, 0]}
     table: {type: box, size: [0.8, 1.2, 0.72], xyz: [0.8, 0, 0.36]}     # optional
     obstacles:                        # runtime obstacles (not in the offline map)
@@ -13,7 +15,8 @@ A scene file is YAML (all poses in the robot's base frame, metres, ZYX rpy in ra
 
 The object frame is the mesh frame of ``object.spec`` (for the primitives, the centre of the
 base, z up). Relative paths are resolved against the scene file's folder. Bundled scenes are
-named ``ROBOT/NAME`` (see :func:`bundled_scenes`).
+named ``ROBOT/NAME`` (see :func:`bundled_scenes`). The hand and its mount (``hand_link`` and
+the hand root's pose in it, ``hand_mount``) default to the robot description's ``hand``.
 """
 
 from __future__ import annotations
@@ -28,15 +31,7 @@ from reachgrasp.errors import InputError
 from reachgrasp.geometry.shapes import Shape, shape_from_dict
 from reachgrasp.transforms import check_finite, pose_from_xyz_rpy
 
-__all__ = ["Scene", "load_scene", "bundled_scenes", "HAND_MOUNTS"]
-
-#: For each bundled robot: its default hand and the robot link that coincides with the
-#: hand description's root frame (so the hand-to-reachability-link transform comes from the
-#: robot model, not from a constant).
-HAND_MOUNTS = {
-    "fetch": ("fetch_gripper", "gripper_link"),
-    "staubli_barrett": ("barrett", "bh_palm_face"),
-}
+__all__ = ["Scene", "load_scene", "bundled_scenes"]
 
 
 @dataclass
@@ -53,6 +48,7 @@ class Scene:
     table: Shape | None = None
     obstacles: list[Shape] = field(default_factory=list)
     source: Path | None = None
+    hand_mount: np.ndarray = field(default_factory=lambda: np.eye(4))  # root in hand_link
 
     def world_shapes(self) -> list[Shape]:
         """Table (if any) and runtime obstacles, robot base frame."""
@@ -69,25 +65,44 @@ def _pose(d: dict, what: str) -> np.ndarray:
 
 def scene_from_dict(d: dict, base_dir: Path | None = None, name: str = "") -> Scene:
     """Build a :class:`Scene` from a parsed scene mapping (see module docstring)."""
-    from reachgrasp.robots.registry import BUNDLED
+    from reachgrasp.errors import ModelError
+    from reachgrasp.robots.registry import BUNDLED, resolve_spec
 
     if not isinstance(d, dict):
         raise InputError("a scene must be a mapping")
     robot = str(d.get("robot", ""))
-    if robot not in BUNDLED:
+    if not robot:
+        raise InputError(f"scene needs 'robot' (bundled: {', '.join(BUNDLED)}; or a robot "
+                         "file .yaml)")
+    if robot not in BUNDLED and not robot.lower().endswith((".yaml", ".yml")):
         raise InputError(f"scene robot '{robot}' is not a bundled robot "
-                         f"({', '.join(BUNDLED)})")
-    hand_default, link_default = HAND_MOUNTS[robot]
+                         f"({', '.join(BUNDLED)}) or a robot file (.yaml)")
+    try:
+        rspec = resolve_spec(robot, base_dir)
+    except ModelError as exc:
+        raise InputError(f"scene robot: {exc}") from None
+    if robot not in BUNDLED:
+        robot = str(rspec.source)  # the robot file, absolute
+    mount = rspec.hand
+    if "hand" not in d and mount is None:
+        raise InputError(f"scene needs 'hand': robot '{rspec.name}' names no hand")
+    hand = str(d.get("hand", mount.hand if mount else ""))
+    if "hand" in d and base_dir is not None and hand.endswith((".yaml", ".yml")) \
+            and not Path(hand).is_absolute():
+        hand = str(base_dir / hand)  # a hand file next to the scene
+    if "hand_link" not in d and mount is None:
+        raise InputError(f"scene needs 'hand_link': robot '{rspec.name}' names no hand mount")
+    hand_link = str(d.get("hand_link", mount.link if mount else ""))
+    hand_mount = mount.pose if mount is not None and "hand_link" not in d else np.eye(4)
     obj = d.get("object")
     if not isinstance(obj, dict) or "spec" not in obj:
         raise InputError("scene needs 'object' with a 'spec' (e.g. ycb:006_mustard_bottle)")
     spec = str(obj["spec"])
     if base_dir is not None and ":" not in spec and (base_dir / spec).is_file():
         spec = str(base_dir / spec)  # a mesh file next to the scene
-    reach = str(d.get("reachability", ""))
-    if not reach:
-        raise InputError("scene needs 'reachability' (a grid preset or a .reach file)")
-    if reach.endswith(".reach") and base_dir is not None and not Path(reach).is_absolute():
+    reach = str(d.get("reachability") or "")
+    if reach.endswith((".reach", ".yaml", ".yml")) and base_dir is not None \
+            and not Path(reach).is_absolute():
         reach = str(base_dir / reach)
     table = shape_from_dict(d["table"], base_dir) if d.get("table") else None
     obstacles = [shape_from_dict(o, base_dir) for o in d.get("obstacles") or []]
@@ -97,10 +112,9 @@ def scene_from_dict(d: dict, base_dir: Path | None = None, name: str = "") -> Sc
     if table is not None and not table.name:
         table.name = "table"
     scene = Scene(name=str(d.get("name", name)), robot=robot, reachability=reach,
-                  hand=str(d.get("hand", hand_default)),
-                  hand_link=str(d.get("hand_link", link_default)), object_spec=spec,
+                  hand=hand, hand_link=hand_link, object_spec=spec,
                   object_pose=_pose(obj, "object"), table=table, obstacles=obstacles,
-                  source=base_dir)
+                  source=base_dir, hand_mount=hand_mount)
     _check_object_clear(scene)
     return scene
 
