@@ -37,7 +37,7 @@ def cmd_demo(args) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     spec = preset(args.grid)
-    robot = load_robot("fetch", tip=spec.link)
+    robot = load_robot("fetch")
     path = out / f"fetch-{args.grid}.reach"
     if path.exists() and not args.rebuild:
         rmap = load(path, expect_model_hash=robot.model.model_hash)

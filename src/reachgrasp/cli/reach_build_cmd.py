@@ -10,11 +10,25 @@ from pathlib import Path
 
 def add_build_parser(sub: argparse._SubParsersAction) -> None:
     s = sub.add_parser("build", help="build a reachability map with collision-aware IK")
-    s.add_argument("--robot", default="fetch", help="bundled robot name or URDF path")
-    s.add_argument("--base", default=None, help="base link (URDF robots; default: grid frame)")
-    s.add_argument("--grid", default="fetch-paper",
+    s.add_argument("--robot", default="fetch",
+                   help="bundled robot name, robot file (.yaml) or URDF path")
+    s.add_argument("--base", default=None, help="base link (URDF robots; default: the robot "
+                                                "file's)")
+    s.add_argument("--tip", default=None,
+                   help="reachability link (URDF robots; default: the robot file's)")
+    s.add_argument("--srdf", default=None, help="SRDF with disabled collision pairs")
+    s.add_argument("--grid", default=None,
                    help="grid preset (fetch-paper, fetch-dense, staubli-barrett-paper, "
-                        "test-coarse)")
+                        "test-coarse) or grid file (.yaml); default: the robot file's grid, "
+                        "else one derived from the robot's reach")
+    s.add_argument("--bounds", nargs=6, type=float, default=None,
+                   metavar=("XMIN", "XMAX", "YMIN", "YMAX", "ZMIN", "ZMAX"),
+                   help="position bounds (m, base frame; max excluded)")
+    s.add_argument("--step", type=float, default=None, help="position step (m) of x, y, z")
+    s.add_argument("--angles", nargs=3, type=int, default=None, metavar=("NR", "NP", "NY"),
+                   help="cells per full turn of roll, pitch, yaw (periodic)")
+    s.add_argument("--save-grid", default=None, metavar="YAML",
+                   help="also write the grid used as a grid file")
     s.add_argument("-o", "--output", required=True, help="output .reach file")
     s.add_argument("--workers", type=int, default=None,
                    help="threads (default: all cores); with --executor ray and no --address, "
@@ -35,7 +49,8 @@ def add_build_parser(sub: argparse._SubParsersAction) -> None:
 def cmd_build(args) -> int:
     from reachgrasp.errors import InputError
     from reachgrasp.reachability.build import build_map
-    from reachgrasp.reachability.grid import preset
+    from reachgrasp.reachability.grid_default import robot_grid
+    from reachgrasp.reachability.grid_file import grid_key, save_grid
     from reachgrasp.reachability.storage import save
     from reachgrasp.robots.registry import load_robot
 
@@ -46,8 +61,10 @@ def cmd_build(args) -> int:
         executor = RayExecutor(address=args.address, num_cpus=args.workers)
     elif args.address is not None:
         raise InputError("--address needs --executor ray")
-    spec = preset(args.grid)
-    robot = load_robot(args.robot, tip=spec.link, base=args.base or spec.frame)
+    robot = load_robot(args.robot, tip=args.tip, base=args.base, srdf=args.srdf)
+    spec = robot_grid(robot, args.grid, bounds=args.bounds, step=args.step, angles=args.angles)
+    if args.save_grid:
+        save_grid(spec, args.save_grid)
     out = Path(args.output)
     chunks = out.with_name(out.name + ".chunks")
     rmap = build_map(robot, spec, seed=args.seed, workers=args.workers, chunk_dir=chunks,
@@ -55,7 +72,7 @@ def cmd_build(args) -> int:
                      ratio=args.ratio)
     save(rmap, out)
     shutil.rmtree(chunks, ignore_errors=True)
-    summary = {"output": str(out), "robot": rmap.robot, "grid": args.grid,
+    summary = {"output": str(out), "robot": rmap.robot, "grid": grid_key(spec),
                "cells": rmap.spec.n_cells, "reachable": rmap.n_reachable,
                "build_seconds": round(rmap.timings["build_seconds"], 3),
                "sdf_seconds": round(rmap.timings["sdf_seconds"], 4),

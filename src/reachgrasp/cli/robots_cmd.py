@@ -1,4 +1,5 @@
-"""``reachgrasp robots`` and ``reachgrasp ik``: list bundled robots, solve one IK query."""
+"""``reachgrasp robots`` and ``reachgrasp ik``: list bundled robots (``robots init`` and
+``robots check`` are in :mod:`reachgrasp.cli.robot_file_cmd`), solve one IK query."""
 
 from __future__ import annotations
 
@@ -11,14 +12,20 @@ from reachgrasp.errors import InputError
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("robots", help="list the bundled robots and their frames")
+    from reachgrasp.cli.robot_file_cmd import add_parsers
+
+    p = sub.add_parser("robots", help="list the bundled robots and their frames; write "
+                                      "(init) or validate (check) a robot file")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_robots)
+    add_parsers(p.add_subparsers(dest="robots_action", metavar="{init,check}"))
 
     p = sub.add_parser("ik", help="collision-aware IK for one end-effector pose")
-    p.add_argument("--robot", default="fetch", help="bundled robot name or a URDF path")
+    p.add_argument("--robot", default="fetch",
+                   help="bundled robot name, robot file (.yaml) or URDF path")
     p.add_argument("--link", default=None, help="tip link (default: the reachability link)")
-    p.add_argument("--base", default=None, help="base link (URDF robots)")
+    p.add_argument("--base", default=None, help="base link (URDF robots; default: the robot "
+                                                 "file's)")
     p.add_argument("--tip", default=None, help="alias of --link for URDF robots")
     p.add_argument("--srdf", default=None, help="SRDF with disabled collision pairs")
     p.add_argument("--xyz", nargs=3, type=float, required=True, metavar=("X", "Y", "Z"),
@@ -36,13 +43,17 @@ def cmd_robots(args) -> int:
 
     rows = [{"name": s.name, "base": s.base, "reach_link": s.reach_link,
              "tool_link": s.tool_link, "fixtures": [f["name"] for f in s.fixtures],
+             "hand": s.hand.hand if s.hand else None,
+             "hand_link": s.hand.link if s.hand else None,
+             "grid": s.grid if isinstance(s.grid, str) else None, "file": s.source,
              "description": s.description} for s in BUNDLED.values()]
     if args.json:
         print(json.dumps(rows, indent=2))
         return 0
     for r in rows:
         print(f"{r['name']:16} base={r['base']}  reach_link={r['reach_link']}  "
-              f"tool={r['tool_link']}  fixtures={','.join(r['fixtures']) or '-'}")
+              f"tool={r['tool_link']}  hand={r['hand'] or '-'} on {r['hand_link'] or '-'}  "
+              f"grid={r['grid'] or '-'}  fixtures={','.join(r['fixtures']) or '-'}")
         print(f"{'':16} {r['description']}")
     return 0
 

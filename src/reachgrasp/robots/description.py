@@ -266,9 +266,11 @@ def load_description(path: str | Path) -> RobotSpec:
 
 
 def _rel(path: str, folder: Path) -> str:
+    """``path`` relative to ``folder`` when it lies below it, else absolute."""
     import os
 
-    return os.path.relpath(path, folder)
+    r = os.path.relpath(path, folder)
+    return path if r.startswith("..") else r
 
 
 def _pose_dict(T: np.ndarray) -> dict:
