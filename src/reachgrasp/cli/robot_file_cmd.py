@@ -148,7 +148,8 @@ def robot_check(name_or_path: str) -> dict:
     fixtures = [f.name for f in robot.fixtures]
     return {
         "name": robot.name, "file": spec.source, "urdf": spec.urdf, "srdf": spec.srdf,
-        "chain": m.frame_links + ([m.tip] if m.frame_links[-1] != m.tip else []), "base": m.base, "reach_link": m.tip,
+        "chain": m.frame_links + ([m.tip] if m.frame_links[-1] != m.tip else []),
+        "base": m.base, "reach_link": m.tip,
         "tool_link": spec.tool_link, "dof": m.dof,
         "joints": [{"name": j.name, "kind": j.kind, "lower": j.lower, "upper": j.upper}
                    for j in m.joints],

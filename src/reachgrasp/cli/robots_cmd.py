@@ -41,12 +41,14 @@ def register(sub: argparse._SubParsersAction) -> None:
 def cmd_robots(args) -> int:
     from reachgrasp.robots.registry import BUNDLED
 
-    rows = [{"name": s.name, "base": s.base, "reach_link": s.reach_link,
-             "tool_link": s.tool_link, "fixtures": [f["name"] for f in s.fixtures],
-             "hand": s.hand.hand if s.hand else None,
-             "hand_link": s.hand.link if s.hand else None,
-             "grid": s.grid if isinstance(s.grid, str) else None, "file": s.source,
-             "description": s.description} for s in BUNDLED.values()]
+    rows: list[dict] = [{"name": s.name, "base": s.base, "reach_link": s.reach_link,
+                         "tool_link": s.tool_link,
+                         "fixtures": [f["name"] for f in s.fixtures],
+                         "hand": s.hand.hand if s.hand else None,
+                         "hand_link": s.hand.link if s.hand else None,
+                         "grid": s.grid if isinstance(s.grid, str) else None,
+                         "file": s.source, "description": s.description}
+                        for s in BUNDLED.values()]
     if args.json:
         print(json.dumps(rows, indent=2))
         return 0
