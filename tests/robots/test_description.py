@@ -50,7 +50,8 @@ _num = st.floats(-3.0, 3.0, allow_nan=False).map(lambda v: round(v, 6))
 _vec3 = st.lists(_num, min_size=3, max_size=3)
 
 
-@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=25, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(name=_name, xyz=_vec3, rpy=st.lists(st.floats(-1.5, 1.5).map(lambda v: round(v, 6)),
                                            min_size=3, max_size=3),
        ready=st.dictionaries(st.sampled_from(["panda_joint1", "panda_joint2", "panda_joint7"]),
