@@ -1,15 +1,15 @@
-"""On-disk cache of reachability maps for bundled robots and grid presets.
+"""On-disk cache of reachability maps of robots on grid presets or custom grids.
 
 ``cached_map("fetch", "fetch-paper")`` loads ``$REACHGRASP_CACHE`` (default
 ``~/.cache/reachgrasp``) ``/fetch-fetch-paper-<model hash>.reach`` or builds it once (about a
-minute for fetch-paper on two cores) and saves it atomically. A map built for an older robot
-model is never reused: the model hash is part of the name and checked on load; a damaged
-file is built again. Maps of format 2 (with alternative arm configurations) carry ``-v2`` in
-their name; a format-1 map of the same build key is brought up to date once
-(:func:`~.build.with_alternatives`) rather than built again, and left in place for older
-copies of reachgrasp. Processes that want the same missing map at once build it once: the
-first holds a lock (:func:`reachgrasp.fileio.file_lock`), the others wait for it and then
-load its map.
+minute for fetch-paper on two cores) and saves it atomically. Any robot (a robot file) and
+any grid work the same way. A map built for an older robot model is never reused: the model
+hash is part of the name and checked on load; a damaged file is built again. Maps of format 2
+(with alternative arm configurations) carry ``-v2`` in their name; a format-1 map of the
+same build key is brought up to date once (:func:`~.build.with_alternatives`) rather than
+built again, and left in place for older copies of reachgrasp. Processes that want the same
+missing map at once build it once: the first holds a lock
+(:func:`reachgrasp.fileio.file_lock`), the others wait for it and then load its map.
 """
 
 from __future__ import annotations
@@ -27,8 +27,11 @@ from reachgrasp.reachability.build import (
     build_map,
     with_alternatives,
 )
-from reachgrasp.reachability.grid import preset
+from reachgrasp.reachability.grid import GridSpec
+from reachgrasp.reachability.grid_default import robot_grid
+from reachgrasp.reachability.grid_file import grid_key
 from reachgrasp.reachability.storage import ReachabilityMap, load, save
+from reachgrasp.robots.registry import Robot
 
 __all__ = ["cache_dir", "cached_map", "cached_map_path"]
 
@@ -44,22 +47,26 @@ def cache_dir() -> Path:
 
 
 def cached_map_path(robot_name: str, grid: str, model_hash: str, version: int = 2) -> Path:
-    """Where the cache keeps the map of ``robot_name`` (model hash ``model_hash``) on preset
-    ``grid``: format 2 maps (with alternative configurations) carry ``-v2`` in the name."""
+    """Where the cache keeps the map of robot ``robot_name`` (model hash ``model_hash``) on
+    the grid named ``grid`` (a preset's name or :func:`grid_key`); format 2 maps (with
+    alternative configurations) carry ``-v2`` in the name."""
     stem = f"{robot_name}-{grid}-{model_hash[:12]}"
     return cache_dir() / (f"{stem}-v2.reach" if version == 2 else f"{stem}.reach")
 
 
-def cached_map(robot_name: str, grid: str, progress: bool = True) -> ReachabilityMap:
-    """The reachability map of a bundled robot on a grid preset, built on first use."""
+def cached_map(robot: str | Robot, grid: str | dict | GridSpec | None = None,
+               progress: bool = True) -> ReachabilityMap:
+    """The reachability map of ``robot`` (a bundled name, a robot file or a loaded robot) on
+    ``grid`` (preset name, grid file, mapping or spec; default: the robot's default grid),
+    built on first use (:func:`cached_map_path` names the file)."""
     from reachgrasp.robots.registry import load_robot
 
-    spec = preset(grid)
-    robot = load_robot(robot_name, tip=spec.link)
-    path = cached_map_path(robot_name, grid, robot.model.model_hash)
+    rob = load_robot(robot) if isinstance(robot, str) else robot
+    spec = robot_grid(rob, grid)
+    path = cached_map_path(rob.name, grid_key(spec), rob.model.model_hash)
 
     def cached(p: Path) -> ReachabilityMap:
-        return load(p, expect_model_hash=robot.model.model_hash, expect_robot=robot.name)
+        return load(p, expect_model_hash=rob.model.model_hash, expect_robot=rob.name)
 
     if path.exists():
         try:
@@ -78,19 +85,20 @@ def cached_map(robot_name: str, grid: str, progress: bool = True) -> Reachabilit
             except FileFormatError:
                 pass
         # format 1, built with the same seed: add the alternatives
-        old = cached_map_path(robot_name, grid, robot.model.model_hash, version=1)
+        old = cached_map_path(rob.name, grid_key(spec), rob.model.model_hash, version=1)
         if old.exists():
             try:
                 rmap = cached(old)
             except FileFormatError:
                 rmap = None
-            if rmap is not None and rmap.build.get("key") == build_key(robot, spec, 0,
+            bound = spec.bind(spec.frame or rob.model.base, spec.link or rob.model.tip)
+            if rmap is not None and rmap.build.get("key") == build_key(rob, bound, 0,
                                                                        BUILD_IK_SETTINGS):
-                rmap = with_alternatives(rmap, robot)
+                rmap = with_alternatives(rmap, rob)
                 save(rmap, path)
                 return rmap
         chunks = path.with_name(path.name + ".chunks")
-        rmap = build_map(robot, spec, chunk_dir=chunks, progress=progress)
+        rmap = build_map(rob, spec, chunk_dir=chunks, progress=progress)
         save(rmap, path)
         shutil.rmtree(chunks, ignore_errors=True)
     return rmap

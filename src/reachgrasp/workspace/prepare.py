@@ -145,15 +145,17 @@ class PreparedScene:
             return up
 
 
-def hand_to_link(robot: Robot, hand_link: str) -> np.ndarray:
-    """Pose of the reachability link (the model tip) in the frame of ``hand_link`` (4x4)."""
+def hand_to_link(robot: Robot, hand_link: str, mount: np.ndarray | None = None) -> np.ndarray:
+    """Pose of the reachability link (the model tip) in the hand root frame (4x4); the hand
+    root is ``mount`` (4x4, default identity) in the frame of robot link ``hand_link``."""
     m = robot.model
     k_h, off_h = m.frame_of(hand_link)
     k_t = m.n_frames - 1
     if k_h != k_t:
         raise InputError(f"hand link '{hand_link}' does not move rigidly with the "
                          f"reachability link '{m.tip}'")
-    return invert(off_h) @ m.tip_offset
+    root = off_h if mount is None else off_h @ mount
+    return invert(root) @ m.tip_offset
 
 
 def _scene_checker(robot: Robot, scene: Scene, obj: GraspObject) -> CollisionModel:
@@ -184,7 +186,7 @@ def prepare(scene: Scene, rmap: ReachabilityMap | None = None, margin: float = 0
     elif rmap.robot != robot.name or rmap.model_hash != robot.model.model_hash:
         raise FileFormatError(f"the map was built for robot '{rmap.robot}', not for the "
                               f"scene's '{robot.name}'")
-    H = hand_to_link(robot, scene.hand_link)
+    H = hand_to_link(robot, scene.hand_link, scene.hand_mount)
     check_object_in_workspace(scene, rmap.spec)
     obj = load_object(scene.object_spec)
     check_object_clear(scene, obj, robot.fixtures)

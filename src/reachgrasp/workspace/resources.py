@@ -43,7 +43,7 @@ def clear() -> None:
 
 
 def robot(name: str) -> Robot:
-    """The bundled robot ``name`` (its collision model built once)."""
+    """The robot ``name`` (bundled name or robot file; its collision model built once)."""
     def make() -> Robot:
         r = load_robot(name)
         r.collision  # noqa: B018 (build the cached collision model now)
@@ -52,7 +52,8 @@ def robot(name: str) -> Robot:
 
 
 def reach_map(robot_name: str, reachability: str) -> ReachabilityMap:
-    """The map of a scene's ``reachability`` entry: a ``.reach`` path or a grid preset."""
+    """The map of a scene's ``reachability`` entry: a ``.reach`` path, a grid preset or grid
+    file, or empty (the robot's default grid), from the map cache."""
     r = robot(robot_name)
     if reachability.endswith(".reach"):
         try:
@@ -62,7 +63,8 @@ def reach_map(robot_name: str, reachability: str) -> ReachabilityMap:
         key: tuple = ("map", os.path.abspath(reachability), st.st_size, st.st_mtime_ns)
         m = _get(key, lambda: load(reachability))
     else:
-        m = _get(("map", robot_name, reachability), lambda: cached_map(robot_name, reachability))
+        m = _get(("map", robot_name, reachability),
+                 lambda: cached_map(r, reachability or None))
     if m.robot != r.name or m.model_hash != r.model.model_hash:
         raise FileFormatError(f"reachability file {reachability} was built for robot "
                               f"'{m.robot}' (model {m.model_hash[:12]}), not for the "
