@@ -58,6 +58,10 @@ def _strip_times(obj):
     return obj
 
 
+PLAN = ["plan", "--scene", "scene.yaml", "--steps", "100", "--best", "2", "--candidates", "4",
+        "--restarts", "0", "--no-arm-rule", "--select", "energy"]
+
+
 def test_eight_scene_plans_build_the_preset_map_once(tmp_path, monkeypatch):
     cache = tmp_path / "cache"
     cache.mkdir()
@@ -66,14 +70,15 @@ def test_eight_scene_plans_build_the_preset_map_once(tmp_path, monkeypatch):
     env = _env(cache)
     spec = preset("test-coarse")
     model_hash = load_robot("fetch", tip=spec.link).model.model_hash
+    # compile the planner's kernels once first (8 processes compiling at once on 2 cores
+    # would time out); this run has a map cache of its own
+    warm = _finish(_start(PLAN + ["-o", "warm.json"], _env(tmp_path / "warm"), tmp_path))
+    assert warm[0] == 0, warm[2]
     t0 = time.perf_counter()
     monkeypatch.setenv("REACHGRASP_CACHE", str(cache))
     path = cached_map_path("fetch", "test-coarse", model_hash)
     with file_lock(path):
-        procs = [_start(["plan", "--scene", "scene.yaml", "--steps", "100", "--best", "2",
-                         "--candidates", "4", "--restarts", "0", "--no-arm-rule",
-                         "--select", "energy", "-o", f"g{i}.json"], env, tmp_path)
-                 for i in range(8)]
+        procs = [_start(PLAN + ["-o", f"g{i}.json"], env, tmp_path) for i in range(8)]
         _wait_until_all_wait(procs, "waiting for another process building")
     results = [_finish(p) for p in procs]
     wall = time.perf_counter() - t0
@@ -81,8 +86,8 @@ def test_eight_scene_plans_build_the_preset_map_once(tmp_path, monkeypatch):
         assert rc == 0 and "Traceback" not in err and "error" not in err, err
     builders = [err for _, _, err in results if "reach fetch" in err]  # the build's progress
     assert len(builders) == 1, [e[-300:] for _, _, e in results]
-    assert [p.name for p in cache.iterdir() if p.name != "numba"] == [
-        next(p.name for p in cache.glob("fetch-test-coarse-*.reach"))]  # no chunks, no lock
+    maps = [p.name for p in cache.iterdir() if ".reach" in p.name]
+    assert maps == [path.name]  # one map; no chunks or lock left behind
     outputs = [_strip_times(json.loads((tmp_path / f"g{i}.json").read_text()))
                for i in range(8)]
     assert outputs[0]["grasps"] and all(o == outputs[0] for o in outputs[1:])

@@ -215,8 +215,8 @@ def test_malformed_scene_yaml(capsys, where, data):
     node = s
     for k in path[:-1]:
         node = node[k]
-    if mode == "delete" and path[-1] in ("object", "robot", "reachability", "spec", "type",
-                                         "size", "radius"):
+    # required keys (a scene without 'reachability' takes its robot's default grid)
+    if mode == "delete" and path[-1] in ("object", "robot", "spec", "type", "size", "radius"):
         del node[path[-1]]
         text = yaml.safe_dump(s)
     elif mode == "syntax":

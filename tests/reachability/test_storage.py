@@ -154,8 +154,9 @@ def test_alternatives_roundtrip_and_format_1_files_still_load(rmap, tmp_path):
     back = load(p)
     np.testing.assert_array_equal(back.joint_alternatives, alt)
 
-    def to_v1(h):
+    def to_v1(h):  # as written before format 2 (and before header checksums)
         h["format_version"] = 1
+        h.pop("header_sha256", None)
         del h["arrays"]["joint_alternatives"]
 
     _rewrite(p, to_v1, lambda items: items.pop("joint_alternatives.npy"))

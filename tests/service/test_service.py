@@ -38,7 +38,7 @@ def _plan(url, scene, seed=0, **kw):
 
 
 def test_plan_answers_the_grasps_json_of_a_local_plan(server, scene_path):
-    got = _plan(server, scene_path)
+    got = _plan(server, scene_path, select="verified")
     local = plan_scene(prepare(load_scene(scene_path)), config=_cfg(),
                        select="verified").to_dict()
     local = json.loads(json.dumps(local))

@@ -86,7 +86,7 @@ def test_obstacle_updates_equal_preparing_the_changed_scene(tmp_path, coarse_rea
     assert "fixture:n" not in ps.collision.e.owner and "fixture:b" in ps.collision.e.owner
     with pytest.raises(InputError, match="no obstacle named 'n'"):
         ps.remove_obstacle("n")
-    with pytest.raises(InputError, match="inside obstacle"):
+    with pytest.raises(InputError, match="overlaps obstacle 'x'"):
         ps.add_obstacle(Box(size=np.array([0.3, 0.3, 0.3]), pose=ps.scene.object_pose, name="x"))
     # a copy's updates leave the original alone
     c = ps.copy()

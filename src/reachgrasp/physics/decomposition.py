@@ -9,8 +9,6 @@ mesh's vertices and faces and the decomposition parameters; files are written at
 from __future__ import annotations
 
 import hashlib
-import os
-import tempfile
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from reachgrasp.errors import MeshError
+from reachgrasp.fileio import atomic_write
 from reachgrasp.physics.params import DecompositionParams
 
 __all__ = ["ConvexParts", "convex_parts", "mesh_key"]
@@ -117,14 +116,8 @@ def _save(path: Path, cp: ConvexParts) -> None:
                               "version": np.array(FORMAT_VERSION)}
     for i, (v, f) in enumerate(zip(cp.vertices, cp.faces, strict=True)):
         arrays[f"v{i}"], arrays[f"f{i}"] = v, f
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            np.savez(fh, **arrays)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    with atomic_write(path, "wb", what="convex decomposition") as fh:
+        np.savez(fh, **arrays)
 
 
 def _load(path: Path, key: str) -> ConvexParts | None:

@@ -25,8 +25,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
-import tempfile
 import time
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import asdict, dataclass, replace
@@ -36,6 +34,7 @@ from typing import Protocol
 import numpy as np
 
 from reachgrasp.errors import FileFormatError, InputError
+from reachgrasp.fileio import atomic_write
 from reachgrasp.geometry.shapes import shape_to_dict
 from reachgrasp.reachability.grid import GridSpec
 from reachgrasp.reachability.storage import ReachabilityMap
@@ -283,18 +282,9 @@ def build_key(robot: Robot, spec: GridSpec, seed: int, settings: IKSettings) -> 
 
 
 def _write_chunk(d: Path, key: str, r: ChunkResult) -> None:
-    fd, tmp = tempfile.mkstemp(dir=d, suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            np.savez(f, key=np.array(key), chunk=r.chunk, reachable=r.reachable, q=r.q,
-                     seconds=r.seconds)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, d / f"chunk_{r.chunk:06d}.npz")
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    with atomic_write(d / f"chunk_{r.chunk:06d}.npz", "wb", what="chunk") as f:
+        np.savez(f, key=np.array(key), chunk=r.chunk, reachable=r.reachable, q=r.q,
+                 seconds=r.seconds)
 
 
 def _read_chunks(d: Path, key: str, m: int, dof: int) -> dict[int, ChunkResult]:

@@ -140,31 +140,14 @@ def load_grid(path: str | Path) -> GridSpec:
 
 def save_grid(spec: GridSpec, path: str | Path) -> None:
     """Write ``spec`` as a grid file, atomically (temporary file, then rename)."""
-    import os
-    import tempfile
-
     import yaml
+
+    from reachgrasp.fileio import atomic_write
 
     p = Path(path)
     text = yaml.safe_dump(grid_to_mapping(spec), sort_keys=False, default_flow_style=None)
-    fd, tmp = tempfile.mkstemp(dir=p.parent or ".", prefix=f".{p.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        os.chmod(tmp, 0o666 & ~_umask())
-        os.replace(tmp, p)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def _umask() -> int:
-    import os
-
-    m = os.umask(0)
-    os.umask(m)
-    return m
+    with atomic_write(p, "w", what="grid file") as fh:
+        fh.write(text)
 
 
 def resolve_grid(grid: str | dict | GridSpec, base_dir: Path | None = None) -> GridSpec:

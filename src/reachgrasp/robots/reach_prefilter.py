@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import hashlib
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -105,13 +104,14 @@ def _write_disk(key: tuple, ws: tuple, dws: tuple | None) -> None:
     arrays = {"lo": ws[0], "v": ws[1], "mask": ws[2]}
     if dws is not None:
         arrays.update(axis=dws[0], dlo=dws[1][0], dv=dws[1][1], dmask=dws[1][2])
+    from reachgrasp.errors import InputError
+    from reachgrasp.fileio import atomic_write
+
     try:
         p.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=p.parent, suffix=".tmp")
-        with os.fdopen(fd, "wb") as fh:
+        with atomic_write(p, "wb", what="prefilter cache") as fh:
             np.savez(fh, **arrays)
-        os.replace(tmp, p)
-    except OSError:
+    except (OSError, InputError):
         pass
 
 

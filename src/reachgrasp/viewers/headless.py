@@ -77,20 +77,16 @@ def camera_wxyz(eye: np.ndarray, look_at: np.ndarray, up=(0.0, 0.0, 1.0)) -> np.
 
 
 def write_png(image: np.ndarray, path: str | Path) -> Path:
-    """Write an ``(H, W, 3|4)`` uint8 image as PNG via a temporary file and ``os.replace``."""
+    """Write an ``(H, W, 3|4)`` uint8 image as PNG, atomically
+    (:func:`reachgrasp.fileio.atomic_write`); missing folders are made."""
     from PIL import Image
+
+    from reachgrasp.fileio import atomic_write
 
     p = Path(path)
     p.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".png", dir=p.parent)
-    os.close(fd)
-    try:
-        Image.fromarray(np.ascontiguousarray(image)).save(tmp, format="PNG")
-        os.replace(tmp, p)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    with atomic_write(p, "wb", what="picture") as fh:
+        Image.fromarray(np.ascontiguousarray(image)).save(fh, format="PNG")
     return p
 
 
