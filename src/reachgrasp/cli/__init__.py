@@ -14,7 +14,8 @@ import sys
 from reachgrasp.errors import ReachgraspError
 
 #: Modules (under reachgrasp.cli) that contribute commands, in help order.
-COMMAND_MODULES = ["demo_cmd", "robots_cmd", "reach_cmd", "plan_cmd", "scene_cmd", "view_cmd"]
+COMMAND_MODULES = ["demo_cmd", "robots_cmd", "reach_cmd", "plan_cmd", "scene_cmd", "view_cmd",
+                   "execute_cmd", "evaluate_cmd"]
 
 
 def build_parser() -> argparse.ArgumentParser:

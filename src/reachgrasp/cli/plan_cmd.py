@@ -59,6 +59,13 @@ def _add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--plot-energy", metavar="PNG", default=None,
                    help="write a plot of the annealing energy over steps")
     p.add_argument("--quiet", action="store_true", help="print nothing on success")
+    p.add_argument("--execute", action="store_true",
+                   help="with --scene: then try the grasps in order with the motion planner "
+                        "and lift the first valid one (as 'reachgrasp execute'); the output "
+                        "gains 'execution'")
+    from reachgrasp.cli.execute_cmd import add_execution_arguments
+
+    add_execution_arguments(p)
 
 
 def register(subparsers) -> None:
@@ -77,8 +84,8 @@ def run(args: argparse.Namespace) -> int:
         return _run_scene(args)
     if args.object is None:
         raise InputError("plan needs --object (or --scene)")
-    if args.no_embed or args.no_arm_rule:
-        raise InputError("--no-embed and --no-arm-rule only apply with --scene")
+    if args.no_embed or args.no_arm_rule or args.execute:
+        raise InputError("--no-embed, --no-arm-rule and --execute only apply with --scene")
     return _run_object(args)
 
 
@@ -129,7 +136,7 @@ def _run_scene(args: argparse.Namespace) -> int:
     cfg = planner_config(args, USEFUL_CONFIG if args.select == "useful" else None)
     res = plan_scene(ps, energy=energy, embed=not args.no_embed, config=cfg,
                      select=args.select)
-    res.write_json(args.output)
+    executed = _execute(args, ps, res)
     _plot(args, f"{scene.name} ({energy})", res.plan)
     if not args.quiet:
         n = len(res.grasps)
@@ -140,4 +147,21 @@ def _run_scene(args: argparse.Namespace) -> int:
               f"{res.plan.seconds:.2f} s, verify "
               f"{res.verify_seconds:.2f} s ({time.perf_counter() - t0:.1f} s total)"
               f" -> {args.output}", file=sys.stdout)
+        if executed is not None:
+            from reachgrasp.cli.execute_cmd import summary_line
+
+            print(summary_line(executed), file=sys.stdout)
     return 0
+
+
+def _execute(args: argparse.Namespace, ps, res):
+    """Write the grasps (with ``execution`` when ``--execute``); the execution result."""
+    if not args.execute:
+        res.write_json(args.output)
+        return None
+    from reachgrasp.cli.execute_cmd import execute
+    from reachgrasp.grasping.results import write_json_atomic
+
+    ex = execute(ps, res, args)
+    write_json_atomic(args.output, {**res.to_dict(), "execution": ex.to_dict()})
+    return ex

@@ -218,29 +218,32 @@ def scene_groups(tasks: Sequence[SweepTask], size: int | None = None) -> list[li
     return groups
 
 
-def run_sweep(tasks: Sequence[SweepTask], pool: Pool | None = None,
+def run_sweep(tasks: Sequence[Any], pool: Pool | None = None,
               maps: dict[tuple[str, str], ReachabilityMap] | None = None,
-              progress: bool = True, on_row: Callable[[SweepRow], None] | None = None,
-              group: int | None = None) -> list[SweepRow]:
+              progress: bool = True, on_row: Callable[[Any], None] | None = None,
+              group: int | None = None, runner: Callable[[Any], SweepRunner] | None = None,
+              desc: str = "sweep") -> list[Any]:
     """Run every task on ``pool`` (default: this process); rows in task order.
 
     Consecutive tasks of a scene go to the pool together, ``group`` at most (None: all of
     them; 1: every run is its own pool task). ``on_row`` is called with each row as its
-    group finishes.
+    group finishes. ``runner``: the runner class to build with the maps (default
+    :class:`SweepRunner`; a subclass runs other tasks of a scene, e.g. picks); ``desc``: the
+    progress bar's label.
     """
     tasks = list(tasks)
     maps = maps if maps is not None else load_maps([t.scene for t in tasks], progress)
-    runner = SweepRunner(maps)
+    run = (runner or SweepRunner)(maps)
     groups = scene_groups(tasks, group)
-    rows: list[SweepRow | None] = [None] * len(tasks)
+    rows: list[Any] = [None] * len(tasks)
     bar = None
     if progress:
         from tqdm import tqdm
 
-        bar = tqdm(total=len(tasks), unit="run", desc="sweep")
+        bar = tqdm(total=len(tasks), unit="run", desc=desc)
     try:
         items = [[tasks[i] for i in g] for g in groups]
-        for k, out in (pool or LocalPool()).imap_unordered(runner.many, items):
+        for k, out in (pool or LocalPool()).imap_unordered(run.many, items):
             for i, row in zip(groups[k], out, strict=True):
                 rows[i] = row
                 if on_row is not None:
@@ -250,4 +253,4 @@ def run_sweep(tasks: Sequence[SweepTask], pool: Pool | None = None,
     finally:
         if bar is not None:
             bar.close()
-    return rows  # type: ignore[return-value]
+    return rows
