@@ -160,8 +160,8 @@ def run(args: argparse.Namespace) -> int:
     for c in s.picks:
         print(f"{c.robot:16} {c.method:20} attempts {c.attempts:.2f} lift (a) "
               f"{c.lift_hand:.2f} (b) {c.lift_arm:.2f} over {c.runs} scenes")
-    for c in s.crowded:
-        print(f"{c.robot:16} {c.method:20} {c.steps:6d} crowded success {c.success:.2f} "
-              f"({c.trials} trials)")
+    for cc in s.crowded:
+        print(f"{cc.robot:16} {cc.method:20} {cc.steps:6d} crowded success {cc.success:.2f} "
+              f"({cc.trials} trials)")
     print(f"report -> {out / 'report.md'} ({res.seconds.get('total', 0.0):.0f} s)")
     return 0

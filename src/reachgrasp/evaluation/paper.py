@@ -200,8 +200,10 @@ def run_paper(cfg: PaperConfig, pool: Pool | None = None, progress: bool = True,
         if on_stage is not None:
             on_stage(name, len(tasks))
         t = time.perf_counter()
-        rows = run_sweep(tasks, pool=pool, maps=maps, progress=progress,
-                         runner=runner, desc=name)
+        # in this process every run is its own group: the runner keeps its prepared scenes,
+        # and the bar moves per run; on a pool a scene's runs go to one worker together
+        rows = run_sweep(tasks, pool=pool, maps=maps, progress=progress, runner=runner,
+                         desc=name, group=1 if pool is None else None)
         out.seconds[name] = time.perf_counter() - t
         setattr(out, name, rows)
     out.seconds["total"] = sum(v for k, v in out.seconds.items())

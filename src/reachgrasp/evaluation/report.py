@@ -129,8 +129,11 @@ def summarise(res: PaperResult) -> Summary:
             float(np.median(walls)), float(np.median([r.plan_seconds for r in rs])),
             PAPER["attempts"].get(robot, {}).get(name), PAPER["lift"].get(robot, {}).get(name)))
     crowded = []
+    # the paper's runs by role: the study's shortest crowded run is its 10K, the longest its 40K
+    distinct = sorted({s for _, s in res.config.crowded_runs})
+    role = {s: 10000 if s == distinct[0] else 40000 for s in distinct}
     for (robot, label, steps), rs in _groups(res.crowded, ("robot", "method", "steps")).items():
-        paper = PAPER["crowded"].get(robot, {}).get((PAPER_NAME.get(label), steps))
+        paper = PAPER["crowded"].get(robot, {}).get((PAPER_NAME.get(label), role.get(steps)))
         ok = [r for r in rs if r.planned]
         crowded.append(CrowdedCell(
             robot, label, steps, len(rs), float(np.mean([bool(r.lift_arm) for r in rs])),
@@ -246,16 +249,16 @@ def _markdown(res: PaperResult, s: Summary, pictures: dict[str, str], command: s
               "| robot | method | scenes | with a valid grasp | plan attempts (paper) "
               "| lift (a) hand (paper) | lift (b) arm | attempt ms median / p90 "
               "| lift wall s |", "|---|---|---|---|---|---|---|---|---|"]
-        for c in s.picks:
-            L.append(f"| {ROBOT_NAMES.get(c.robot, c.robot)} | {_paper_label(c.method)} | "
-                     f"{c.runs} | {_f(c.success)} | {_f(c.attempts)} "
-                     f"({_f(c.paper_attempts)}) | {_f(c.lift_hand)} ({_f(c.paper_lift)}) | "
-                     f"{_f(c.lift_arm)} | {_f(c.attempt_ms_median, 1)} / "
-                     f"{_f(c.attempt_ms_p90, 1)} | {_f(c.lift_wall_median)} |")
+        for pc in s.picks:
+            L.append(f"| {ROBOT_NAMES.get(pc.robot, pc.robot)} | {_paper_label(pc.method)} | "
+                     f"{pc.runs} | {_f(pc.success)} | {_f(pc.attempts)} "
+                     f"({_f(pc.paper_attempts)}) | {_f(pc.lift_hand)} ({_f(pc.paper_lift)}) | "
+                     f"{_f(pc.lift_arm)} | {_f(pc.attempt_ms_median, 1)} / "
+                     f"{_f(pc.attempt_ms_p90, 1)} | {_f(pc.lift_wall_median)} |")
         L.append("")
     if s.crowded:
         L += ["## Tables II/III: crowded scenes", "",
-              "Trials with seeds " + ", ".join(
+              "Trials per robot (seeds base + trial): " + ", ".join(
                   f"{ROBOT_NAMES.get(r, r)} {cfg.trials(r)}" for r in cfg.robots) + ". "
               "Success: a grasp plans and the arm lifts the object (level b); the paper's "
               "success is on the real robot. Times: grasp planning (the paper's 'mean grasp "
@@ -263,12 +266,12 @@ def _markdown(res: PaperResult, s: Summary, pictures: dict[str, str], command: s
               "| robot | method | steps | trials | success (paper) | success, hand lift (a) "
               "| a grasp planned | plan attempts | planning s (paper) | trial s |",
               "|---|---|---|---|---|---|---|---|---|---|"]
-        for c in s.crowded:
-            L.append(f"| {ROBOT_NAMES.get(c.robot, c.robot)} | {_paper_label(c.method)} | "
-                     f"{c.steps:,} | {c.trials} | {_f(c.success)} ({_f(c.paper_success)}) | "
-                     f"{_f(c.success_hand)} | {_f(c.planned)} | {_f(c.attempts)} | "
-                     f"{_f(c.plan_seconds)} ({_f(c.paper_seconds)}) | "
-                     f"{_f(c.total_seconds)} |")
+        for cc in s.crowded:
+            L.append(f"| {ROBOT_NAMES.get(cc.robot, cc.robot)} | {_paper_label(cc.method)} | "
+                     f"{cc.steps:,} | {cc.trials} | {_f(cc.success)} ({_f(cc.paper_success)}) | "
+                     f"{_f(cc.success_hand)} | {_f(cc.planned)} | {_f(cc.attempts)} | "
+                     f"{_f(cc.plan_seconds)} ({_f(cc.paper_seconds)}) | "
+                     f"{_f(cc.total_seconds)} |")
         L.append("")
         for scene, png in pictures.items():
             L += [f"Top SA-Ours grasp in `{scene}` (trial 0): ![{scene}]({png})", ""]
