@@ -149,14 +149,20 @@ def run(args: argparse.Namespace) -> int:
     def stage(name: str, n: int) -> None:
         print(f"{name}: {n} runs", file=sys.stderr, flush=True)
 
-    res = run_paper(cfg, pool=_pool(args), progress=progress, on_stage=stage)
+    command = "reachgrasp " + " ".join(shlex.quote(a) for a in sys.argv[1:]) \
+        if len(sys.argv) > 1 and sys.argv[1] == "evaluate" else ""
+    command = command or "reachgrasp evaluate paper"
     out.mkdir(parents=True, exist_ok=True)
+
+    def partial(r) -> None:  # the report so far, rewritten after each study
+        write_report(r, out, command=command)
+
+    res = run_paper(cfg, pool=_pool(args), progress=progress, on_stage=stage,
+                    on_result=partial)
     pics, note = ({}, "") if args.no_pictures else _pictures(res, out)
     if note:
         print(note, file=sys.stderr)
-    command = "reachgrasp " + " ".join(shlex.quote(a) for a in sys.argv[1:]) \
-        if len(sys.argv) > 1 and sys.argv[1] == "evaluate" else ""
-    s = write_report(res, out, pics, command=command or "reachgrasp evaluate paper")
+    s = write_report(res, out, pics, command=command)
     for c in s.picks:
         print(f"{c.robot:16} {c.method:20} attempts {c.attempts:.2f} lift (a) "
               f"{c.lift_hand:.2f} (b) {c.lift_arm:.2f} over {c.runs} scenes")

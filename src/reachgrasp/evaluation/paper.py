@@ -176,11 +176,13 @@ def _pick_tasks(cfg: PaperConfig, planner: PlannerConfig | None) -> tuple[list, 
 
 def run_paper(cfg: PaperConfig, pool: Pool | None = None, progress: bool = True,
               planner: PlannerConfig | None = None,
-              on_stage: Callable[[str, int], None] | None = None) -> PaperResult:
+              on_stage: Callable[[str, int], None] | None = None,
+              on_result: Callable[[PaperResult], None] | None = None) -> PaperResult:
     """Run the three studies of ``cfg`` on ``pool`` (default: this process).
 
     ``planner``: base planner settings of the paper's methods (default PlannerConfig's; the
-    useful selection adds its own); ``on_stage(name, tasks)`` is called before each study.
+    useful selection adds its own); ``on_stage(name, tasks)`` is called before each study,
+    ``on_result(result)`` after each with the result so far (e.g. to write a partial report).
     """
     fig4 = [] if not cfg.fig4_methods else sweep_tasks(
         [s for r in cfg.robots for s in study_scenes(r, cfg.fig4_scenes)],
@@ -206,5 +208,8 @@ def run_paper(cfg: PaperConfig, pool: Pool | None = None, progress: bool = True,
                          desc=name, group=1 if pool is None else None)
         out.seconds[name] = time.perf_counter() - t
         setattr(out, name, rows)
-    out.seconds["total"] = sum(v for k, v in out.seconds.items())
+        out.seconds["total"] = sum(v for k, v in out.seconds.items() if k != "total")
+        if on_result is not None:
+            on_result(out)
+    out.seconds["total"] = sum(v for k, v in out.seconds.items() if k != "total")
     return out
