@@ -81,3 +81,20 @@ def test_bad_options_are_one_line_errors(tmp_path, capsys):
     assert "unknown method 'nope'" in err and err.count("\n") == 1
     assert main(["evaluate", "paper", "--workers", "2", "-o", str(tmp_path)]) == 2
     assert "only apply with --executor ray" in capsys.readouterr().err
+
+
+def test_options_shape_the_study():
+    from reachgrasp.cli import build_parser
+    from reachgrasp.cli.evaluate_cmd import _config
+
+    parse = build_parser().parse_args
+    cfg = _config(parse(["evaluate", "paper", "--studies", "picks", "crowded", "--crowded-steps",
+                         "100", "200", "--trials", "4"]))
+    assert cfg.fig4_scenes == 0 and cfg.vb_scenes == 36
+    assert dict(cfg.crowded_runs) == {"SA-Ours+obstacles": 100, "SA-C&P": 200,
+                                      "SA-Ours+obst useful": 100}
+    assert ("SA-C&P", 100) in cfg.crowded_runs and cfg.trials("fetch") == 4
+    quick = _config(parse(["evaluate", "paper", "--quick", "--robots", "fetch",
+                           "--studies", "fig4", "crowded"]))
+    assert quick.quick and quick.robots == ("fetch",) and quick.vb_scenes == 0
+    assert quick.fig4_scenes == 2 and quick.trials("fetch") == 2

@@ -37,6 +37,10 @@ def register(subparsers) -> None:
     q.add_argument("--quick", action="store_true",
                    help="a subset that runs in minutes (2 Fig. 4 scenes per robot at 2,500 and "
                         "10,000 steps, 3 section V-B scenes, 2 crowded trials per robot)")
+    q.add_argument("--studies", nargs="+", choices=["fig4", "picks", "crowded"],
+                   default=["fig4", "picks", "crowded"],
+                   help="studies to run: fig4 (Fig. 4), picks (section V-B), crowded "
+                        "(Tables II/III); default all three")
     q.add_argument("--robots", nargs="+", choices=["fetch", "staubli_barrett"], default=None,
                    help="robots (default both)")
     q.add_argument("--scenes", type=non_negative_int, default=None,
@@ -92,6 +96,12 @@ def _config(args: argparse.Namespace):
         over["crowded_trials"] = tuple((r, args.trials) for r, _ in cfg.crowded_trials)
     if args.fig4_methods:
         over["fig4_methods"] = tuple(args.fig4_methods)
+    if "fig4" not in args.studies:
+        over["fig4_scenes"] = 0
+    if "picks" not in args.studies:
+        over["vb_scenes"] = 0
+    if "crowded" not in args.studies:
+        over["crowded_trials"] = tuple((r, 0) for r, _ in cfg.crowded_trials)
     if not (args.time_limit > 0):
         raise InputError(f"--time-limit must be positive, got {args.time_limit}")
     return replace(cfg, **over)
