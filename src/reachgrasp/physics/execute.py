@@ -210,7 +210,9 @@ class ArmExecution:
         """Follow ``path`` (configurations, start to grasp), close, lift, hold."""
         model = self.robot.model
         spec = grasp_spec(grasp, self.hand)
-        P = joint_path(path, model.dof, model.lower, model.upper)
+        # continuous joints have no limits (their URDF bounds are only the sampling range)
+        P = joint_path(path, model.dof, np.where(model.continuous, -np.inf, model.lower),
+                       np.where(model.continuous, np.inf, model.upper))
         t0, c0 = clocks()
         rig, mj = self.rig, self.rig.mj
         d = rig.data
