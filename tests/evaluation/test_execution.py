@@ -127,3 +127,25 @@ def test_a_start_configuration_in_collision_is_refused(exec_scene, exec_prepared
 def test_bad_lift_level_is_refused():
     with pytest.raises(InputError, match="lift level"):
         ExecutionConfig(lift="foot")
+
+
+def test_arm_paths_past_pi_on_continuous_joints_are_executed(picker, exec_prepared,
+                                                             good_entry):
+    """Continuous joints have no limits: a planned path may pass +-pi there (it did in the
+    study), while a limited joint outside its range is still bad input."""
+    from reachgrasp.physics.inputs import grasp_spec
+
+    model = exec_prepared.robot.model
+    c = int(np.flatnonzero(model.continuous)[0])
+    q0 = exec_prepared.robot.ready_configuration()
+    q1 = q0.copy()
+    q1[c] = model.upper[c] + 0.3
+    ex = picker.lift_test("arm")
+    spec = grasp_spec(good_entry, exec_prepared.loaded_hand())
+    r = ex.run(np.array([q0, q1]), spec)
+    assert r.level == "arm" and r.path_seconds > 0
+    k = int(np.flatnonzero(~model.continuous)[-1])
+    q1 = q0.copy()
+    q1[k] = model.upper[k] + 0.3
+    with pytest.raises(InputError, match="outside the joint limits"):
+        ex.run(np.array([q0, q1]), spec)

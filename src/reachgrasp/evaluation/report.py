@@ -221,7 +221,8 @@ def _markdown(res: PaperResult, s: Summary, pictures: dict[str, str], command: s
     L = [f"# reachgrasp: the paper's evaluation{' (quick)' if cfg.quick else ''}", ""]
     if command:
         L += [f"Command: `{command}`", ""]
-    secs = ", ".join(f"{k} {v:.0f} s" for k, v in res.seconds.items())
+    order = sorted(res.seconds, key=lambda k: k == "total")  # the total last
+    secs = ", ".join(f"{k} {res.seconds[k]:.0f} s" for k in order)
     L += [f"Wall time: {secs}.", "",
           "Paper: Akinola et al., *Workspace Aware Online Grasp Planning*, IROS 2018 "
           "(Fig. 4, section V-B, Tables II/III). Paper figures in brackets or their own "
