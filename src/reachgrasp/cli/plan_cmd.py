@@ -63,6 +63,13 @@ def _add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--server", metavar="URL", default=None,
                    help="with --scene: ask a running 'reachgrasp serve' at URL (e.g. "
                         "http://127.0.0.1:8642) instead of planning here; same grasps.json")
+    p.add_argument("--execute", action="store_true",
+                   help="with --scene: then try the grasps in order with the motion planner "
+                        "and lift the first valid one (as 'reachgrasp execute'); the output "
+                        "gains 'execution'")
+    from reachgrasp.cli.execute_cmd import add_execution_arguments
+
+    add_execution_arguments(p)
 
 
 def register(subparsers) -> None:
@@ -83,8 +90,8 @@ def run(args: argparse.Namespace) -> int:
         return _run_scene(args)
     if args.object is None:
         raise InputError("plan needs --object (or --scene)")
-    if args.no_embed or args.no_arm_rule:
-        raise InputError("--no-embed and --no-arm-rule only apply with --scene")
+    if args.no_embed or args.no_arm_rule or args.execute:
+        raise InputError("--no-embed, --no-arm-rule and --execute only apply with --scene")
     return _run_object(args)
 
 
@@ -136,7 +143,7 @@ def _run_scene(args: argparse.Namespace) -> int:
     cfg = planner_config(args, USEFUL_CONFIG if args.select == "useful" else None)
     res = plan_scene(ps, energy=energy, embed=not args.no_embed, config=cfg,
                      select=args.select)
-    res.write_json(args.output)
+    executed = _execute(args, ps, res)
     _plot(args, f"{scene.name} ({energy})", res.plan)
     if not args.quiet:
         n = len(res.grasps)
@@ -147,7 +154,24 @@ def _run_scene(args: argparse.Namespace) -> int:
               f"{res.plan.seconds:.2f} s, verify "
               f"{res.verify_seconds:.2f} s ({time.perf_counter() - t0:.1f} s total)"
               f" -> {args.output}", file=sys.stdout)
+        if executed is not None:
+            from reachgrasp.cli.execute_cmd import summary_line
+
+            print(summary_line(executed), file=sys.stdout)
     return 0
+
+
+def _execute(args: argparse.Namespace, ps, res):
+    """Write the grasps (with ``execution`` when ``--execute``); the execution result."""
+    if not args.execute:
+        res.write_json(args.output)
+        return None
+    from reachgrasp.cli.execute_cmd import execute
+    from reachgrasp.grasping.results import write_json_atomic
+
+    ex = execute(ps, res, args)
+    write_json_atomic(args.output, {**res.to_dict(), "execution": ex.to_dict()})
+    return ex
 
 
 def _run_server(args: argparse.Namespace) -> int:
@@ -160,7 +184,7 @@ def _run_server(args: argparse.Namespace) -> int:
     local_only = {"--no-arm-rule": args.no_arm_rule, "--plot-energy": args.plot_energy,
                   "--table": args.table, "--material": args.material is not None,
                   "--chains": args.chains != 1, "--processes": args.processes is not None,
-                  "--schedule": args.schedule != "default"}
+                  "--schedule": args.schedule != "default", "--execute": args.execute}
     bad = [k for k, v in local_only.items() if v]
     if bad:
         raise InputError(f"{', '.join(bad)} cannot be used with --server")
