@@ -9,8 +9,6 @@ format version) into a directory. Fractions are in [0, 1]; times in seconds.
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -19,6 +17,7 @@ import numpy as np
 
 from reachgrasp.evaluation.paper import PAPER, PAPER_NAME, PaperResult
 from reachgrasp.evaluation.picks import mean_or_nan
+from reachgrasp.fileio import atomic_write
 from reachgrasp.grasping.results import write_json_atomic
 
 __all__ = ["FORMAT", "FORMAT_VERSION", "Fig4Cell", "PickCell", "CrowdedCell", "Summary",
@@ -281,15 +280,8 @@ def _markdown(res: PaperResult, s: Summary, pictures: dict[str, str], command: s
 
 
 def _write_text(path: Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    with atomic_write(path, "w", what="report") as fh:
+        fh.write(text)
 
 
 def write_report(res: PaperResult, out_dir: str | Path, pictures: dict[str, str] | None = None,
