@@ -159,6 +159,7 @@ class Mesh(Shape):
     resolution: float = 0.01
     _mesh: object = field(default=None, repr=False)
     _grid: tuple | None = field(default=None, repr=False)
+    _cover: dict = field(default_factory=dict, repr=False)
 
     @classmethod
     def from_trimesh(cls, mesh, pose=None, name="", resolution=0.01) -> Mesh:
@@ -197,6 +198,17 @@ class Mesh(Shape):
         obb = self.mesh.bounding_box_oriented
         return (BOX, 0.5 * np.asarray(obb.primitive.extents, dtype=float),
                 np.asarray(obb.primitive.transform, dtype=float))
+
+    def covering(self, n_spheres: int = 16) -> tuple[np.ndarray, np.ndarray]:
+        """Spheres (centres ``(K, 3)`` in the shape frame, radii ``(K,)``, m) whose union
+        contains the mesh surface (:func:`~.mesh_covering.mesh_covering_spheres`); cached."""
+        if n_spheres not in self._cover:
+            from reachgrasp.geometry.mesh_covering import mesh_covering_spheres
+
+            m = self.mesh
+            self._cover[n_spheres] = mesh_covering_spheres(m.vertices, m.faces, n_spheres)
+        c, r = self._cover[n_spheres]
+        return c.copy(), r.copy()
 
     def _build_grid(self):
         import trimesh

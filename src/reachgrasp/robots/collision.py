@@ -24,9 +24,9 @@ import numba as nb
 import numpy as np
 
 from reachgrasp.geometry.covering import covering_spheres
-from reachgrasp.geometry.kernels import local_sdf
+from reachgrasp.geometry.kernels import SPHERE, local_sdf
 from reachgrasp.geometry.packing import primitive_of
-from reachgrasp.geometry.shapes import Shape
+from reachgrasp.geometry.shapes import Mesh, Shape
 from reachgrasp.robots.kinematics import chain_arrays, chain_frames, configurations
 from reachgrasp.robots.model import RobotModel
 
@@ -129,13 +129,19 @@ class CollisionModel:
     model: the robot chain.
     fixtures: shapes in the base frame (tables, walls, floor, runtime obstacles).
     margin: clearance (m) added to every covering sphere.
-    disable_default: drop pairs that already collide at the default configuration.
+    disable_default: without an SRDF, drop pairs that already collide at the default
+        configuration (with an SRDF, its ``disable_collisions`` decide alone).
+    ignore: (link, link) or (link, ``"fixture:NAME"``) pairs that are not checked.
+    mesh_spheres: at most this many covering spheres per mesh
+        (:func:`~reachgrasp.geometry.mesh_covering.mesh_covering_spheres`); 0 keeps a mesh
+        as its oriented bounding box and that box's covering spheres.
     """
 
     def __init__(self, model: RobotModel, fixtures: list[Shape] | None = None,
                  margin: float = 0.01, disable_default: bool = True,
-                 ignore: set[frozenset[str]] | None = None) -> None:
+                 ignore: set[frozenset[str]] | None = None, mesh_spheres: int = 16) -> None:
         self.model = model
+        self.mesh_spheres = int(mesh_spheres)
         self.fixtures = list(fixtures or [])
         self.ignore = set(ignore or set())
         self.margin = float(margin)
@@ -143,6 +149,23 @@ class CollisionModel:
         sp_frame, sp_centre, sp_radius, sp_owner = [], [], [], []
         for g in model.link_geometry:
             for shp in g.shapes:
+                if isinstance(shp, Mesh) and self.mesh_spheres > 0:  # spheres on both sides
+                    c, r = shp.covering(self.mesh_spheres)
+                    pose_f = g.offset @ shp.pose
+                    cf = c @ pose_f[:3, :3].T + pose_f[:3, 3]
+                    for ck, rk in zip(cf, r, strict=True):
+                        T = np.eye(4)
+                        T[:3, 3] = ck
+                        el_frame.append(g.frame)
+                        el_kind.append(SPHERE)
+                        el_params.append(np.array([rk, 0.0, 0.0]))
+                        el_pose.append(T)
+                        el_owner.append(g.link)
+                    sp_frame += [g.frame] * len(c)
+                    sp_centre.append(cf)
+                    sp_radius.append(r + self.margin)
+                    sp_owner += [g.link] * len(c)
+                    continue
                 kind, prm, pose = primitive_of(shp)
                 pose_f = g.offset @ pose
                 el_frame.append(g.frame)
@@ -174,7 +197,7 @@ class CollisionModel:
         self.link_pairs = self._candidate_pairs()
         self._build_pairs()
         self.default_disabled: set[frozenset[str]] = set()
-        if disable_default:
+        if disable_default and not model.srdf_given:
             q0 = self.default_configuration()
             hits = self.colliding_pairs(q0)
             hits = {p for p in hits if not any(n.startswith("fixture:") for n in p)}
@@ -277,7 +300,8 @@ class CollisionModel:
         """
         return CollisionModel(self.model, self.fixtures + list(extra),
                               self.margin if margin is None else margin,
-                              ignore=self.ignore | set(ignore or set()))
+                              ignore=self.ignore | set(ignore or set()),
+                              mesh_spheres=self.mesh_spheres)
 
     def against_fixtures(self, names: list[str]) -> CollisionModel:
         """A copy that checks only the robot against the named fixtures (no self pairs):

@@ -188,12 +188,19 @@ class RobotModel:
 
         self._attach_links(robot, links, joints, child_joint, path)
         self.disabled_pairs: set[frozenset[str]] = set(disabled_pairs or set())
+        # an SRDF (or an explicit pair list) decides the self-collision pairs by itself
+        self.srdf_given = srdf_text is not None or disabled_pairs is not None
         if srdf_text:
             self.disabled_pairs |= parse_srdf(srdf_text)
-        self.model_hash = hashlib.sha256(
-            "\n".join([urdf_text, base, tip, repr(sorted(defaults.items())),
-                       repr(sorted(tuple(sorted(p)) for p in self.disabled_pairs))]).encode()
-        ).hexdigest()
+        parts = [urdf_text, base, tip, repr(sorted(defaults.items())),
+                 repr(sorted(tuple(sorted(p)) for p in self.disabled_pairs))]
+        if any(isinstance(s, Mesh) for g in self.link_geometry for s in g.shapes):
+            # the mesh covering decides collision results: its version is part of the model
+            # (primitive-only robots keep their hash)
+            from reachgrasp.geometry.mesh_covering import MESH_COVERING_VERSION
+
+            parts.append(f"mesh-covering-{MESH_COVERING_VERSION}")
+        self.model_hash = hashlib.sha256("\n".join(parts).encode()).hexdigest()
 
     # ------------------------------------------------------------------ construction
     @classmethod
