@@ -201,12 +201,12 @@ class Mesh(Shape):
 
     def covering(self, n_spheres: int = 16) -> tuple[np.ndarray, np.ndarray]:
         """Spheres (centres ``(K, 3)`` in the shape frame, radii ``(K,)``, m) whose union
-        contains the mesh surface (:func:`~.mesh_covering.mesh_covering_spheres`); cached."""
+        contains the mesh surface (:func:`~.mesh_covering.cached_covering`)."""
         if n_spheres not in self._cover:
-            from reachgrasp.geometry.mesh_covering import mesh_covering_spheres
+            from reachgrasp.geometry.mesh_covering import cached_covering
 
             m = self.mesh
-            self._cover[n_spheres] = mesh_covering_spheres(m.vertices, m.faces, n_spheres)
+            self._cover[n_spheres] = cached_covering(m.vertices, m.faces, n_spheres)
         c, r = self._cover[n_spheres]
         return c.copy(), r.copy()
 

@@ -1,16 +1,21 @@
 """Batched collision checking of a robot chain: self-collision and fixtures.
 
-Every link shape is kept twice: as an exact primitive (sphere, box, cylinder, capsule; a mesh
-by its oriented bounding box) and as a set of *covering spheres* generated from it, each
-grown by ``margin`` (m). A link pair collides when a covering sphere of one link comes closer
-than its radius to an exact primitive of the other; because the spheres contain the shapes,
-no configuration whose exact geometry intersects is ever accepted (the margin costs a small
-false-rejection rate, measured in the tests).
+Every primitive link shape (sphere, box, cylinder, capsule) is kept twice: as an exact
+primitive and as a set of *covering spheres* generated from it, each grown by ``margin``
+(m). A mesh becomes spheres whose union contains its whole surface
+(:mod:`reachgrasp.geometry.mesh_covering`), used on both sides: as elements, and grown by
+``margin`` as probes. A link pair collides when a covering sphere of one link comes closer
+than its radius to an element of the other; because the spheres contain the shapes, no
+configuration whose exact geometry intersects is ever accepted (the covering's excess and
+the margin cost a small false-rejection rate, measured in the tests and in
+``benchmarks/mesh_collision.py``). Each link pair first tests two bounding spheres (one of
+its probes, one of its elements), then each probe against the elements' bounding sphere.
 
 Checked pairs: links of different chain frames, minus URDF parent/child pairs across a joint,
-SRDF-disabled pairs and pairs already touching at the default configuration (MoveIt's
-"Default" rule); plus every link not on the base frame against each fixture (shapes in the
-base frame such as tables, walls, floor). All in metres, base frame.
+minus the SRDF's ``disable_collisions`` when the model has an SRDF; without one, minus the
+pairs already touching at the default configuration (MoveIt's "Default" rule); plus every
+link not on the base frame against each fixture (shapes in the base frame such as tables,
+walls, floor). All in metres, base frame.
 """
 
 from __future__ import annotations
@@ -24,7 +29,7 @@ import numba as nb
 import numpy as np
 
 from reachgrasp.geometry.covering import covering_spheres
-from reachgrasp.geometry.kernels import SPHERE, local_sdf
+from reachgrasp.geometry.kernels import BOX, CYLINDER, SPHERE, local_sdf
 from reachgrasp.geometry.packing import primitive_of
 from reachgrasp.geometry.shapes import Mesh, Shape
 from reachgrasp.robots.kinematics import chain_arrays, chain_frames, configurations
@@ -40,7 +45,11 @@ class CollisionArrays(NamedTuple):
     centre in that frame ``s_centre (S, 3)``, radius with margin ``s_radius (S,)``), exact
     elements (chain frame ``e_frame (E,)``, shape code ``e_kind (E,)``, ``e_params (E, 3)``,
     pose in the chain frame ``e_pose (E, 4, 4)``; fixtures on frame 0, the base) and the
-    checked (sphere, element) pairs ``pair_s``, ``pair_e (P,)``."""
+    checked (sphere, element) pairs ``pair_s``, ``pair_e (P,)``, grouped by link pair:
+    group g holds entries ``g_start[g]:g_start[g + 1]`` (``g_start (G + 1,)``) and has a
+    bounding sphere of its spheres (chain frame ``g_fa (G,)``, centre ``g_ca (G, 3)``,
+    radius ``g_ra (G,)``) and one of its elements (``g_fb``, ``g_cb``, ``g_rb``), the
+    broad phase of :func:`collides`."""
 
     s_frame: np.ndarray
     s_centre: np.ndarray
@@ -51,6 +60,13 @@ class CollisionArrays(NamedTuple):
     e_pose: np.ndarray
     pair_s: np.ndarray
     pair_e: np.ndarray
+    g_start: np.ndarray
+    g_fa: np.ndarray
+    g_ca: np.ndarray
+    g_ra: np.ndarray
+    g_fb: np.ndarray
+    g_cb: np.ndarray
+    g_rb: np.ndarray
 
 
 @dataclass
@@ -94,16 +110,41 @@ def collides(frames, arrays, world_c, inv_e, clearance):
             inv_e[e, b, 1] = p1
             inv_e[e, b, 2] = p2
             inv_e[e, b, 3] = -(p0 * t0 + p1 * t1 + p2 * t2)
-    for k in range(pair_s.shape[0]):
-        i = pair_s[k]
-        e = pair_e[k]
-        w = world_c[i]
-        M = inv_e[e]
-        x = M[0, 0] * w[0] + M[0, 1] * w[1] + M[0, 2] * w[2] + M[0, 3]
-        y = M[1, 0] * w[0] + M[1, 1] * w[1] + M[1, 2] * w[2] + M[1, 3]
-        z = M[2, 0] * w[0] + M[2, 1] * w[1] + M[2, 2] * w[2] + M[2, 3]
-        if local_sdf(e_kind[e], e_params[e], x, y, z) < s_radius[i] + clearance:
-            return True
+    g_start = arrays.g_start
+    for g in range(g_start.shape[0] - 1):
+        # broad phase: the group's two bounding spheres (slack for rounding)
+        Fa, ca = frames[arrays.g_fa[g]], arrays.g_ca[g]
+        Fb, cb = frames[arrays.g_fb[g]], arrays.g_cb[g]
+        bx = Fb[0, 0] * cb[0] + Fb[0, 1] * cb[1] + Fb[0, 2] * cb[2] + Fb[0, 3]
+        by = Fb[1, 0] * cb[0] + Fb[1, 1] * cb[1] + Fb[1, 2] * cb[2] + Fb[1, 3]
+        bz = Fb[2, 0] * cb[0] + Fb[2, 1] * cb[1] + Fb[2, 2] * cb[2] + Fb[2, 3]
+        ax = Fa[0, 0] * ca[0] + Fa[0, 1] * ca[1] + Fa[0, 2] * ca[2] + Fa[0, 3] - bx
+        ay = Fa[1, 0] * ca[0] + Fa[1, 1] * ca[1] + Fa[1, 2] * ca[2] + Fa[1, 3] - by
+        az = Fa[2, 0] * ca[0] + Fa[2, 1] * ca[1] + Fa[2, 2] * ca[2] + Fa[2, 3] - bz
+        d2 = ax * ax + ay * ay + az * az
+        reach = arrays.g_ra[g] + arrays.g_rb[g] + clearance + 1e-9
+        if d2 >= reach * reach:
+            continue
+        rb = arrays.g_rb[g] + clearance + 1e-9
+        k = g_start[g]
+        end = g_start[g + 1]
+        while k < end:
+            i = pair_s[k]
+            w = world_c[i]
+            dx, dy, dz = w[0] - bx, w[1] - by, w[2] - bz
+            lim = s_radius[i] + rb
+            if dx * dx + dy * dy + dz * dz >= lim * lim:  # this sphere misses every element
+                while k < end and pair_s[k] == i:
+                    k += 1
+                continue
+            e = pair_e[k]
+            M = inv_e[e]
+            x = M[0, 0] * w[0] + M[0, 1] * w[1] + M[0, 2] * w[2] + M[0, 3]
+            y = M[1, 0] * w[0] + M[1, 1] * w[1] + M[1, 2] * w[2] + M[1, 3]
+            z = M[2, 0] * w[0] + M[2, 1] * w[1] + M[2, 2] * w[2] + M[2, 3]
+            if local_sdf(e_kind[e], e_params[e], x, y, z) < s_radius[i] + clearance:
+                return True
+            k += 1
     return False
 
 
@@ -119,6 +160,21 @@ def _batch_collides(Q, chain, arrays, out):
         world_c = np.empty((S, 3))
         inv_e = np.empty((E, 4, 4))
         out[n] = collides(frames, arrays, world_c, inv_e, 0.0)
+
+
+def _element_reach(kind: np.ndarray, params: np.ndarray) -> np.ndarray:
+    """Radius ``(E,)`` of a sphere about each element's frame origin containing it (m)."""
+    out = np.empty(len(kind))
+    for e, (k, p) in enumerate(zip(kind, params, strict=True)):
+        if k == SPHERE:
+            out[e] = p[0]
+        elif k == BOX:
+            out[e] = np.linalg.norm(p)
+        elif k == CYLINDER:
+            out[e] = np.hypot(p[0], p[1])
+        else:  # capsule
+            out[e] = p[0] + p[1]
+    return out
 
 
 class CollisionModel:
@@ -264,7 +320,37 @@ class CollisionModel:
         """This checker's arrays for :func:`collides`."""
         return CollisionArrays(self.s_frame, self.s_centre, self.s_radius, self.e.frame,
                                self.e.kind, self.e.params, self.e.pose, self.pair_s,
-                               self.pair_e)
+                               self.pair_e, *self._group_arrays())
+
+    def _group_arrays(self) -> tuple[np.ndarray, ...]:
+        key = (id(self.pair_link), len(self.pair_link))
+        if getattr(self, "_garr_key", None) != key:
+            self._garr = self._groups()
+            self._garr_key = key
+        return self._garr
+
+    def _groups(self) -> tuple[np.ndarray, ...]:
+        """Runs of equal ``pair_link`` and their two bounding spheres (see
+        :class:`CollisionArrays`)."""
+        pl = self.pair_link
+        cut = np.flatnonzero(np.diff(pl)) + 1 if len(pl) else np.zeros(0, np.int64)
+        start = np.concatenate([[0], cut, [len(pl)]]).astype(np.int64) if len(pl) \
+            else np.zeros(1, np.int64)
+        G = len(start) - 1
+        fa, fb = np.zeros(G, np.int64), np.zeros(G, np.int64)
+        ca, cb = np.zeros((G, 3)), np.zeros((G, 3))
+        ra, rb = np.zeros(G), np.zeros(G)
+        reach = _element_reach(self.e.kind, self.e.params)
+        for g in range(G):
+            si = np.unique(self.pair_s[start[g]:start[g + 1]])
+            ei = np.unique(self.pair_e[start[g]:start[g + 1]])
+            fa[g], fb[g] = self.s_frame[si[0]], self.e.frame[ei[0]]
+            ca[g] = self.s_centre[si].mean(axis=0)
+            ra[g] = (np.linalg.norm(self.s_centre[si] - ca[g], axis=1) + self.s_radius[si]).max()
+            t = self.e.pose[ei, :3, 3]
+            cb[g] = t.mean(axis=0)
+            rb[g] = (np.linalg.norm(t - cb[g], axis=1) + reach[ei]).max()
+        return start, fa, ca, ra, fb, cb, rb
 
     def in_collision(self, q) -> np.ndarray | bool:
         """Boolean ``(N,)`` (or scalar for one configuration): any checked pair collides."""

@@ -381,4 +381,5 @@ def solve_batch(Ts, seeds, has_seed, base_seed, skip, chain, lim, prm, col, tip,
 EMPTY_COLLISION = CollisionArrays(
     np.zeros(0, np.int64), np.zeros((0, 3)), np.zeros(0), np.zeros(0, np.int64),
     np.zeros(0, np.int64), np.zeros((0, 3)), np.zeros((0, 4, 4)), np.zeros(0, np.int64),
-    np.zeros(0, np.int64))
+    np.zeros(0, np.int64), np.zeros(1, np.int64), np.zeros(0, np.int64), np.zeros((0, 3)),
+    np.zeros(0), np.zeros(0, np.int64), np.zeros((0, 3)), np.zeros(0))
