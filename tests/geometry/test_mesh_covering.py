@@ -28,14 +28,14 @@ def panda_link():
     path = os.path.join(pybullet_data.getDataPath(), "franka_panda", "meshes", "collision",
                         "link3.obj")
     mesh = trimesh.load(path, force="mesh")
-    c, r = mesh_covering_spheres(mesh.vertices, mesh.faces, 12)
-    return mesh, c, r
+    c, r, (bp, bh) = mesh_covering_spheres(mesh.vertices, mesh.faces, 12, with_boxes=True)
+    return mesh, c, r, bp, bh
 
 
 @settings(max_examples=200, deadline=None)
 @given(st.data())
 def test_every_surface_point_of_a_robot_mesh_is_covered(panda_link, data):
-    mesh, c, r = panda_link
+    mesh, c, r, bp, bh = panda_link
     t = data.draw(st.integers(0, len(mesh.faces) - 1))
     a, b = data.draw(st.floats(0, 1)), data.draw(st.floats(0, 1))
     if a + b > 1:  # reflect into the triangle
@@ -43,6 +43,9 @@ def test_every_surface_point_of_a_robot_mesh_is_covered(panda_link, data):
     tri = mesh.vertices[mesh.faces[t]]
     p = tri[0] + a * (tri[1] - tri[0]) + b * (tri[2] - tri[0])
     assert _outside(p[None], c, r) <= 0.0
+    # and inside one of the boxes (the elements that stand in for the spheres)
+    local = np.einsum("kji,kj->ki", bp[:, :3, :3], p[None] - bp[:, :3, 3])
+    assert np.any(np.all(np.abs(local) <= bh, axis=1))
 
 
 @settings(max_examples=8, deadline=None)
@@ -71,14 +74,13 @@ def test_covering_contains_random_solids(kind, dims, seed):
 def test_cache_returns_the_computed_spheres(tmp_path, monkeypatch):
     monkeypatch.setenv("REACHGRASP_CACHE", str(tmp_path))
     mesh = trimesh.creation.box(extents=(0.2, 0.05, 0.05))
-    c1, r1 = cached_covering(mesh.vertices, mesh.faces, 6)
+    first = cached_covering(mesh.vertices, mesh.faces, 6)
     files = list((tmp_path / "coverings").glob("*.npz"))
     assert len(files) == 1
     with np.load(files[0]) as z:
         assert int(z["version"]) == MESH_COVERING_VERSION
-    c2, r2 = cached_covering(mesh.vertices, mesh.faces, 6)
-    np.testing.assert_array_equal(c1, c2)
-    np.testing.assert_array_equal(r1, r2)
+    again = cached_covering(mesh.vertices, mesh.faces, 6)
+    for a, b in zip(first, again, strict=True):
+        np.testing.assert_array_equal(a, b)
     files[0].write_bytes(b"garbage")  # a damaged entry is recomputed, not trusted
-    c3, _ = cached_covering(mesh.vertices, mesh.faces, 6)
-    np.testing.assert_allclose(c3, c1)
+    np.testing.assert_allclose(cached_covering(mesh.vertices, mesh.faces, 6)[0], first[0])

@@ -2,12 +2,10 @@
 
 Every triangle of the (subdivided) mesh is assigned to one sphere that contains its three
 vertices, hence the whole triangle (a ball is convex): the union of the spheres contains the
-surface exactly, with no sampling gap. Centres start from k-means of points filling the
-mesh's volume (so each sphere covers a chunk of the solid, not a patch of one face), then
-alternate between assigning triangles and moving each centre to the approximate minimal
-enclosing ball of its triangles' vertices; the sphere that sticks out farthest is split
-until the budget is spent, and a last pass hands triangles to spheres that already contain
-them so that the others shrink. Vertices in the mesh's own frame (metres).
+surface exactly, with no sampling gap. Centres are chosen inside the solid, each with the
+radius of its distance to the surface plus a tolerance, so a sphere reaches only about that
+tolerance out of the mesh; a greedy cover picks them, the tolerance is the smallest that
+the sphere budget allows. Vertices in the mesh's own frame (metres).
 """
 
 from __future__ import annotations
@@ -18,7 +16,7 @@ __all__ = ["MESH_COVERING_VERSION", "mesh_covering_spheres", "cached_covering",
            "spheres_contain_triangles"]
 
 # Bumped whenever the algorithm changes the spheres it returns (part of mesh robots' hash).
-MESH_COVERING_VERSION = 2
+MESH_COVERING_VERSION = 4
 
 
 def _subdivide(V: np.ndarray, F: np.ndarray, max_edge: float) -> tuple[np.ndarray, np.ndarray]:
@@ -44,24 +42,6 @@ def _volume_points(V: np.ndarray, F: np.ndarray, pitch: float) -> np.ndarray:
     return pts if len(pts) >= 4 else V
 
 
-def _min_ball_centres(V: np.ndarray, F: np.ndarray, label: np.ndarray, C: np.ndarray,
-                      iters: int = 40) -> np.ndarray:
-    """Badoiu-Clarkson iterations towards the minimal enclosing ball of the vertices of each
-    sphere's triangles (``label (nT,)``)."""
-    C = C.copy()
-    for j in range(len(C)):
-        Q = V[np.unique(F[label == j])]
-        if len(Q) == 0:
-            continue
-        c = Q.mean(axis=0)
-        for i in range(iters):
-            d = Q - c
-            far = Q[np.argmax(np.einsum("ij,ij->i", d, d))]
-            c = c + (far - c) / (i + 2)
-        C[j] = c
-    return C
-
-
 def _required(V: np.ndarray, F: np.ndarray, C: np.ndarray) -> np.ndarray:
     """``(nT, K)`` radius sphere k needs to contain triangle t (its farthest vertex)."""
     d2 = ((V * V).sum(axis=1)[:, None] - 2.0 * V @ C.T + (C * C).sum(axis=1)[None, :])
@@ -77,21 +57,13 @@ def _exact_required(V: np.ndarray, F: np.ndarray, C: np.ndarray, label: np.ndarr
     return np.linalg.norm(V[F] - C[label][:, None, :], axis=2).max(axis=1)
 
 
-def _lloyd(V: np.ndarray, F: np.ndarray, C: np.ndarray, rounds: int) -> np.ndarray:
-    """Alternate triangle assignment (least radius needed) and minimal-ball centres."""
-    for _ in range(rounds):
-        label = np.argmin(_required(V, F, C), axis=1)
-        C = C[np.unique(label)]
-        label = np.argmin(_required(V, F, C), axis=1)
-        C = _min_ball_centres(V, F, label, C)
-    return C
-
-
-def _radii(V: np.ndarray, F: np.ndarray, C: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Assignment ``(nT,)`` and radii ``(K,)`` containing the assigned triangles; triangles
-    already inside a larger sphere move there so that the others shrink."""
+def _radii(V: np.ndarray, F: np.ndarray, C: np.ndarray, base: np.ndarray
+           ) -> tuple[np.ndarray, np.ndarray]:
+    """Assignment ``(nT,)`` and radii ``(K,)`` containing the assigned triangles: each
+    triangle goes to the sphere it overshoots least (``base (K,)`` the intended radii);
+    triangles already inside a larger sphere move there so that the others shrink."""
     req = _required(V, F, C)
-    label = np.argmin(req, axis=1)
+    label = np.argmin(req - base[None, :], axis=1)
     R = np.zeros(len(C))
     np.maximum.at(R, label, req[np.arange(len(F)), label])
     for j in np.argsort(-R):
@@ -110,46 +82,51 @@ def _radii(V: np.ndarray, F: np.ndarray, C: np.ndarray) -> tuple[np.ndarray, np.
     return label, R
 
 
-def _fibonacci(n: int) -> np.ndarray:
-    i = np.arange(n) + 0.5
-    z = 1 - 2 * i / n
-    a = np.pi * (1 + 5 ** 0.5) * i
-    rho = np.sqrt(1 - z * z)
-    return np.stack([rho * np.cos(a), rho * np.sin(a), z], axis=1)
+def _greedy(cand: np.ndarray, rho: np.ndarray, V: np.ndarray, limit: int) -> list[int] | None:
+    """Greedy set cover of the vertices ``V`` by balls (``cand``, ``rho``); None if more than
+    ``limit`` balls are needed."""
+    from scipy import sparse
+    from scipy.spatial import cKDTree
 
-
-def _bulge(C: np.ndarray, R: np.ndarray, surf, V: np.ndarray, normals: np.ndarray,
-           n_dirs: int = 96) -> np.ndarray:
-    """``(K,)`` how far (m) each sphere's exposed boundary (outside every other sphere)
-    reaches out of the mesh: distance of boundary points to the nearest surface vertex,
-    counted where they lie on the outer side of that vertex's normal."""
-    B = C[:, None, :] + R[:, None, None] * _fibonacci(n_dirs)[None]  # (K, n, 3)
-    P = B.reshape(-1, 3)
-    d_other = np.linalg.norm(P[:, None, :] - C[None], axis=2) - R[None]  # (K n, K)
-    own = np.repeat(np.arange(len(C)), n_dirs)
-    d_other[np.arange(len(P)), own] = np.inf
-    exposed = d_other.min(axis=1) > 0
-    dist, idx = surf.query(P)
-    outward = np.einsum("ij,ij->i", P - V[idx], normals[idx]) > 0
-    out = np.where(exposed & outward, dist, 0.0).reshape(len(C), n_dirs)
-    bulge: np.ndarray = out.max(axis=1)
-    return bulge
+    tree = cKDTree(V)
+    rows = tree.query_ball_point(cand, rho)
+    lens = np.fromiter((len(x) for x in rows), np.int64, len(rows))
+    if lens.sum() == 0:
+        return None
+    A = sparse.csr_matrix((np.ones(lens.sum()), (np.repeat(np.arange(len(cand)), lens),
+                                                 np.concatenate(rows).astype(np.int64))),
+                          shape=(len(cand), len(V)))
+    left = np.ones(len(V))
+    chosen: list[int] = []
+    while left.any():
+        if len(chosen) >= limit:
+            return None
+        gain = A @ left
+        j = int(np.argmax(gain))
+        if gain[j] <= 0:
+            return None
+        chosen.append(j)
+        left[A[j].indices] = 0.0
+    return chosen
 
 
 def mesh_covering_spheres(vertices: np.ndarray, faces: np.ndarray, n_spheres: int = 16,
-                          max_edge: float | None = None, rounds: int = 4, seed: int = 0
-                          ) -> tuple[np.ndarray, np.ndarray]:
+                          max_edge: float | None = None, seed: int = 0,
+                          with_boxes: bool = False) -> tuple:
     """Centres ``(K, 3)`` and radii ``(K,)`` (K <= ``n_spheres``) whose union contains every
-    triangle of ``faces (M, 3)`` over ``vertices (N, 3)``.
+    triangle of ``faces (M, 3)`` over ``vertices (N, 3)``; with ``with_boxes`` also
+    ``(poses (K, 4, 4), half extents (K, 3))`` of a box per sphere that contains the same
+    triangles (the union of the boxes contains the surface too).
 
-    ``max_edge`` (m): triangles are first split until no edge is longer (default 1/30 of the
-    mesh's largest extent), so one sphere need not reach along a long sliver. Starting from
-    a quarter of the spheres, the sphere whose exposed boundary reaches farthest out of the
-    mesh is split in two until ``n_spheres``.
-    Deterministic for a given ``seed``.
+    ``max_edge`` (m): triangles are first split until no edge is longer (default 1/40 of the
+    mesh's largest extent). Candidate centres fill the volume (and lie on the surface); a
+    candidate at distance ``d`` from the surface gets radius ``d + tol``, which reaches at
+    most about ``tol`` out of the solid. The smallest ``tol`` (doubling from 1/100 of the
+    extent) whose greedy cover of the vertices needs at most ``n_spheres`` balls is kept;
+    then every triangle goes to the ball that needs the least radius to hold its three
+    vertices, and each radius becomes exactly what its triangles need. Deterministic
+    (``seed`` is kept for the signature's stability).
     """
-    import trimesh
-    from scipy.cluster.vq import kmeans2
     from scipy.spatial import cKDTree
 
     V = np.asarray(vertices, float).reshape(-1, 3)
@@ -158,38 +135,61 @@ def mesh_covering_spheres(vertices: np.ndarray, faces: np.ndarray, n_spheres: in
         raise ValueError("mesh has no triangles")
     ext = float(np.ptp(V[F.ravel()], axis=0).max())
     if ext <= 0:
-        return V[F[:1, 0]].copy(), np.full(1, 1e-9)
-    V, F = _subdivide(V, F, max_edge if max_edge is not None else ext / 30.0)
-    surf = cKDTree(V)
-    vol = _volume_points(V, F, ext / 24.0)
-    k0 = int(max(1, min(max(1, n_spheres // 4), len(vol))))
-    C, _ = kmeans2(vol, k0, minit="++", seed=seed)
-    C = _lloyd(V, F, np.asarray(C, float), rounds)
-    normals = np.asarray(trimesh.Trimesh(V, F, process=False).vertex_normals, float)
-    while len(C) < n_spheres:
-        label, R = _radii(V, F, C)
-        j = int(np.argmax(_bulge(C, R, surf, V, normals)))
-        near = cKDTree(C).query(vol)[1]
-        cell = vol[near == j]
-        if len(cell) < 2:
-            cell = V[np.unique(F[label == j])]
-        if len(cell) < 2:
-            break
-        two, _ = kmeans2(cell, 2, minit="++", seed=seed + len(C))
-        C = _lloyd(V, F, np.vstack([np.delete(C, j, axis=0), two]), 1)
-    C = _lloyd(V, F, C, 1)
-    label, R = _radii(V, F, C)
+        C0 = V[F[:1, 0]].copy()
+        out0 = (C0, np.full(1, 1e-9))
+        return (*out0, (np.eye(4)[None], np.full((1, 3), 1e-9))) if with_boxes else out0
+    V, F = _subdivide(V, F, max_edge if max_edge is not None else ext / 40.0)
+    used = np.unique(F)
+    Vu = V[used]
+    surf = cKDTree(Vu)
+    vol = _volume_points(V, F, ext / 30.0)
+    cand = np.vstack([vol, Vu[:: max(1, len(Vu) // 2000)]])
+    depth = surf.query(cand)[0]
+    tol = ext / 100.0
+    chosen = None
+    while chosen is None:
+        chosen = _greedy(cand, depth + tol, Vu, n_spheres)
+        tol *= 1.5
+    C = cand[chosen]
+    label, R = _radii(V, F, C, depth[chosen] + tol / 1.5)
     keep = np.flatnonzero(np.bincount(label, minlength=len(C)) > 0)
     R = R[keep] * (1.0 + 1e-12) + 1e-12  # floating-point slack for the containment test
-    return np.ascontiguousarray(C[keep]), R
+    C = np.ascontiguousarray(C[keep])
+    if not with_boxes:
+        return C, R
+    return C, R, _cluster_boxes(V, F, np.searchsorted(keep, label))
+
+
+def _cluster_boxes(V: np.ndarray, F: np.ndarray, label: np.ndarray
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """Oriented bounding box of each sphere's triangles: poses ``(K, 4, 4)`` and half
+    extents ``(K, 3)`` (a box holding the vertices holds their triangles)."""
+    import trimesh
+
+    K = int(label.max()) + 1
+    poses, halves = np.tile(np.eye(4), (K, 1, 1)), np.zeros((K, 3))
+    for j in range(K):
+        P = V[np.unique(F[label == j])]
+        try:
+            to_origin, ext = trimesh.bounds.oriented_bounds(P)
+            pose = np.linalg.inv(to_origin)
+        except Exception:  # degenerate point sets: an axis-aligned box
+            lo, hi = P.min(axis=0), P.max(axis=0)
+            pose, ext = np.eye(4), hi - lo
+            pose[:3, 3] = 0.5 * (lo + hi)
+        local = (P - pose[:3, 3]) @ pose[:3, :3]
+        half = np.maximum(np.abs(local).max(axis=0), 0.5 * np.asarray(ext))
+        poses[j], halves[j] = pose, half * (1.0 + 1e-9) + 1e-9
+    return poses, halves
 
 
 def cached_covering(vertices: np.ndarray, faces: np.ndarray, n_spheres: int = 16
-                    ) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`mesh_covering_spheres`, kept on disk under
-    ``$REACHGRASP_CACHE/coverings/`` (default ``~/.cache/reachgrasp``), keyed by the mesh's
-    vertices and faces, ``n_spheres`` and :data:`MESH_COVERING_VERSION`; written atomically.
-    An unreadable or unwritable cache only costs the computation."""
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`mesh_covering_spheres` with boxes: ``(centres, radii, box poses, box half
+    extents)``, kept on disk under ``$REACHGRASP_CACHE/coverings/`` (default
+    ``~/.cache/reachgrasp``), keyed by the mesh's vertices and faces, ``n_spheres`` and
+    :data:`MESH_COVERING_VERSION`; written atomically. An unreadable or unwritable cache only
+    costs the computation."""
     import hashlib
     import os
     import tempfile
@@ -200,23 +200,25 @@ def cached_covering(vertices: np.ndarray, faces: np.ndarray, n_spheres: int = 16
     h = hashlib.sha256(V.tobytes() + F.tobytes() + f"|{n_spheres}|{MESH_COVERING_VERSION}".encode())
     d = Path(os.environ.get("REACHGRASP_CACHE", Path.home() / ".cache" / "reachgrasp"))
     path = d / "coverings" / f"{h.hexdigest()[:32]}.npz"
+    keys = ("centres", "radii", "box_poses", "box_halves")
     try:
         with np.load(path) as z:
             if int(z["version"]) == MESH_COVERING_VERSION:
-                return np.array(z["centres"]), np.array(z["radii"])
+                c, r, bp, bh = (np.array(z[k]) for k in keys)
+                return c, r, bp, bh
     except (OSError, KeyError, ValueError):
         pass
-    C, R = mesh_covering_spheres(V, F, n_spheres)
+    C, R, (BP, BH) = mesh_covering_spheres(V, F, n_spheres, with_boxes=True)
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
         with os.fdopen(fd, "wb") as f:
-            np.savez(f, centres=C, radii=R, version=MESH_COVERING_VERSION,
-                     n_spheres=n_spheres)
+            np.savez(f, centres=C, radii=R, box_poses=BP, box_halves=BH,
+                     version=MESH_COVERING_VERSION, n_spheres=n_spheres)
         os.replace(tmp, path)
     except OSError:
         pass
-    return C, R
+    return C, R, BP, BH
 
 
 def spheres_contain_triangles(vertices: np.ndarray, faces: np.ndarray, centres: np.ndarray,

@@ -199,16 +199,17 @@ class Mesh(Shape):
         return (BOX, 0.5 * np.asarray(obb.primitive.extents, dtype=float),
                 np.asarray(obb.primitive.transform, dtype=float))
 
-    def covering(self, n_spheres: int = 16) -> tuple[np.ndarray, np.ndarray]:
+    def covering(self, n_spheres: int = 16) -> tuple[np.ndarray, ...]:
         """Spheres (centres ``(K, 3)`` in the shape frame, radii ``(K,)``, m) whose union
-        contains the mesh surface (:func:`~.mesh_covering.cached_covering`)."""
+        contains the mesh surface, and a box per sphere holding the same part of the surface
+        (poses ``(K, 4, 4)`` in the shape frame, half extents ``(K, 3)``); see
+        :func:`~.mesh_covering.cached_covering`."""
         if n_spheres not in self._cover:
             from reachgrasp.geometry.mesh_covering import cached_covering
 
             m = self.mesh
             self._cover[n_spheres] = cached_covering(m.vertices, m.faces, n_spheres)
-        c, r = self._cover[n_spheres]
-        return c.copy(), r.copy()
+        return tuple(a.copy() for a in self._cover[n_spheres])
 
     def _build_grid(self):
         import trimesh

@@ -206,16 +206,19 @@ class CollisionModel:
         for g in model.link_geometry:
             for shp in g.shapes:
                 if isinstance(shp, Mesh) and self.mesh_spheres > 0:  # spheres on both sides
-                    c, r = shp.covering(self.mesh_spheres)
+                    c, r, box_pose, box_half = shp.covering(self.mesh_spheres)
                     pose_f = g.offset @ shp.pose
                     cf = c @ pose_f[:3, :3].T + pose_f[:3, 3]
-                    for ck, rk in zip(cf, r, strict=True):
+                    for ck, rk, bp, bh in zip(cf, r, box_pose, box_half, strict=True):
+                        # as an element, each part of the surface takes the smaller of its
+                        # sphere and its box
                         T = np.eye(4)
                         T[:3, 3] = ck
+                        box = 8 * np.prod(bh) < 4 / 3 * np.pi * rk ** 3
                         el_frame.append(g.frame)
-                        el_kind.append(SPHERE)
-                        el_params.append(np.array([rk, 0.0, 0.0]))
-                        el_pose.append(T)
+                        el_kind.append(BOX if box else SPHERE)
+                        el_params.append(bh.copy() if box else np.array([rk, 0.0, 0.0]))
+                        el_pose.append(pose_f @ bp if box else T)
                         el_owner.append(g.link)
                     sp_frame += [g.frame] * len(c)
                     sp_centre.append(cf)
