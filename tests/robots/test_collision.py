@@ -89,7 +89,9 @@ def test_fixture_blocks_configurations(staubli):
     assert "fixture:lid" in {n for p in blocked.colliding_pairs(q0) for n in p}
 
 
-def test_mesh_links_use_bounding_boxes(panda):
+def test_mesh_primitive_stays_its_bounding_box(panda):
+    """``primitive_of`` (hand legality, obstacle embedding) keeps a mesh's oriented box; the
+    robot's collision model covers it with spheres (tests/robots/test_mesh_collision.py)."""
     model, col = panda
     kind, prm, pose = primitive_of(model.link_geometry[1].shapes[0])
     assert kind == BOX and np.all(prm > 0)

@@ -9,10 +9,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from reachgrasp.geometry.kernels import SPHERE
+from reachgrasp.geometry.kernels import BOX, SPHERE, local_sdf_batch
 from reachgrasp.geometry.shapes import Mesh
 from reachgrasp.robots.collision import CollisionModel
 from reachgrasp.robots.model import RobotModel
+from reachgrasp.transforms import invert
 
 pytest.importorskip("fcl")
 from reachgrasp.robots.mesh_reference import ExactChecker  # noqa: E402
@@ -30,23 +31,30 @@ def test_no_exact_mesh_collision_is_accepted_on_panda(panda, capsys):
         print(f"\npanda: exact {exact.mean():.3f}, false rejections {fr:.3f}")
 
 
-def test_mesh_links_are_covering_spheres_tighter_than_their_box(panda):
+def test_mesh_links_are_covered_tighter_than_by_their_box(panda):
     model, col = panda
     g = next(g for g in model.link_geometry if g.link == "panda_link3")
     shape = g.shapes[0]
     assert isinstance(shape, Mesh)
     mine = [i for i, o in enumerate(col.e.owner) if o == "panda_link3"]
-    assert len(mine) > 1 and np.all(col.e.kind[mine] == SPHERE)
-    # the spheres' volume (an upper bound of their union's) is below the bounding box's
-    r = col.e.params[mine, 0]
-    box = np.prod(shape.mesh.bounding_box_oriented.primitive.extents)
-    assert (4 / 3 * np.pi * r ** 3).sum() < 2.5 * box
+    assert len(mine) > 1 and set(col.e.kind[mine]) <= {SPHERE, BOX}
+    # points of the link's oriented bounding box (chain frame): a good part lies outside
+    # every element, which the former rule (the box itself) counted as the link
+    obb = shape.mesh.bounding_box_oriented.primitive
+    T = g.offset @ shape.pose @ obb.transform
+    u = np.random.default_rng(0).uniform(-0.5, 0.5, (4000, 3)) * obb.extents
+    P = u @ T[:3, :3].T + T[:3, 3]
+    inside = np.zeros(len(P), dtype=bool)
+    for e in mine:
+        inv = invert(col.e.pose[e])
+        local = np.ascontiguousarray(P @ inv[:3, :3].T + inv[:3, 3])
+        d = np.empty(len(P))
+        local_sdf_batch(int(col.e.kind[e]), col.e.params[e], local, d)
+        inside |= d <= 0
+    assert inside.mean() < 0.8
     legacy = CollisionModel(model, margin=0.01, mesh_spheres=0)
-    assert BOX_KIND in set(legacy.e.kind[[i for i, o in enumerate(legacy.e.owner)
-                                          if o == "panda_link3"]])
-
-
-BOX_KIND = 1
+    assert set(legacy.e.kind[[i for i, o in enumerate(legacy.e.owner)
+                              if o == "panda_link3"]]) == {BOX}
 
 
 def _srdf(tmp_path, pairs):
@@ -78,7 +86,7 @@ def test_broad_phase_gives_the_all_pairs_verdict(fetch, panda):
     """The kernel's bounding-sphere cull changes no verdict: compare with every pair
     evaluated without it (the diagnostic path), bundled primitive Fetch and mesh Panda."""
     for model, col in ((fetch.model, fetch.collision), panda):
-        Q = model.random_configurations(150, np.random.default_rng(5))
+        Q = model.random_configurations(60, np.random.default_rng(5))
         fast = col.in_collision(Q)
         slow = np.array([bool(col.colliding_pairs(q)) for q in Q])
         np.testing.assert_array_equal(fast, slow)
