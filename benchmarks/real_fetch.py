@@ -10,7 +10,7 @@ map's reachable cells store a configuration in exact mesh collision. Peer: the b
 primitive Fetch (build time, map agreement) and python-fcl (collision truth).
 
     pip install --no-deps mani-skill
-    nice python benchmarks/real_fetch.py [--cells 3000] [--rounds 30] [--save-dir DIR]
+    nice python benchmarks/real_fetch.py [--cells 3000] [--rounds 30] [--margin 0.01]
 """
 
 from __future__ import annotations
@@ -43,12 +43,12 @@ def fetch_files() -> tuple[Path, Path]:
     return root / "fetch.urdf", root / "fetch.srdf"
 
 
-def real_fetch(tip: str, mesh_spheres: int) -> Robot:
+def real_fetch(tip: str, mesh_spheres: int, margin: float) -> Robot:
     spec = BUNDLED["fetch"]
     urdf, srdf = fetch_files()
     model = RobotModel.from_urdf(urdf, base=spec.base, tip=tip, name="fetch_real", srdf=srdf,
                                  defaults=spec.defaults)
-    robot = Robot(model, [shape_from_dict(d) for d in spec.fixtures], None, 0.01)
+    robot = Robot(model, [shape_from_dict(d) for d in spec.fixtures], None, margin)
     from reachgrasp.robots.collision import CollisionModel
 
     robot.__dict__["collision"] = CollisionModel(model, robot.fixtures, margin=robot.margin,
@@ -82,19 +82,22 @@ def main() -> None:
     ap.add_argument("--cells", type=int, default=3000, help="cells for the exact reference")
     ap.add_argument("--rounds", type=int, default=30, help="IK seeds per cell for the judge")
     ap.add_argument("--mesh-spheres", type=int, default=16)
+    ap.add_argument("--margin", type=float, default=0.01, help="clearance (m) of the mesh "
+                    "robot (the bundled one keeps its 0.01)")
     ap.add_argument("--save-dir", help="write both maps here")
     args = ap.parse_args()
     spec = preset(args.grid)
 
     t = time.perf_counter()
-    real = real_fetch(spec.link, args.mesh_spheres)
+    real = real_fetch(spec.link, args.mesh_spheres, args.margin)
     _ = real.collision.arrays()
     t_load = time.perf_counter() - t
     bundled = load_robot("fetch", tip=spec.link)
-    # warm both solvers' kernels on a few cells so neither build pays the compilation
-    few = spec.matrices_of(np.arange(64))
-    IKSolver(bundled.model, bundled.collision, BUILD_IK_SETTINGS).solve(few)
-    IKSolver(real.model, real.collision, BUILD_IK_SETTINGS).solve(few)
+    # a small build of each first, so that neither timed build pays the compilation
+    warm = preset("test-coarse")
+    if warm.link == spec.link and warm.frame == spec.frame:
+        for robot in (bundled, real):
+            build_map(robot, warm, progress=False)
 
     times, maps = {}, {}
     for name, robot in (("bundled", bundled), ("real", real)):
@@ -107,7 +110,8 @@ def main() -> None:
     n = rb.size
     col = real.collision
     print(f"real Fetch (mani-skill URDF + SRDF): {len(col.s_frame)} spheres, "
-          f"{len(col.link_pairs)} checked pairs, covering + model load {t_load:.1f} s")
+          f"{len(col.link_pairs)} checked pairs, margin {real.margin} m, covering + model "
+          f"load {t_load:.1f} s")
     print(f"\n{'map':34} {'reachable':>10} {'fraction':>9} {'build s':>8}")
     print(f"{'bundled primitive Fetch':34} {rb.sum():10,d} {rb.mean():9.2%} "
           f"{times['bundled']:8.1f}")

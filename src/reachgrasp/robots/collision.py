@@ -49,7 +49,10 @@ class CollisionArrays(NamedTuple):
     group g holds entries ``g_start[g]:g_start[g + 1]`` (``g_start (G + 1,)``) and has a
     bounding sphere of its spheres (chain frame ``g_fa (G,)``, centre ``g_ca (G, 3)``,
     radius ``g_ra (G,)``) and one of its elements (``g_fb``, ``g_cb``, ``g_rb``), the
-    broad phase of :func:`collides`."""
+    broad phase of :func:`collides`. Pairs with a mesh link also hold the other direction
+    (spheres of the second link against elements of the first), entries ``c_s``, ``c_e``
+    ``c_start[g]:c_start[g + 1]`` with a bounding sphere of their elements (``c_fb``,
+    ``c_cb``, ``c_rb``): such a pair collides only when both directions hit."""
 
     s_frame: np.ndarray
     s_centre: np.ndarray
@@ -67,6 +70,12 @@ class CollisionArrays(NamedTuple):
     g_fb: np.ndarray
     g_cb: np.ndarray
     g_rb: np.ndarray
+    c_s: np.ndarray
+    c_e: np.ndarray
+    c_start: np.ndarray
+    c_fb: np.ndarray
+    c_cb: np.ndarray
+    c_rb: np.ndarray
 
 
 @dataclass
@@ -125,26 +134,47 @@ def collides(frames, arrays, world_c, inv_e, clearance):
         reach = arrays.g_ra[g] + arrays.g_rb[g] + clearance + 1e-9
         if d2 >= reach * reach:
             continue
-        rb = arrays.g_rb[g] + clearance + 1e-9
-        k = g_start[g]
-        end = g_start[g + 1]
-        while k < end:
-            i = pair_s[k]
-            w = world_c[i]
-            dx, dy, dz = w[0] - bx, w[1] - by, w[2] - bz
-            lim = s_radius[i] + rb
-            if dx * dx + dy * dy + dz * dz >= lim * lim:  # this sphere misses every element
-                while k < end and pair_s[k] == i:
-                    k += 1
-                continue
-            e = pair_e[k]
-            M = inv_e[e]
-            x = M[0, 0] * w[0] + M[0, 1] * w[1] + M[0, 2] * w[2] + M[0, 3]
-            y = M[1, 0] * w[0] + M[1, 1] * w[1] + M[1, 2] * w[2] + M[1, 3]
-            z = M[2, 0] * w[0] + M[2, 1] * w[1] + M[2, 2] * w[2] + M[2, 3]
-            if local_sdf(e_kind[e], e_params[e], x, y, z) < s_radius[i] + clearance:
-                return True
-            k += 1
+        if not _entries_hit(pair_s, pair_e, g_start[g], g_start[g + 1], bx, by, bz,
+                            arrays.g_rb[g], world_c, inv_e, s_radius, e_kind, e_params,
+                            clearance):
+            continue
+        c0, c1 = arrays.c_start[g], arrays.c_start[g + 1]
+        if c0 == c1:
+            return True
+        F2, c2 = frames[arrays.c_fb[g]], arrays.c_cb[g]
+        qx = F2[0, 0] * c2[0] + F2[0, 1] * c2[1] + F2[0, 2] * c2[2] + F2[0, 3]
+        qy = F2[1, 0] * c2[0] + F2[1, 1] * c2[1] + F2[1, 2] * c2[2] + F2[1, 3]
+        qz = F2[2, 0] * c2[0] + F2[2, 1] * c2[1] + F2[2, 2] * c2[2] + F2[2, 3]
+        if _entries_hit(arrays.c_s, arrays.c_e, c0, c1, qx, qy, qz, arrays.c_rb[g], world_c,
+                        inv_e, s_radius, e_kind, e_params, clearance):
+            return True
+    return False
+
+
+@nb.njit(cache=True, inline="always")
+def _entries_hit(pair_s, pair_e, start, end, bx, by, bz, b_radius, world_c, inv_e, s_radius,
+                 e_kind, e_params, clearance):
+    """True if an entry ``start:end`` (sphere, element) is closer than the sphere's radius
+    + ``clearance``; ``(bx, by, bz)`` and ``b_radius`` bound the entries' elements (world)."""
+    rb = b_radius + clearance + 1e-9
+    k = start
+    while k < end:
+        i = pair_s[k]
+        w = world_c[i]
+        dx, dy, dz = w[0] - bx, w[1] - by, w[2] - bz
+        lim = s_radius[i] + rb
+        if dx * dx + dy * dy + dz * dz >= lim * lim:  # this sphere misses every element
+            while k < end and pair_s[k] == i:
+                k += 1
+            continue
+        e = pair_e[k]
+        M = inv_e[e]
+        x = M[0, 0] * w[0] + M[0, 1] * w[1] + M[0, 2] * w[2] + M[0, 3]
+        y = M[1, 0] * w[0] + M[1, 1] * w[1] + M[1, 2] * w[2] + M[1, 3]
+        z = M[2, 0] * w[0] + M[2, 1] * w[1] + M[2, 2] * w[2] + M[2, 3]
+        if local_sdf(e_kind[e], e_params[e], x, y, z) < s_radius[i] + clearance:
+            return True
+        k += 1
     return False
 
 
@@ -298,7 +328,9 @@ class CollisionModel:
         e_by_owner: dict[str, list[int]] = {}
         for i, o in enumerate(self.e.owner):
             e_by_owner.setdefault(o, []).append(i)
-        ps, pe, pair_id = [], [], []
+        meshy = {g.link for g in self.model.link_geometry
+                 if self.mesh_spheres > 0 and any(isinstance(x, Mesh) for x in g.shapes)}
+        ps, pe, pair_id, cs, ce, conf_id = [], [], [], [], [], []
         for k, (a, b) in enumerate(self.link_pairs):
             if b.startswith("fixture:"):
                 probe, target = a, b
@@ -310,9 +342,20 @@ class CollisionModel:
                     ps.append(i)
                     pe.append(e)
                     pair_id.append(k)
+            if not b.startswith("fixture:") and (a in meshy or b in meshy):
+                # the other way round too: both directions are conservative, so a pair
+                # collides only when both find a hit
+                for i in s_by_owner.get(target, []):
+                    for e in e_by_owner.get(probe, []):
+                        cs.append(i)
+                        ce.append(e)
+                        conf_id.append(k)
         self.pair_s = np.array(ps, dtype=np.int64)
         self.pair_e = np.array(pe, dtype=np.int64)
         self.pair_link = np.array(pair_id, dtype=np.int64)
+        self.conf_s = np.array(cs, dtype=np.int64)
+        self.conf_e = np.array(ce, dtype=np.int64)
+        self.conf_link = np.array(conf_id, dtype=np.int64)
 
     # ---------------------------------------------------------------- queries
     def default_configuration(self) -> np.ndarray:
@@ -353,7 +396,27 @@ class CollisionModel:
             t = self.e.pose[ei, :3, 3]
             cb[g] = t.mean(axis=0)
             rb[g] = (np.linalg.norm(t - cb[g], axis=1) + reach[ei]).max()
-        return start, fa, ca, ra, fb, cb, rb
+        # the other direction's entries of each group's link pair
+        conf_link = getattr(self, "conf_link", np.zeros(0, np.int64))
+        c_s = getattr(self, "conf_s", np.zeros(0, np.int64))
+        c_e = getattr(self, "conf_e", np.zeros(0, np.int64))
+        c_start = np.zeros(G + 1, np.int64)
+        c_fb, c_cb, c_rb = np.zeros(G, np.int64), np.zeros((G, 3)), np.zeros(G)
+        order_s, order_e = [], []
+        for g in range(G):
+            ks = np.flatnonzero(conf_link == pl[start[g]]) if len(pl) else np.zeros(0, int)
+            order_s.append(c_s[ks])
+            order_e.append(c_e[ks])
+            c_start[g + 1] = c_start[g] + len(ks)
+            if len(ks):
+                ei = np.unique(c_e[ks])
+                c_fb[g] = self.e.frame[ei[0]]
+                t = self.e.pose[ei, :3, 3]
+                c_cb[g] = t.mean(axis=0)
+                c_rb[g] = (np.linalg.norm(t - c_cb[g], axis=1) + reach[ei]).max()
+        cs = np.concatenate(order_s).astype(np.int64) if G else np.zeros(0, np.int64)
+        ce = np.concatenate(order_e).astype(np.int64) if G else np.zeros(0, np.int64)
+        return start, fa, ca, ra, fb, cb, rb, cs, ce, c_start, c_fb, c_cb, c_rb
 
     def in_collision(self, q) -> np.ndarray | bool:
         """Boolean ``(N,)`` (or scalar for one configuration): any checked pair collides."""
@@ -371,14 +434,22 @@ class CollisionModel:
         wc = np.einsum("sij,sj->si", F[self.s_frame][:, :3, :3], self.s_centre) \
             + F[self.s_frame][:, :3, 3]
         P = F[self.e.frame] @ self.e.pose
-        hits = set()
-        for k in range(len(self.pair_s)):
-            i, e = self.pair_s[k], self.pair_e[k]
-            p = np.linalg.solve(P[e], np.append(wc[i], 1.0))[:3]
-            d = local_sdf(int(self.e.kind[e]), self.e.params[e], p[0], p[1], p[2])
-            if d < self.s_radius[i]:
-                hits.add(frozenset(self.link_pairs[self.pair_link[k]]))
-        return hits
+
+        def hit_ids(ps, pe, link):
+            out = set()
+            for k in range(len(ps)):
+                i, e = ps[k], pe[k]
+                p = np.linalg.solve(P[e], np.append(wc[i], 1.0))[:3]
+                if local_sdf(int(self.e.kind[e]), self.e.params[e], p[0], p[1], p[2]) \
+                        < self.s_radius[i]:
+                    out.add(int(link[k]))
+            return out
+
+        one_way = hit_ids(self.pair_s, self.pair_e, self.pair_link)
+        both = set(self.conf_link.tolist())
+        other_way = hit_ids(self.conf_s, self.conf_e, self.conf_link)
+        return {frozenset(self.link_pairs[k]) for k in one_way
+                if k not in both or k in other_way}
 
     def with_fixtures(self, extra: list[Shape], margin: float | None = None,
                       ignore: set[frozenset[str]] | None = None) -> CollisionModel:
@@ -410,6 +481,8 @@ class CollisionModel:
         sub.pair_s = np.searchsorted(s_idx, self.pair_s[keep]).astype(np.int64)
         sub.pair_e = np.searchsorted(e_idx, self.pair_e[keep]).astype(np.int64)
         sub.pair_link = self.pair_link[keep]
+        sub.conf_s = sub.conf_e = sub.conf_link = np.zeros(0, np.int64)  # fixtures: one way
+        sub._garr_key = None
         return sub
 
     def tip_static_pairs(self) -> tuple[np.ndarray, ...]:

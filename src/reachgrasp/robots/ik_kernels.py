@@ -382,4 +382,6 @@ EMPTY_COLLISION = CollisionArrays(
     np.zeros(0, np.int64), np.zeros((0, 3)), np.zeros(0), np.zeros(0, np.int64),
     np.zeros(0, np.int64), np.zeros((0, 3)), np.zeros((0, 4, 4)), np.zeros(0, np.int64),
     np.zeros(0, np.int64), np.zeros(1, np.int64), np.zeros(0, np.int64), np.zeros((0, 3)),
-    np.zeros(0), np.zeros(0, np.int64), np.zeros((0, 3)), np.zeros(0))
+    np.zeros(0), np.zeros(0, np.int64), np.zeros((0, 3)), np.zeros(0), np.zeros(0, np.int64),
+    np.zeros(0, np.int64), np.zeros(1, np.int64), np.zeros(0, np.int64), np.zeros((0, 3)),
+    np.zeros(0))
