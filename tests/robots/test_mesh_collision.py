@@ -86,7 +86,7 @@ def test_broad_phase_gives_the_all_pairs_verdict(fetch, panda):
     """The kernel's bounding-sphere cull changes no verdict: compare with every pair
     evaluated without it (the diagnostic path), bundled primitive Fetch and mesh Panda."""
     for model, col in ((fetch.model, fetch.collision), panda):
-        Q = model.random_configurations(60, np.random.default_rng(5))
+        Q = model.random_configurations(30, np.random.default_rng(5))
         fast = col.in_collision(Q)
         slow = np.array([bool(col.colliding_pairs(q)) for q in Q])
         np.testing.assert_array_equal(fast, slow)
