@@ -288,7 +288,8 @@ class CollisionModel:
         self.default_disabled: set[frozenset[str]] = set()
         if disable_default and not model.srdf_given:
             q0 = self.default_configuration()
-            hits = self.colliding_pairs(q0)
+            # a pair whose covering touches one way at the zero pose counts as touching
+            hits = self.colliding_pairs(q0, both_ways=False)
             hits = {p for p in hits if not any(n.startswith("fixture:") for n in p)}
             if hits:
                 log.info("disabling pairs in contact at the default configuration: %s",
@@ -425,8 +426,11 @@ class CollisionModel:
         _batch_collides(Q, chain_arrays(self.model), self.arrays(), out)
         return bool(out[0]) if single else out
 
-    def colliding_pairs(self, q) -> set[frozenset[str]]:
-        """Names of the link pairs that collide for one configuration (slow path, diagnostics)."""
+    def colliding_pairs(self, q, both_ways: bool = True) -> set[frozenset[str]]:
+        """Names of the link pairs that collide for one configuration (slow path, diagnostics).
+
+        ``both_ways=False``: a pair that holds both directions counts on its first one alone
+        (the zero-pose rule's looser reading of "touching")."""
         from reachgrasp.robots.kinematics import frame_poses
 
         Q, _ = configurations(self.model, q)
@@ -446,6 +450,8 @@ class CollisionModel:
             return out
 
         one_way = hit_ids(self.pair_s, self.pair_e, self.pair_link)
+        if not both_ways:
+            return {frozenset(self.link_pairs[k]) for k in one_way}
         both = set(self.conf_link.tolist())
         other_way = hit_ids(self.conf_s, self.conf_e, self.conf_link)
         return {frozenset(self.link_pairs[k]) for k in one_way
