@@ -488,7 +488,7 @@ class CollisionModel:
         sub.pair_e = np.searchsorted(e_idx, self.pair_e[keep]).astype(np.int64)
         sub.pair_link = self.pair_link[keep]
         sub.conf_s = sub.conf_e = sub.conf_link = np.zeros(0, np.int64)  # fixtures: one way
-        sub._garr_key = None
+        sub._garr_key = (-1, -1)
         return sub
 
     def tip_static_pairs(self) -> tuple[np.ndarray, ...]:
