@@ -166,6 +166,7 @@ class Mesh(Shape):
     resolution: float = 0.01
     _mesh: object = field(default=None, repr=False)
     _grid: tuple | None = field(default=None, repr=False)
+    _cover: dict = field(default_factory=dict, repr=False)
 
     @classmethod
     def from_trimesh(cls, mesh, pose=None, name="", resolution=0.01) -> Mesh:
@@ -200,6 +201,18 @@ class Mesh(Shape):
         obb = self.mesh.bounding_box_oriented
         return (BOX, 0.5 * np.asarray(obb.primitive.extents, dtype=float),
                 np.asarray(obb.primitive.transform, dtype=float))
+
+    def covering(self, n_spheres: int = 16) -> tuple[np.ndarray, ...]:
+        """Spheres (centres ``(K, 3)`` in the shape frame, radii ``(K,)``, m) whose union
+        contains the mesh surface, and a box per sphere holding the same part of the surface
+        (poses ``(K, 4, 4)`` in the shape frame, half extents ``(K, 3)``); see
+        :func:`~.mesh_covering.cached_covering`."""
+        if n_spheres not in self._cover:
+            from reachgrasp.geometry.mesh_covering import cached_covering
+
+            m = self.mesh
+            self._cover[n_spheres] = cached_covering(m.vertices, m.faces, n_spheres)
+        return tuple(a.copy() for a in self._cover[n_spheres])
 
     def _build_grid(self):
         import trimesh

@@ -1,16 +1,21 @@
 """Batched collision checking of a robot chain: self-collision and fixtures.
 
-Every link shape is kept twice: as an exact primitive (sphere, box, cylinder, capsule; a mesh
-by its oriented bounding box) and as a set of *covering spheres* generated from it, each
-grown by ``margin`` (m). A link pair collides when a covering sphere of one link comes closer
-than its radius to an exact primitive of the other; because the spheres contain the shapes,
-no configuration whose exact geometry intersects is ever accepted (the margin costs a small
-false-rejection rate, measured in the tests).
+Every primitive link shape (sphere, box, cylinder, capsule) is kept twice: as an exact
+primitive and as a set of *covering spheres* generated from it, each grown by ``margin``
+(m). A mesh becomes spheres whose union contains its whole surface
+(:mod:`reachgrasp.geometry.mesh_covering`), used on both sides: as elements, and grown by
+``margin`` as probes. A link pair collides when a covering sphere of one link comes closer
+than its radius to an element of the other; because the spheres contain the shapes, no
+configuration whose exact geometry intersects is ever accepted (the covering's excess and
+the margin cost a small false-rejection rate, measured in the tests and in
+``benchmarks/mesh_collision.py``). Each link pair first tests two bounding spheres (one of
+its probes, one of its elements), then each probe against the elements' bounding sphere.
 
 Checked pairs: links of different chain frames, minus URDF parent/child pairs across a joint,
-SRDF-disabled pairs and pairs already touching at the default configuration (MoveIt's
-"Default" rule); plus every link not on the base frame against each fixture (shapes in the
-base frame such as tables, walls, floor). All in metres, base frame.
+minus the SRDF's ``disable_collisions`` when the model has an SRDF; without one, minus the
+pairs already touching at the default configuration (MoveIt's "Default" rule); plus every
+link not on the base frame against each fixture (shapes in the base frame such as tables,
+walls, floor). All in metres, base frame.
 """
 
 from __future__ import annotations
@@ -24,9 +29,9 @@ import numba as nb
 import numpy as np
 
 from reachgrasp.geometry.covering import covering_spheres
-from reachgrasp.geometry.kernels import local_sdf
+from reachgrasp.geometry.kernels import BOX, CYLINDER, SPHERE, local_sdf
 from reachgrasp.geometry.packing import primitive_of
-from reachgrasp.geometry.shapes import Shape
+from reachgrasp.geometry.shapes import Mesh, Shape
 from reachgrasp.robots.kinematics import chain_arrays, chain_frames, configurations
 from reachgrasp.robots.model import RobotModel
 
@@ -40,7 +45,14 @@ class CollisionArrays(NamedTuple):
     centre in that frame ``s_centre (S, 3)``, radius with margin ``s_radius (S,)``), exact
     elements (chain frame ``e_frame (E,)``, shape code ``e_kind (E,)``, ``e_params (E, 3)``,
     pose in the chain frame ``e_pose (E, 4, 4)``; fixtures on frame 0, the base) and the
-    checked (sphere, element) pairs ``pair_s``, ``pair_e (P,)``."""
+    checked (sphere, element) pairs ``pair_s``, ``pair_e (P,)``, grouped by link pair:
+    group g holds entries ``g_start[g]:g_start[g + 1]`` (``g_start (G + 1,)``) and has a
+    bounding sphere of its spheres (chain frame ``g_fa (G,)``, centre ``g_ca (G, 3)``,
+    radius ``g_ra (G,)``) and one of its elements (``g_fb``, ``g_cb``, ``g_rb``), the
+    broad phase of :func:`collides`. Pairs with a mesh link also hold the other direction
+    (spheres of the second link against elements of the first), entries ``c_s``, ``c_e``
+    ``c_start[g]:c_start[g + 1]`` with a bounding sphere of their elements (``c_fb``,
+    ``c_cb``, ``c_rb``): such a pair collides only when both directions hit."""
 
     s_frame: np.ndarray
     s_centre: np.ndarray
@@ -51,6 +63,19 @@ class CollisionArrays(NamedTuple):
     e_pose: np.ndarray
     pair_s: np.ndarray
     pair_e: np.ndarray
+    g_start: np.ndarray
+    g_fa: np.ndarray
+    g_ca: np.ndarray
+    g_ra: np.ndarray
+    g_fb: np.ndarray
+    g_cb: np.ndarray
+    g_rb: np.ndarray
+    c_s: np.ndarray
+    c_e: np.ndarray
+    c_start: np.ndarray
+    c_fb: np.ndarray
+    c_cb: np.ndarray
+    c_rb: np.ndarray
 
 
 @dataclass
@@ -94,16 +119,62 @@ def collides(frames, arrays, world_c, inv_e, clearance):
             inv_e[e, b, 1] = p1
             inv_e[e, b, 2] = p2
             inv_e[e, b, 3] = -(p0 * t0 + p1 * t1 + p2 * t2)
-    for k in range(pair_s.shape[0]):
+    g_start = arrays.g_start
+    for g in range(g_start.shape[0] - 1):
+        # broad phase: the group's two bounding spheres (slack for rounding)
+        Fa, ca = frames[arrays.g_fa[g]], arrays.g_ca[g]
+        Fb, cb = frames[arrays.g_fb[g]], arrays.g_cb[g]
+        bx = Fb[0, 0] * cb[0] + Fb[0, 1] * cb[1] + Fb[0, 2] * cb[2] + Fb[0, 3]
+        by = Fb[1, 0] * cb[0] + Fb[1, 1] * cb[1] + Fb[1, 2] * cb[2] + Fb[1, 3]
+        bz = Fb[2, 0] * cb[0] + Fb[2, 1] * cb[1] + Fb[2, 2] * cb[2] + Fb[2, 3]
+        ax = Fa[0, 0] * ca[0] + Fa[0, 1] * ca[1] + Fa[0, 2] * ca[2] + Fa[0, 3] - bx
+        ay = Fa[1, 0] * ca[0] + Fa[1, 1] * ca[1] + Fa[1, 2] * ca[2] + Fa[1, 3] - by
+        az = Fa[2, 0] * ca[0] + Fa[2, 1] * ca[1] + Fa[2, 2] * ca[2] + Fa[2, 3] - bz
+        d2 = ax * ax + ay * ay + az * az
+        reach = arrays.g_ra[g] + arrays.g_rb[g] + clearance + 1e-9
+        if d2 >= reach * reach:
+            continue
+        if not _entries_hit(pair_s, pair_e, g_start[g], g_start[g + 1], bx, by, bz,
+                            arrays.g_rb[g], world_c, inv_e, s_radius, e_kind, e_params,
+                            clearance):
+            continue
+        c0, c1 = arrays.c_start[g], arrays.c_start[g + 1]
+        if c0 == c1:
+            return True
+        F2, c2 = frames[arrays.c_fb[g]], arrays.c_cb[g]
+        qx = F2[0, 0] * c2[0] + F2[0, 1] * c2[1] + F2[0, 2] * c2[2] + F2[0, 3]
+        qy = F2[1, 0] * c2[0] + F2[1, 1] * c2[1] + F2[1, 2] * c2[2] + F2[1, 3]
+        qz = F2[2, 0] * c2[0] + F2[2, 1] * c2[1] + F2[2, 2] * c2[2] + F2[2, 3]
+        if _entries_hit(arrays.c_s, arrays.c_e, c0, c1, qx, qy, qz, arrays.c_rb[g], world_c,
+                        inv_e, s_radius, e_kind, e_params, clearance):
+            return True
+    return False
+
+
+@nb.njit(cache=True, inline="always")
+def _entries_hit(pair_s, pair_e, start, end, bx, by, bz, b_radius, world_c, inv_e, s_radius,
+                 e_kind, e_params, clearance):
+    """True if an entry ``start:end`` (sphere, element) is closer than the sphere's radius
+    + ``clearance``; ``(bx, by, bz)`` and ``b_radius`` bound the entries' elements (world)."""
+    rb = b_radius + clearance + 1e-9
+    k = start
+    while k < end:
         i = pair_s[k]
-        e = pair_e[k]
         w = world_c[i]
+        dx, dy, dz = w[0] - bx, w[1] - by, w[2] - bz
+        lim = s_radius[i] + rb
+        if dx * dx + dy * dy + dz * dz >= lim * lim:  # this sphere misses every element
+            while k < end and pair_s[k] == i:
+                k += 1
+            continue
+        e = pair_e[k]
         M = inv_e[e]
         x = M[0, 0] * w[0] + M[0, 1] * w[1] + M[0, 2] * w[2] + M[0, 3]
         y = M[1, 0] * w[0] + M[1, 1] * w[1] + M[1, 2] * w[2] + M[1, 3]
         z = M[2, 0] * w[0] + M[2, 1] * w[1] + M[2, 2] * w[2] + M[2, 3]
         if local_sdf(e_kind[e], e_params[e], x, y, z) < s_radius[i] + clearance:
             return True
+        k += 1
     return False
 
 
@@ -121,6 +192,21 @@ def _batch_collides(Q, chain, arrays, out):
         out[n] = collides(frames, arrays, world_c, inv_e, 0.0)
 
 
+def _element_reach(kind: np.ndarray, params: np.ndarray) -> np.ndarray:
+    """Radius ``(E,)`` of a sphere about each element's frame origin containing it (m)."""
+    out = np.empty(len(kind))
+    for e, (k, p) in enumerate(zip(kind, params, strict=True)):
+        if k == SPHERE:
+            out[e] = p[0]
+        elif k == BOX:
+            out[e] = np.linalg.norm(p)
+        elif k == CYLINDER:
+            out[e] = np.hypot(p[0], p[1])
+        else:  # capsule
+            out[e] = p[0] + p[1]
+    return out
+
+
 class CollisionModel:
     """Self- and fixture-collision checker for a :class:`RobotModel`.
 
@@ -129,13 +215,19 @@ class CollisionModel:
     model: the robot chain.
     fixtures: shapes in the base frame (tables, walls, floor, runtime obstacles).
     margin: clearance (m) added to every covering sphere.
-    disable_default: drop pairs that already collide at the default configuration.
+    disable_default: without an SRDF, drop pairs that already collide at the default
+        configuration (with an SRDF, its ``disable_collisions`` decide alone).
+    ignore: (link, link) or (link, ``"fixture:NAME"``) pairs that are not checked.
+    mesh_spheres: at most this many covering spheres per mesh
+        (:func:`~reachgrasp.geometry.mesh_covering.mesh_covering_spheres`); 0 keeps a mesh
+        as its oriented bounding box and that box's covering spheres.
     """
 
     def __init__(self, model: RobotModel, fixtures: list[Shape] | None = None,
                  margin: float = 0.01, disable_default: bool = True,
-                 ignore: set[frozenset[str]] | None = None) -> None:
+                 ignore: set[frozenset[str]] | None = None, mesh_spheres: int = 16) -> None:
         self.model = model
+        self.mesh_spheres = int(mesh_spheres)
         self.fixtures = list(fixtures or [])
         self.ignore = set(ignore or set())
         self.margin = float(margin)
@@ -143,6 +235,26 @@ class CollisionModel:
         sp_frame, sp_centre, sp_radius, sp_owner = [], [], [], []
         for g in model.link_geometry:
             for shp in g.shapes:
+                if isinstance(shp, Mesh) and self.mesh_spheres > 0:  # spheres on both sides
+                    c, r, box_pose, box_half = shp.covering(self.mesh_spheres)
+                    pose_f = g.offset @ shp.pose
+                    cf = c @ pose_f[:3, :3].T + pose_f[:3, 3]
+                    for ck, rk, bp, bh in zip(cf, r, box_pose, box_half, strict=True):
+                        # as an element, each part of the surface takes the smaller of its
+                        # sphere and its box
+                        T = np.eye(4)
+                        T[:3, 3] = ck
+                        box = 8 * np.prod(bh) < 4 / 3 * np.pi * rk ** 3
+                        el_frame.append(g.frame)
+                        el_kind.append(BOX if box else SPHERE)
+                        el_params.append(bh.copy() if box else np.array([rk, 0.0, 0.0]))
+                        el_pose.append(pose_f @ bp if box else T)
+                        el_owner.append(g.link)
+                    sp_frame += [g.frame] * len(c)
+                    sp_centre.append(cf)
+                    sp_radius.append(r + self.margin)
+                    sp_owner += [g.link] * len(c)
+                    continue
                 kind, prm, pose = primitive_of(shp)
                 pose_f = g.offset @ pose
                 el_frame.append(g.frame)
@@ -174,9 +286,10 @@ class CollisionModel:
         self.link_pairs = self._candidate_pairs()
         self._build_pairs()
         self.default_disabled: set[frozenset[str]] = set()
-        if disable_default:
+        if disable_default and not model.srdf_given:
             q0 = self.default_configuration()
-            hits = self.colliding_pairs(q0)
+            # a pair whose covering touches one way at the zero pose counts as touching
+            hits = self.colliding_pairs(q0, both_ways=False)
             hits = {p for p in hits if not any(n.startswith("fixture:") for n in p)}
             if hits:
                 log.info("disabling pairs in contact at the default configuration: %s",
@@ -216,7 +329,9 @@ class CollisionModel:
         e_by_owner: dict[str, list[int]] = {}
         for i, o in enumerate(self.e.owner):
             e_by_owner.setdefault(o, []).append(i)
-        ps, pe, pair_id = [], [], []
+        meshy = {g.link for g in self.model.link_geometry
+                 if self.mesh_spheres > 0 and any(isinstance(x, Mesh) for x in g.shapes)}
+        ps, pe, pair_id, cs, ce, conf_id = [], [], [], [], [], []
         for k, (a, b) in enumerate(self.link_pairs):
             if b.startswith("fixture:"):
                 probe, target = a, b
@@ -228,9 +343,20 @@ class CollisionModel:
                     ps.append(i)
                     pe.append(e)
                     pair_id.append(k)
+            if not b.startswith("fixture:") and (a in meshy or b in meshy):
+                # the other way round too: both directions are conservative, so a pair
+                # collides only when both find a hit
+                for i in s_by_owner.get(target, []):
+                    for e in e_by_owner.get(probe, []):
+                        cs.append(i)
+                        ce.append(e)
+                        conf_id.append(k)
         self.pair_s = np.array(ps, dtype=np.int64)
         self.pair_e = np.array(pe, dtype=np.int64)
         self.pair_link = np.array(pair_id, dtype=np.int64)
+        self.conf_s = np.array(cs, dtype=np.int64)
+        self.conf_e = np.array(ce, dtype=np.int64)
+        self.conf_link = np.array(conf_id, dtype=np.int64)
 
     # ---------------------------------------------------------------- queries
     def default_configuration(self) -> np.ndarray:
@@ -241,7 +367,57 @@ class CollisionModel:
         """This checker's arrays for :func:`collides`."""
         return CollisionArrays(self.s_frame, self.s_centre, self.s_radius, self.e.frame,
                                self.e.kind, self.e.params, self.e.pose, self.pair_s,
-                               self.pair_e)
+                               self.pair_e, *self._group_arrays())
+
+    def _group_arrays(self) -> tuple[np.ndarray, ...]:
+        key = (id(self.pair_link), len(self.pair_link))
+        if getattr(self, "_garr_key", None) != key:
+            self._garr = self._groups()
+            self._garr_key = key
+        return self._garr
+
+    def _groups(self) -> tuple[np.ndarray, ...]:
+        """Runs of equal ``pair_link`` and their two bounding spheres (see
+        :class:`CollisionArrays`)."""
+        pl = self.pair_link
+        cut = np.flatnonzero(np.diff(pl)) + 1 if len(pl) else np.zeros(0, np.int64)
+        start = np.concatenate([[0], cut, [len(pl)]]).astype(np.int64) if len(pl) \
+            else np.zeros(1, np.int64)
+        G = len(start) - 1
+        fa, fb = np.zeros(G, np.int64), np.zeros(G, np.int64)
+        ca, cb = np.zeros((G, 3)), np.zeros((G, 3))
+        ra, rb = np.zeros(G), np.zeros(G)
+        reach = _element_reach(self.e.kind, self.e.params)
+        for g in range(G):
+            si = np.unique(self.pair_s[start[g]:start[g + 1]])
+            ei = np.unique(self.pair_e[start[g]:start[g + 1]])
+            fa[g], fb[g] = self.s_frame[si[0]], self.e.frame[ei[0]]
+            ca[g] = self.s_centre[si].mean(axis=0)
+            ra[g] = (np.linalg.norm(self.s_centre[si] - ca[g], axis=1) + self.s_radius[si]).max()
+            t = self.e.pose[ei, :3, 3]
+            cb[g] = t.mean(axis=0)
+            rb[g] = (np.linalg.norm(t - cb[g], axis=1) + reach[ei]).max()
+        # the other direction's entries of each group's link pair
+        conf_link = getattr(self, "conf_link", np.zeros(0, np.int64))
+        c_s = getattr(self, "conf_s", np.zeros(0, np.int64))
+        c_e = getattr(self, "conf_e", np.zeros(0, np.int64))
+        c_start = np.zeros(G + 1, np.int64)
+        c_fb, c_cb, c_rb = np.zeros(G, np.int64), np.zeros((G, 3)), np.zeros(G)
+        order_s, order_e = [], []
+        for g in range(G):
+            ks = np.flatnonzero(conf_link == pl[start[g]]) if len(pl) else np.zeros(0, int)
+            order_s.append(c_s[ks])
+            order_e.append(c_e[ks])
+            c_start[g + 1] = c_start[g] + len(ks)
+            if len(ks):
+                ei = np.unique(c_e[ks])
+                c_fb[g] = self.e.frame[ei[0]]
+                t = self.e.pose[ei, :3, 3]
+                c_cb[g] = t.mean(axis=0)
+                c_rb[g] = (np.linalg.norm(t - c_cb[g], axis=1) + reach[ei]).max()
+        cs = np.concatenate(order_s).astype(np.int64) if G else np.zeros(0, np.int64)
+        ce = np.concatenate(order_e).astype(np.int64) if G else np.zeros(0, np.int64)
+        return start, fa, ca, ra, fb, cb, rb, cs, ce, c_start, c_fb, c_cb, c_rb
 
     def in_collision(self, q) -> np.ndarray | bool:
         """Boolean ``(N,)`` (or scalar for one configuration): any checked pair collides."""
@@ -250,8 +426,11 @@ class CollisionModel:
         _batch_collides(Q, chain_arrays(self.model), self.arrays(), out)
         return bool(out[0]) if single else out
 
-    def colliding_pairs(self, q) -> set[frozenset[str]]:
-        """Names of the link pairs that collide for one configuration (slow path, diagnostics)."""
+    def colliding_pairs(self, q, both_ways: bool = True) -> set[frozenset[str]]:
+        """Names of the link pairs that collide for one configuration (slow path, diagnostics).
+
+        ``both_ways=False``: a pair that holds both directions counts on its first one alone
+        (the zero-pose rule's looser reading of "touching")."""
         from reachgrasp.robots.kinematics import frame_poses
 
         Q, _ = configurations(self.model, q)
@@ -259,14 +438,24 @@ class CollisionModel:
         wc = np.einsum("sij,sj->si", F[self.s_frame][:, :3, :3], self.s_centre) \
             + F[self.s_frame][:, :3, 3]
         P = F[self.e.frame] @ self.e.pose
-        hits = set()
-        for k in range(len(self.pair_s)):
-            i, e = self.pair_s[k], self.pair_e[k]
-            p = np.linalg.solve(P[e], np.append(wc[i], 1.0))[:3]
-            d = local_sdf(int(self.e.kind[e]), self.e.params[e], p[0], p[1], p[2])
-            if d < self.s_radius[i]:
-                hits.add(frozenset(self.link_pairs[self.pair_link[k]]))
-        return hits
+
+        def hit_ids(ps, pe, link):
+            out = set()
+            for k in range(len(ps)):
+                i, e = ps[k], pe[k]
+                p = np.linalg.solve(P[e], np.append(wc[i], 1.0))[:3]
+                if local_sdf(int(self.e.kind[e]), self.e.params[e], p[0], p[1], p[2]) \
+                        < self.s_radius[i]:
+                    out.add(int(link[k]))
+            return out
+
+        one_way = hit_ids(self.pair_s, self.pair_e, self.pair_link)
+        if not both_ways:
+            return {frozenset(self.link_pairs[k]) for k in one_way}
+        both = set(self.conf_link.tolist())
+        other_way = hit_ids(self.conf_s, self.conf_e, self.conf_link)
+        return {frozenset(self.link_pairs[k]) for k in one_way
+                if k not in both or k in other_way}
 
     def with_fixtures(self, extra: list[Shape], margin: float | None = None,
                       ignore: set[frozenset[str]] | None = None) -> CollisionModel:
@@ -279,7 +468,8 @@ class CollisionModel:
         """
         if margin is not None and float(margin) != self.margin:
             return CollisionModel(self.model, self.fixtures + list(extra), margin,
-                                  ignore=self.ignore | set(ignore or set()))
+                                  ignore=self.ignore | set(ignore or set()),
+                                  mesh_spheres=self.mesh_spheres)
         new = copy.copy(self)
         new.fixtures = self.fixtures + list(extra)
         new.ignore = self.ignore | set(ignore or set())
@@ -320,6 +510,8 @@ class CollisionModel:
         sub.pair_s = np.searchsorted(s_idx, self.pair_s[keep]).astype(np.int64)
         sub.pair_e = np.searchsorted(e_idx, self.pair_e[keep]).astype(np.int64)
         sub.pair_link = self.pair_link[keep]
+        sub.conf_s = sub.conf_e = sub.conf_link = np.zeros(0, np.int64)  # fixtures: one way
+        sub._garr_key = (-1, -1)
         return sub
 
     def tip_static_pairs(self) -> tuple[np.ndarray, ...]:
