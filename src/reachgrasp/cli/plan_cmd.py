@@ -127,7 +127,7 @@ def _run_object(args: argparse.Namespace) -> int:
 
 def _run_scene(args: argparse.Namespace) -> int:
     from reachgrasp.grasping.energies import canonical_name
-    from reachgrasp.workspace.planning import USEFUL_CONFIG, plan_scene
+    from reachgrasp.workspace.planning import plan_scene, selection_defaults
     from reachgrasp.workspace.prepare import prepare
     from reachgrasp.workspace.scene import load_scene
 
@@ -140,7 +140,7 @@ def _run_scene(args: argparse.Namespace) -> int:
         raise InputError(f"scene '{scene.name}' uses hand '{scene.hand}', not '{args.hand}'")
     energy = canonical_name("reachability" if args.energy is None else args.energy)
     ps = prepare(scene, arm_rule=not args.no_arm_rule)
-    cfg = planner_config(args, USEFUL_CONFIG if args.select == "useful" else None)
+    cfg = planner_config(args, selection_defaults(args.select))
     res = plan_scene(ps, energy=energy, embed=not args.no_embed, config=cfg,
                      select=args.select)
     executed = _execute(args, ps, res)

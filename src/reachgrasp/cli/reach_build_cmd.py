@@ -96,7 +96,7 @@ def cmd_build(args) -> int:
         raise InputError("--address needs --executor ray")
     robot = load_robot(args.robot, tip=args.tip, base=args.base, srdf=args.srdf)
     spec = robot_grid(robot, args.grid, bounds=args.bounds, step=args.step, angles=args.angles)
-    spec = spec.bind(spec.frame or robot.model.base, spec.link or robot.model.tip)
+    spec = spec.bind_default(robot.model.base, robot.model.tip)
     if args.save_grid:
         save_grid(spec, args.save_grid)
     chunks = out.with_name(out.name + ".chunks")

@@ -124,22 +124,14 @@ def load_maps(scenes: Iterable[str], progress: bool = True) -> dict[tuple[str, s
                                                                      ReachabilityMap]:
     """The reachability maps of ``scenes`` (presets from the cache, built there if missing;
     ``.reach`` files loaded and checked against the scene's robot), keyed by (robot, map)."""
-    from reachgrasp.reachability.cache import cached_map
-    from reachgrasp.reachability.storage import load
-    from reachgrasp.robots.registry import load_robot
+    from reachgrasp.workspace import resources
 
     out: dict[tuple[str, str], ReachabilityMap] = {}
     for name in dict.fromkeys(scenes):
         sc = load_scene(name)
         key = _map_key(sc)
-        if key in out:
-            continue
-        if sc.reachability.endswith(".reach"):
-            robot = load_robot(sc.robot)
-            out[key] = load(sc.reachability, expect_model_hash=robot.model.model_hash,
-                            expect_robot=robot.name)
-        else:
-            out[key] = cached_map(sc.robot, sc.reachability or None, progress=progress)
+        if key not in out:
+            out[key] = resources.reach_map(sc.robot, sc.reachability, progress=progress)
     return out
 
 

@@ -318,8 +318,7 @@ def build_map(robot: Robot, spec: GridSpec, *, seed: int = 0, workers: int | Non
     if alternatives < 0:
         raise InputError(f"alternatives must not be negative, got {alternatives}")
     model = robot.model
-    if not spec.is_bound:  # a preset (bounds and steps only): this robot's frames
-        spec = spec.bind(spec.frame or model.base, spec.link or model.tip)
+    spec = spec.bind_default(model.base, model.tip)  # a preset: this robot's frames
     if spec.link != model.tip or spec.frame != model.base:
         raise InputError(f"grid is for link '{spec.link}' in frame '{spec.frame}' but the robot "
                          f"model is {model.base} -> {model.tip}")

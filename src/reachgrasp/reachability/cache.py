@@ -91,7 +91,7 @@ def cached_map(robot: str | Robot, grid: str | dict | GridSpec | None = None,
                 rmap = cached(old)
             except FileFormatError:
                 rmap = None
-            bound = spec.bind(spec.frame or rob.model.base, spec.link or rob.model.tip)
+            bound = spec.bind_default(rob.model.base, rob.model.tip)
             if rmap is not None and rmap.build.get("key") == build_key(rob, bound, 0,
                                                                        BUILD_IK_SETTINGS):
                 rmap = with_alternatives(rmap, rob)

@@ -95,6 +95,11 @@ class GridSpec:
 
         return replace(self, frame=frame, link=link)
 
+    def bind_default(self, frame: str, link: str) -> GridSpec:
+        """This grid, with ``frame`` and ``link`` filling whichever of the two it leaves
+        empty (a preset gets the robot's frames; a bound grid stays as it is)."""
+        return self.bind(self.frame or frame, self.link or link)
+
     def unbound(self) -> GridSpec:
         """Bounds and steps only (frame and link cleared)."""
         return self.bind("", "")

@@ -43,7 +43,7 @@ import numpy as np
 from reachgrasp.errors import InputError
 from reachgrasp.grasping.planner import PlannerConfig
 from reachgrasp.transforms import check_finite, pose_from_xyz_rpy
-from reachgrasp.workspace.planning import SELECTIONS, USEFUL_CONFIG
+from reachgrasp.workspace.planning import SELECTIONS, selection_defaults
 
 __all__ = ["PlanRequest", "RankRequest", "SceneRequest", "parse_plan", "parse_rank",
            "parse_scene", "parse_pose"]
@@ -121,7 +121,7 @@ def parse_plan(body) -> PlanRequest:
     if select not in SELECTIONS:
         raise InputError(f"'select' must be one of {', '.join(SELECTIONS)}, got {select!r}")
     # restarts / approach_retry left out (or null) take the selection's defaults
-    base = PlannerConfig(**(USEFUL_CONFIG if select == "useful" else {}))
+    base = PlannerConfig(**selection_defaults(select))
     restarts = base.restarts if b.get("restarts") is None else _int(b, "restarts", 1, 0, 20)
     retry = (base.approach_retry if b.get("approach_retry") is None
              else _bool(b, "approach_retry", False))

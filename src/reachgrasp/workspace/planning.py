@@ -39,11 +39,20 @@ from reachgrasp.workspace.prepare import PreparedScene
 from reachgrasp.workspace.results import ScenePlanResult
 from reachgrasp.workspace.verify import check_grasps, verify
 
-__all__ = ["plan_scene", "SELECTIONS", "USEFUL_CONFIG", "USEFUL_OFFSET", "TruthCheck"]
+__all__ = ["plan_scene", "SELECTIONS", "USEFUL_CONFIG", "USEFUL_OFFSET", "TruthCheck",
+           "selection_defaults"]
 
 SELECTIONS = ("useful", "energy", "verified")
 #: planner settings of the ``useful`` selection when no ``config`` is given
 USEFUL_CONFIG: dict[str, Any] = {"approach_retry": True, "restarts": 3}
+
+
+def selection_defaults(select: str) -> dict[str, Any]:
+    """Planner settings a selection uses where none are given (:data:`USEFUL_CONFIG` for
+    ``"useful"``; PlannerConfig's own defaults otherwise)."""
+    return dict(USEFUL_CONFIG) if select == "useful" else {}
+
+
 #: the reachability energy's SDF offset in the ``useful`` selection (the paper's energy)
 USEFUL_OFFSET = 0.0
 
@@ -110,7 +119,7 @@ def plan_scene(ps: PreparedScene, energy: str | Energy = "reachability", embed: 
     shapes = list(ps.robot.fixtures) + ps.scene.world_shapes()
     obstacles = [dataclasses.replace(s, pose=Tinv @ s.pose) for s in shapes]
     if config is None:
-        config = PlannerConfig(**(USEFUL_CONFIG if select == "useful" else {}))
+        config = PlannerConfig(**selection_defaults(select))
     cfg = config
     if steps is not None:
         cfg = dataclasses.replace(cfg, steps=int(steps))

@@ -51,7 +51,7 @@ def robot(name: str) -> Robot:
     return _get(("robot", name), make)
 
 
-def reach_map(robot_name: str, reachability: str) -> ReachabilityMap:
+def reach_map(robot_name: str, reachability: str, progress: bool = True) -> ReachabilityMap:
     """The map of a scene's ``reachability`` entry: a ``.reach`` path, a grid preset or grid
     file, or empty (the robot's default grid), from the map cache."""
     r = robot(robot_name)
@@ -64,7 +64,7 @@ def reach_map(robot_name: str, reachability: str) -> ReachabilityMap:
         m = _get(key, lambda: load(reachability))
     else:
         m = _get(("map", robot_name, reachability),
-                 lambda: cached_map(r, reachability or None))
+                 lambda: cached_map(r, reachability or None, progress=progress))
     if m.robot != r.name or m.model_hash != r.model.model_hash:
         raise FileFormatError(f"reachability file {reachability} was built for robot "
                               f"'{m.robot}' (model {m.model_hash[:12]}), not for the "
