@@ -106,3 +106,27 @@ def test_the_hand_can_approach_open_or_at_its_pregrasp_opening():
                           params=load_params(arm={"approach_opening": "open"}))
     assert np.array_equal(as_planned._approach_dofs(pre), pre)
     assert np.array_equal(opened._approach_dofs(pre), [0.3, 0.0, 0.0, 0.0])  # spread kept
+
+
+def test_a_hand_that_approached_open_preshapes_before_closing():
+    """Given the opening the path was planned with, the hand holds it along the path, then
+    moves to the grasp's pre-grasp DOFs in ``arm.preshape_s`` and closes from there."""
+    robot = load_robot("staubli_barrett")
+    grasp = {"pose_object": frame([0, 0, -1], [0, 1, 0], [-0.0425, 0, 0.12]),
+             "dofs": [0, 0.5, 0.5, 0.5]}
+    T_obj = pose_from_xyz_rpy([0.5, 0.0, 0.0], [0, 0, 0])
+    ex = ArmExecution(robot, "barrett", CYLINDER, T_obj, "bh_palm_face")
+    q = grasp_configuration(robot, "bh_palm_face", T_obj @ grasp["pose_object"], [])
+    path = ex.straight_approach(q)
+    r = ex.run(path, grasp, approach_dofs=[0, 0, 0, 0])
+    names = [p.name for p in r.phases]
+    assert names == ["rest", "approach", "settle", "preshape", "close", "squeeze", "lift",
+                     "hold"]
+    assert r.phase("preshape").seconds == pytest.approx(ex.params.arm.preshape_s, abs=0.004)
+    assert r.phase("approach").hand_links_in_contact == ()
+    assert r.success
+    # approached at the pre-grasp opening itself: nothing to preshape
+    same = ex.run(path, grasp, approach_dofs=grasp["dofs"])
+    assert "preshape" not in [p.name for p in same.phases]
+    with pytest.raises(ReachgraspError, match="4 finite values"):
+        ex.run(path, grasp, approach_dofs=[0, 0])

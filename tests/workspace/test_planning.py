@@ -98,3 +98,39 @@ def test_useful_selection_checks_candidates_inside_the_planner(prepared):
     d = res.to_dict()
     assert d["first_useful_rank"] == 1 and d["selection"] == "useful"
     assert {g["closing"] for g in d["grasps"]} <= {"annealed", "approach", "open-approach"}
+
+
+def test_an_acceptance_test_reorders_the_useful_selection(prepared):
+    """``accept`` runs on the IK-reached candidates with their configurations; a grasp it
+    rejects is no longer one of the planner's good grasps and comes after the accepted
+    ones, while the truth IK (``checks``) is unchanged."""
+    asked: list[tuple[object, np.ndarray]] = []
+
+    answers: dict[int, bool] = {}
+
+    def accept(grasps, q):  # every second grasp asked about
+        asked.extend(zip(grasps, q, strict=True))
+        out = [(len(answers) + i) % 2 == 0 for i in range(len(grasps))]
+        answers.update((id(g), a) for g, a in zip(grasps, out, strict=True))
+        return out
+
+    res = plan_scene(prepared, steps=1500, seed=4, accept=accept)
+    assert len(set(answers.values())) == 2  # both answers were given
+    model = prepared.robot.model
+    for g, q in asked:  # only IK-reached candidates, each with the configuration reaching it
+        F = forward_kinematics(model, q)
+        T = g.pose_world @ prepared.hand_to_link
+        assert np.linalg.norm(F[:3, 3] - T[:3, 3]) <= 1e-3
+    good = [u and answers.get(id(g), False) for u, g in zip(res.useful, res.grasps,
+                                                            strict=True)]
+    assert good == sorted(good, reverse=True)
+    # the truth IK is reported as it is: a rejected grasp can still be IK-reachable
+    assert len(res.checks) == len(res.grasps)
+    assert all(c.ik_reachable for u, c in zip(res.useful, res.checks, strict=True) if u)
+
+
+def test_an_acceptance_test_needs_the_useful_selection(prepared):
+    from reachgrasp.errors import InputError
+
+    with pytest.raises(InputError, match="useful"):
+        plan_scene(prepared, steps=100, select="energy", accept=lambda g, q: [True] * len(g))

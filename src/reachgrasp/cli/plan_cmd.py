@@ -66,7 +66,8 @@ def _add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--execute", action="store_true",
                    help="with --scene: then try the grasps in order with the motion planner "
                         "and lift the first valid one (as 'reachgrasp execute'); the output "
-                        "gains 'execution'")
+                        "gains 'execution'. With the useful selection, a grasp then also needs "
+                        "a clear pre-grasp and straight approach to count as useful")
     from reachgrasp.cli.execute_cmd import add_execution_arguments
 
     add_execution_arguments(p)
@@ -141,9 +142,17 @@ def _run_scene(args: argparse.Namespace) -> int:
     energy = canonical_name("reachability" if args.energy is None else args.energy)
     ps = prepare(scene, arm_rule=not args.no_arm_rule)
     cfg = planner_config(args, selection_defaults(args.select))
+    picker = accept = None
+    if args.execute:
+        from reachgrasp.cli.execute_cmd import execution_config
+        from reachgrasp.evaluation.execution import Picker
+        from reachgrasp.motion.precheck import ApproachCheck
+
+        picker = Picker(ps, execution_config(args))
+        accept = ApproachCheck(picker.motion) if args.select == "useful" else None
     res = plan_scene(ps, energy=energy, embed=not args.no_embed, config=cfg,
-                     select=args.select)
-    executed = _execute(args, ps, res)
+                     select=args.select, accept=accept)
+    executed = _execute(args, res, picker)
     _plot(args, f"{scene.name} ({energy})", res.plan)
     if not args.quiet:
         n = len(res.grasps)
@@ -161,15 +170,15 @@ def _run_scene(args: argparse.Namespace) -> int:
     return 0
 
 
-def _execute(args: argparse.Namespace, ps, res):
-    """Write the grasps (with ``execution`` when ``--execute``); the execution result."""
-    if not args.execute:
+def _execute(args: argparse.Namespace, res, picker):
+    """Write the grasps (with ``execution`` when ``--execute``, run by ``picker``); the
+    execution result."""
+    if picker is None:
         res.write_json(args.output)
         return None
-    from reachgrasp.cli.execute_cmd import execute
     from reachgrasp.grasping.results import write_json_atomic
 
-    ex = execute(ps, res, args)
+    ex = picker.run(res)
     write_json_atomic(args.output, {**res.to_dict(), "execution": ex.to_dict()})
     return ex
 

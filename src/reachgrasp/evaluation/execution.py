@@ -13,7 +13,8 @@ stops after motion planning.
     res.write_json("run.json")
 
 At level (b) the hand approaches at the opening the motion planner checked the path with
-(``MotionPlan.hand_dofs``) and closes from there. Bad input (grasps planned for another
+(``MotionPlan.hand_dofs``), preshapes there to the grasp's pre-grasp DOFs and closes from
+them, as at level (a). Bad input (grasps planned for another
 scene, robot or hand; a grasps.json grasp without ``q``; a start configuration in collision)
 raises a one-line :class:`~reachgrasp.errors.ReachgraspError` before anything is tried; an
 attempt that runs out of time is a failed attempt. Frames: robot base frame; metres,
@@ -26,8 +27,6 @@ import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-
-import numpy as np
 
 from reachgrasp.errors import InputError
 from reachgrasp.grasping.results import write_json_atomic
@@ -215,8 +214,7 @@ class Picker:
         test = self.lift_test(level)
         if level == "hand":
             return test.run(spec)  # type: ignore[attr-defined]
-        dofs = spec.start_dofs if plan.hand_dofs is None else np.asarray(plan.hand_dofs)
-        return test.run(plan.path, GraspSpec(spec.pose_object, dofs))  # type: ignore[attr-defined]
+        return test.run(plan.path, spec, plan.hand_dofs)  # type: ignore[attr-defined]
 
     def run(self, grasps, lift: str | None = None) -> ExecutionResult:
         """Try ``grasps`` in order (a ScenePlanResult, a grasps.json mapping or a list of its

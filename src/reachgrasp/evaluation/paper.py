@@ -30,6 +30,7 @@ from reachgrasp.errors import InputError
 from reachgrasp.evaluation.picks import PickRow, PickRunner, PickTask
 from reachgrasp.evaluation.sweep import (
     FIG4_METHODS,
+    METHODS,
     Method,
     SweepRow,
     load_maps,
@@ -65,17 +66,17 @@ PAPER: dict = {
 
 
 def method(label: str) -> Method:
-    """A method of :data:`FIG4_METHODS` by label."""
-    for m in FIG4_METHODS:
+    """A method of :data:`~reachgrasp.evaluation.sweep.METHODS` by label."""
+    for m in METHODS:
         if m.label == label:
             return m
     raise InputError(f"unknown method '{label}' (known: "
-                     f"{', '.join(m.label for m in FIG4_METHODS)})")
+                     f"{', '.join(m.label for m in METHODS)})")
 
 
 #: Our label of the paper's method in sections V-B and Tables II/III.
 PAPER_NAME = {"SA-C&P": "SA-C&P", "SA-Ours+obstacles": "SA-Ours",
-              "SA-Ours+obst useful": "SA-Ours"}
+              "SA-Ours+obst useful": "SA-Ours", "SA-Ours+obst pickable": "SA-Ours"}
 
 
 @dataclass(frozen=True)
@@ -91,10 +92,10 @@ class PaperConfig:
     fig4_methods: tuple[str, ...] = tuple(m.label for m in FIG4_METHODS)
     vb_scenes: int = 36
     vb_steps: int = 10000
-    vb_methods: tuple[str, ...] = ("SA-C&P", "SA-Ours+obstacles", "SA-Ours+obst useful")
+    vb_methods: tuple[str, ...] = ("SA-C&P", "SA-Ours+obstacles", "SA-Ours+obst pickable")
     crowded_runs: tuple[tuple[str, int], ...] = (
         ("SA-Ours+obstacles", 10000), ("SA-C&P", 10000), ("SA-C&P", 40000),
-        ("SA-Ours+obst useful", 10000))
+        ("SA-Ours+obst pickable", 10000))
     crowded_trials: tuple[tuple[str, int], ...] = (("fetch", 3), ("staubli_barrett", 5))
     time_limit: float = 1.0
     seed: int = 0

@@ -111,7 +111,8 @@ class PickRunner(SweepRunner):
         picker = self.picker(task.scene, limit)
         ps, m = picker.ps, task.method
         res = plan_scene(ps, energy=m.energy, embed=m.embed, steps=task.steps, seed=task.seed,
-                         select=m.select, config=m.config(task.config))
+                         select=m.select, config=m.config(task.config),
+                         accept=self.acceptance(task, picker.motion))
         run = picker.run(res, lift="hand")
         v = run.valid
         arm = None

@@ -34,21 +34,24 @@ from reachgrasp.workspace.planning import USEFUL_CONFIG, plan_scene
 from reachgrasp.workspace.prepare import PreparedScene, prepare
 from reachgrasp.workspace.scene import load_scene
 
-__all__ = ["Method", "FIG4_METHODS", "SweepTask", "SweepRow", "SweepRunner", "load_maps",
-           "sweep_tasks", "scene_groups", "run_sweep"]
+__all__ = ["Method", "FIG4_METHODS", "PICK_METHOD", "METHODS", "SweepTask", "SweepRow",
+           "SweepRunner", "load_maps", "sweep_tasks", "scene_groups", "run_sweep"]
 
 
 @dataclass(frozen=True)
 class Method:
     """A planning method: energy name, whether the scene is embedded in the map, selection,
-    and planner settings of its own (``(name, value)`` pairs over the task's configuration;
-    empty: the task's configuration as it is)."""
+    planner settings of its own (``(name, value)`` pairs over the task's configuration;
+    empty: the task's configuration as it is) and ``approach``: the useful selection also
+    demands a clear pre-grasp and straight approach in the motion planner's collision model
+    (:class:`~reachgrasp.motion.precheck.ApproachCheck`)."""
 
     label: str
     energy: str
     embed: bool
     select: str = "energy"
     settings: tuple[tuple[str, Any], ...] = ()
+    approach: bool = False
 
     def config(self, base: PlannerConfig | None) -> PlannerConfig | None:
         """The planner configuration of a run: ``base`` with this method's settings."""
@@ -65,6 +68,14 @@ FIG4_METHODS = (Method("SA-C&P", "contact_potential", True),
                 Method("SA-Ours+obst+IK-select", "reachability", True, "verified"),
                 Method("SA-Ours+obst useful", "reachability", True, "useful",
                        tuple(USEFUL_CONFIG.items())))
+
+#: reachgrasp's default for picking: the useful selection whose grasps also have a clear
+#: pre-grasp and straight approach (what a plan attempt checks before its transit stage)
+PICK_METHOD = Method("SA-Ours+obst pickable", "reachability", True, "useful",
+                     tuple(USEFUL_CONFIG.items()), approach=True)
+
+#: every method a study can name
+METHODS = (*FIG4_METHODS, PICK_METHOD)
 
 
 @dataclass(frozen=True)
@@ -142,9 +153,30 @@ class SweepRunner:
         self.maps = maps
         self.keep = keep
         self._prepared: OrderedDict[str, PreparedScene] = OrderedDict()
+        self._motion: dict[int, Any] = {}  # id(prepared scene) -> its MotionScene
 
     def __getstate__(self):
-        return {**self.__dict__, "_prepared": OrderedDict()}
+        return {**self.__dict__, "_prepared": OrderedDict(), "_motion": {}}
+
+    def motion_scene(self, scene: str):
+        """The motion planner's models of the prepared scene (built once while it is kept)."""
+        from reachgrasp.motion import motion_scene
+
+        ps = self.prepared(scene)
+        kept = {id(p) for p in self._prepared.values()}
+        self._motion = {k: v for k, v in self._motion.items() if k in kept}
+        if id(ps) not in self._motion:
+            self._motion[id(ps)] = motion_scene(ps)
+        return self._motion[id(ps)]
+
+    def acceptance(self, task: SweepTask, ms=None):
+        """The method's acceptance test of the task (None: the useful selection alone);
+        ``ms``: the motion scene to check approaches in (default: :meth:`motion_scene`)."""
+        if not task.method.approach:
+            return None
+        from reachgrasp.motion.precheck import ApproachCheck
+
+        return ApproachCheck(ms if ms is not None else self.motion_scene(task.scene))
 
     def prepared(self, scene: str) -> PreparedScene:
         """The prepared scene (kept for the next ``keep`` distinct scenes)."""
@@ -166,7 +198,8 @@ class SweepRunner:
         ps = self.prepared(task.scene)
         m = task.method
         res = plan_scene(ps, energy=m.energy, embed=m.embed, steps=task.steps, seed=task.seed,
-                         select=m.select, config=m.config(task.config))
+                         select=m.select, config=m.config(task.config),
+                         accept=self.acceptance(task))
         ik = [bool(c.ik_reachable) for c in res.checks]
         fc = [bool(g.force_closure) for g in res.grasps]
         return SweepRow(robot=ps.scene.robot, scene=task.scene, method=m.label,

@@ -37,7 +37,7 @@ from reachgrasp.motion.results import MotionPlan, Outcome, PlanAttempts, path_le
 from reachgrasp.motion.rrt import connect, straight
 from reachgrasp.transforms import invert
 
-__all__ = ["plan_grasp", "plan_attempts"]
+__all__ = ["plan_grasp", "plan_attempts", "approach_clear"]
 
 
 def _seed(cfg: MotionConfig, index: int) -> int:
@@ -151,6 +151,21 @@ def _goals(ms: MotionScene, target: GraspTarget, seed: int) -> _Goals:
         if out.clear:
             break
     return out
+
+
+def approach_clear(ms: MotionScene, target: GraspTarget) -> tuple[bool, str]:
+    """Stages 0-2 of an attempt alone (no transit planning): whether some collision-free
+    pre-grasp configuration has a clear straight approach to ``target``, with the attempt's
+    own seed, and the reason when none has. (True, "") when the attempt would go on to the
+    transit stage."""
+    g = _goals(ms, target, _seed(ms.config, target.index))
+    if g.clear:
+        return True, ""
+    if g.hand_blocked is not None:
+        return False, g.reason
+    if not g.found:
+        return False, "no collision-free arm configuration reaches the pre-grasp"
+    return False, g.reason or "no clear straight approach"
 
 
 def plan_grasp(ms: MotionScene, target: GraspTarget) -> MotionPlan:

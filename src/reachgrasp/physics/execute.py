@@ -207,8 +207,13 @@ class ArmExecution:
                                                         max(1, a.lift_waypoints))
         return self._lift_cache[key]
 
-    def run(self, path, grasp) -> LiftResult:
-        """Follow ``path`` (configurations, start to grasp), close, lift, hold."""
+    def run(self, path, grasp, approach_dofs=None) -> LiftResult:
+        """Follow ``path`` (configurations, start to grasp), close, lift, hold.
+
+        ``approach_dofs``: the hand DOFs along the path (e.g. the opening a motion plan was
+        checked with, ``MotionPlan.hand_dofs``); the hand then preshapes to the grasp's
+        pre-grasp DOFs at the grasp in ``arm.preshape_s`` and closes from there. Default:
+        ``arm.approach_opening`` and no preshape."""
         model = self.robot.model
         spec = grasp_spec(grasp, self.hand)
         # continuous joints have no limits (their URDF bounds are only the sampling range)
@@ -220,7 +225,12 @@ class ArmExecution:
         mj.mj_resetData(rig.model, d)
         self._set_arm(d, P[0])
         d.ctrl[self._act] = P[0]
-        start = self._approach_dofs(spec.start_dofs)
+        if approach_dofs is None:
+            start = self._approach_dofs(spec.start_dofs)
+        else:
+            start = np.asarray(approach_dofs, float).reshape(-1)
+            if start.shape != spec.start_dofs.shape or not np.all(np.isfinite(start)):
+                raise InputError(f"approach DOFs need {spec.start_dofs.size} finite values")
         rig.set_hand_joints(start)
         rig.hand_ctrl(start)
         rig.set_object_pose(self.object_pose)
@@ -248,6 +258,16 @@ class ArmExecution:
         T_act = rig.hand_pose()
         pose_err = float(np.linalg.norm(T_act[:3, 3] - T_goal[:3, 3]))
         rot_err = float(rotation_angle(T_act[:3, :3], T_goal[:3, :3]))
+        if approach_dofs is not None and a.preshape_s > 0 and \
+                not np.allclose(start, spec.start_dofs):
+            shape_from, shape_to = start.copy(), np.asarray(spec.start_dofs, float)
+
+            def preshape(s: float) -> None:
+                rig.hand_ctrl(shape_from + (shape_to - shape_from) * s)
+
+            rig.run(a.preshape_s, preshape)
+            log.end("preshape")
+            start = shape_to
         Q, lift_err = self._lift_path(P[-1])
         n = len(Q) - 1
 

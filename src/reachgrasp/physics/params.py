@@ -104,6 +104,7 @@ class ArmParams:
     max_joint_speed: float = 1.0
     approach_opening: str = "pregrasp"
     settle_s: float = 0.4
+    preshape_s: float = 0.3
     lift_waypoints: int = 10
 
 
@@ -257,6 +258,8 @@ def _validate(p: PhysicsParams) -> PhysicsParams:
     if p.object.mass_kg is not None:
         positive("object.mass_kg", p.object.mass_kg)
     positive("arm.max_joint_speed", p.arm.max_joint_speed)
+    if not p.arm.preshape_s >= 0:
+        raise InputError("physics parameters: 'arm.preshape_s' must not be negative")
     if p.arm.approach_opening not in ("pregrasp", "open"):
         raise InputError("physics parameters: arm.approach_opening must be pregrasp or open")
     for kind in ("prismatic", "revolute"):

@@ -104,6 +104,9 @@ arm:
                            # DOFs, as the motion planner checks them) or open (closing DOFs
                            # at their open limits; closing then starts from there)
   settle_s: 0.4            # s at the grasp configuration before closing
+  preshape_s: 0.3          # s to bring the hand from the opening it approached with (a
+                           # motion plan's) to the grasp's pre-grasp DOFs before closing,
+                           # so that it closes as at level (a); 0: close from the opening
   lift_waypoints: 10       # IK waypoints of the Cartesian lift
 
 # --- test protocol -------------------------------------------------------------------------

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -40,7 +41,7 @@ from reachgrasp.workspace.results import ScenePlanResult
 from reachgrasp.workspace.verify import check_grasps, verify
 
 __all__ = ["plan_scene", "SELECTIONS", "USEFUL_CONFIG", "USEFUL_OFFSET", "TruthCheck",
-           "selection_defaults"]
+           "Acceptance", "selection_defaults"]
 
 SELECTIONS = ("useful", "energy", "verified")
 #: planner settings of the ``useful`` selection when no ``config`` is given
@@ -57,13 +58,21 @@ def selection_defaults(select: str) -> dict[str, Any]:
 USEFUL_OFFSET = 0.0
 
 
+#: ``accept(grasps, q) -> bools``: a further test of grasps the truth IK reaches, given
+#: their arm configurations ``q (n, dof)`` (e.g. :class:`reachgrasp.motion.precheck.
+#: ApproachCheck`, whether the pre-grasp and the straight approach are clear)
+Acceptance = Callable[[Sequence[Any], np.ndarray], Sequence[bool]]
+
+
 class TruthCheck:
     """The planner's verifier in a scene: collision-aware IK of each grasp's reachability
-    link pose (robot base frame) in the full scene, answers kept per grasp."""
+    link pose (robot base frame) in the full scene, then ``accept`` (if given) on the grasps
+    it reaches; answers kept per grasp (``rows`` hold the IK alone)."""
 
-    def __init__(self, ps: PreparedScene, seed: int = 0):
-        self.ps, self.seed = ps, int(seed)
+    def __init__(self, ps: PreparedScene, seed: int = 0, accept: Acceptance | None = None):
+        self.ps, self.seed, self.accept = ps, int(seed), accept
         self.rows: dict[int, tuple[bool, np.ndarray, float, float, int]] = {}
+        self.accepted: dict[int, bool] = {}  # id(grasp) -> accept's answer (IK-reached only)
         self.seconds = 0.0
 
     def link_poses(self, grasps) -> np.ndarray:
@@ -76,8 +85,15 @@ class TruthCheck:
             self.rows[id(g)] = (bool(ik.success[i]), ik.q[i].copy(),
                                 float(ik.position_error[i]), float(ik.rotation_error[i]),
                                 int(ik.attempts[i]))
+        ok = [bool(x) for x in ik.success]
+        if self.accept is not None and any(ok):
+            idx = [i for i, x in enumerate(ok) if x]
+            answers = self.accept([grasps[i] for i in idx], ik.q[idx])
+            for i, a in zip(idx, answers, strict=True):
+                self.accepted[id(grasps[i])] = bool(a)
+                ok[i] = bool(a)
         self.seconds += time.perf_counter() - t
-        return [bool(x) for x in ik.success]
+        return ok
 
     def result(self, grasps) -> IKResult:
         """The IK result of ``grasps``: kept answers, the others solved now."""
@@ -93,7 +109,7 @@ class TruthCheck:
 def plan_scene(ps: PreparedScene, energy: str | Energy = "reachability", embed: bool = True,
                config: PlannerConfig | None = None, select: str = "useful",
                energy_options: dict | None = None, steps: int | None = None,
-               seed: int | None = None) -> ScenePlanResult:
+               seed: int | None = None, accept: Acceptance | None = None) -> ScenePlanResult:
     """Plan grasps in the scene and attach the truth check to each grasp.
 
     ``config`` gives every planner setting (default: :class:`PlannerConfig`'s, with
@@ -102,9 +118,13 @@ def plan_scene(ps: PreparedScene, energy: str | Energy = "reachability", embed: 
     alias (``reachability``/SA-Ours by default, ``contact_potential``/SA-C&P) or an instance;
     the reachability energy is bound to the scene's field (embedded unless ``embed`` is
     False). ``select`` is one of :data:`SELECTIONS` (see the module docstring).
+    ``accept`` (``useful`` only): a further test of IK-reached candidates (see
+    :data:`Acceptance`); the useful grasps it rejects are returned after those it accepts.
     """
     if select not in SELECTIONS:
         raise InputError(f"unknown selection '{select}' ({', '.join(SELECTIONS)})")
+    if accept is not None and select != "useful":
+        raise InputError(f"an acceptance test needs the 'useful' selection, not '{select}'")
     opts = dict(energy_options or {})
     if isinstance(energy, str):
         if select == "useful" and canonical_name(energy) == "reachability":
@@ -129,7 +149,7 @@ def plan_scene(ps: PreparedScene, energy: str | Energy = "reachability", embed: 
     if select == "verified":
         cfg = dataclasses.replace(cfg, best_size=2 * want,
                                   candidates=max(cfg.candidates, 2 * want))
-    truth = TruthCheck(ps, seed=cfg.seed) if select == "useful" else None
+    truth = TruthCheck(ps, seed=cfg.seed, accept=accept) if select == "useful" else None
     planner = GraspPlanner(ps.loaded_hand(), ps.obj, en, obstacles=obstacles,
                            object_pose_world=ps.scene.object_pose, config=cfg,
                            scene=SceneBinding(field, ps.hand_to_link), verifier=truth)
