@@ -35,7 +35,7 @@ def test_report_files_and_tables(report):
     assert {r["scene"] for r in d["crowded"]} == {"fetch/crowded"}
     assert {(r["method"], r["steps"]) for r in d["crowded"]} == {
         ("SA-Ours+obstacles", 300), ("SA-C&P", 300), ("SA-C&P", 600),
-        ("SA-Ours+obst useful", 300)}
+        ("SA-Ours+obst pickable", 300)}
     # the paper's figures sit beside ours
     assert "(2.75)" in text and "(0.95)" in text and "(1.00)" in text
 
@@ -92,7 +92,7 @@ def test_options_shape_the_study():
                          "100", "200", "--trials", "4"]))
     assert cfg.fig4_scenes == 0 and cfg.vb_scenes == 36
     assert dict(cfg.crowded_runs) == {"SA-Ours+obstacles": 100, "SA-C&P": 200,
-                                      "SA-Ours+obst useful": 100}
+                                      "SA-Ours+obst pickable": 100}
     assert ("SA-C&P", 100) in cfg.crowded_runs and cfg.trials("fetch") == 4
     quick = _config(parse(["evaluate", "paper", "--quick", "--robots", "fetch",
                            "--studies", "fig4", "crowded"]))

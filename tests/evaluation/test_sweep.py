@@ -86,3 +86,20 @@ def test_ray_sweep_on_its_own_local_instance_equals_local_sweep(tasks, local_row
     first = [t for t in pool.tasks if t.first_in_worker]
     assert len(first) == len({t.pid for t in pool.tasks}) <= 2
     assert os.getpid() not in {t.pid for t in pool.tasks}
+
+
+def test_the_pickable_method_checks_approaches_in_one_motion_scene(scene_file):
+    """The pick method asks the approach check of a motion scene built once per prepared
+    scene; the other methods ask nothing more than the useful selection."""
+    from reachgrasp.evaluation.sweep import PICK_METHOD, SweepTask
+    from reachgrasp.motion.precheck import ApproachCheck
+
+    runner = SweepRunner(load_maps([scene_file], progress=False))
+    pick = SweepTask(scene_file, PICK_METHOD, 300, 0)
+    a, b = runner.acceptance(pick), runner.acceptance(pick)
+    assert isinstance(a, ApproachCheck) and a is not b and a.ms is b.ms
+    assert a.ms.prepared is runner.prepared(scene_file)
+    assert all(runner.acceptance(SweepTask(scene_file, m, 300, 0)) is None
+               for m in FIG4_METHODS)
+    row = runner(pick)
+    assert row.method == PICK_METHOD.label and row.n > 0

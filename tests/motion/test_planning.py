@@ -124,7 +124,11 @@ def test_a_grasp_in_the_hand_of_an_obstacle_is_rejected_by_the_margin(prepared, 
 def test_same_seed_same_path(prepared, ms, good, plan):
     again = plan_grasp(ms, good)
     np.testing.assert_array_equal(again.path, plan.path)
-    assert plan.approach_index > 1  # the transit needed RRT-Connect, not a straight line
+    # with the gripper fully open the straight transit is blocked: RRT-Connect, seeded
+    wide = motion_scene(prepared, MotionConfig(approach_openings=(1.0,)))
+    a, b = plan_grasp(wide, good), plan_grasp(wide, good)
+    assert a.success and a.approach_index > 1 and a.rrt_seconds > 0
+    np.testing.assert_array_equal(a.path, b.path)
 
 
 def _blocked_goal(ms):
@@ -183,4 +187,10 @@ def test_attempt_time_limit_is_a_failed_attempt(prepared, good):
 def test_without_hand_dofs_the_robot_hand_is_checked(prepared, ms, good, make_grasp):
     p = plan_grasp(ms, GraspTarget(0, good.pose_world))
     assert p.success and p.hand_dofs is None
-    assert plan_grasp(ms, make_grasp(dz=0.125)).hand_dofs[0] == pytest.approx(0.05)  # opened
+    # with pre-grasp DOF values the first clear opening is the grasp's own (0.04 m)
+    assert plan_grasp(ms, make_grasp(dz=0.125)).hand_dofs[0] == pytest.approx(0.04)
+
+
+def test_openings_are_tried_in_the_configured_order(prepared, make_grasp):
+    wide = motion_scene(prepared, MotionConfig(approach_openings=(1.0, 0.0)))
+    assert plan_grasp(wide, make_grasp(dz=0.125)).hand_dofs[0] == pytest.approx(0.05)  # open

@@ -30,6 +30,7 @@ from reachgrasp.grasping.energies import Energy, get_energy
 from reachgrasp.grasping.hands import Hand, load_hand
 from reachgrasp.grasping.limits import LIMITS, check_int
 from reachgrasp.grasping.objects import GraspObject, friction, load_object
+from reachgrasp.grasping.obstruction import moving_links, obstructed_links
 from reachgrasp.grasping.quality import epsilon_6d
 from reachgrasp.grasping.results import Grasp, PlanResult, PlanStats
 from reachgrasp.grasping.schedule import ANNEAL_DEFAULT, AnnealingSchedule
@@ -80,6 +81,10 @@ class PlannerConfig:
     #: and, without a verifier, still admissible (:meth:`Energy.rescore`). Without a
     #: verifier only admissible candidates are retried. Off: GraspIt's rule.
     approach_retry: bool = False
+    #: a grasp with a moving link resting on an obstacle (within ``CONTACT_TOL`` at the final
+    #: posture, :mod:`reachgrasp.grasping.obstruction`) is not good: the finger holds
+    #: nothing. Off: GraspIt's rule (only the object's contacts count).
+    clear_fingers: bool = False
 
     def __post_init__(self) -> None:
         for name in LIMITS:
@@ -115,6 +120,7 @@ class GraspPlanner:
         if table:
             obstacles.append(table_plane(self.obj))
         self.world = CollisionWorld(self.obj, obstacles)
+        self._moving = moving_links(self.hand)
         Tw = np.eye(4) if object_pose_world is None else check_finite(
             "object pose", object_pose_world)
         if Tw.shape != (4, 4):
@@ -197,7 +203,7 @@ class GraspPlanner:
     def _good(self, g: Grasp) -> bool:
         """In force closure and accepted by the verifier, or without one admissible to the
         energy (e.g. inside the map's reachable region)."""
-        if not g.force_closure:
+        if not g.force_closure or g.obstructed:
             return False
         if self.verifier is not None:
             return self._verified.get(id(g), False)
@@ -209,7 +215,8 @@ class GraspPlanner:
 
     def _verify(self, grasps: list[Grasp]) -> None:
         """Ask the verifier about the force-closure grasps not asked yet."""
-        todo = [g for g in grasps if g.force_closure and id(g) not in self._verified]
+        todo = [g for g in grasps if g.force_closure and not g.obstructed
+                and id(g) not in self._verified]
         if self.verifier is None or not todo:
             return
         for g, ok in zip(todo, self.verifier(todo), strict=True):
@@ -301,11 +308,14 @@ class GraspPlanner:
             terms = self.energy.rescore(terms, c.pose)
         if c.closing != "annealed":
             terms["approach_m"] = c.approach_m
+        blocked = (obstructed_links(self.hand, self.world, c.pose, c.joints,
+                                    moving=self._moving)
+                   if cfg.clear_fingers and c.epsilon > 0 else ())
         return Grasp(pose_object=c.pose, pose_world=self.context.object_pose_world @ c.pose,
                      pregrasp_dofs=state.dofs.copy(), dofs=c.dofs, joints=c.joints,
                      energy=float(energy), epsilon=float(c.epsilon), volume=float(c.volume),
                      contacts=c.contacts, terms=terms, closing=c.closing,
-                     surface=self.obj.surface)
+                     surface=self.obj.surface, obstructed=blocked)
 
     def _epsilon(self, contacts) -> tuple[float, float]:
         """6-D epsilon and volume of real contacts (-1, 0 without contacts)."""

@@ -30,8 +30,10 @@ class Grasp:
     ``closing``: how the hand was closed (``annealed``: where annealing left it, or a retry,
     ``approach`` / ``open-approach``, see :mod:`reachgrasp.grasping.closing`); ``surface``:
     the object surface the grasp was planned on (:data:`~reachgrasp.grasping.objects.
-    SURFACES`). ``joints`` are in the hand's joint order (``PlanResult.hand_joint_names``),
-    ``dofs`` in its DOF order; contact normals point into the object.
+    SURFACES`); ``obstructed``: moving links resting on an obstacle (checked with
+    ``PlannerConfig.clear_fingers``, :mod:`reachgrasp.grasping.obstruction`). ``joints``
+    are in the hand's joint order (``PlanResult.hand_joint_names``), ``dofs`` in its DOF
+    order; contact normals point into the object.
     """
 
     pose_object: np.ndarray
@@ -46,6 +48,7 @@ class Grasp:
     terms: dict = field(default_factory=dict)
     closing: str = "annealed"
     surface: str = ""
+    obstructed: tuple[str, ...] = ()
 
     @property
     def force_closure(self) -> bool:
@@ -64,6 +67,7 @@ class Grasp:
             "terms": {k: float(v) for k, v in self.terms.items()},
             "closing": self.closing,
             "surface": self.surface,
+            "obstructed": list(self.obstructed),
             "contacts": [c.to_dict() for c in self.contacts],
         }
 

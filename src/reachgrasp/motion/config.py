@@ -30,8 +30,10 @@ class MotionConfig:
     planner_range: float = 0.0  # RRT-Connect step (rad); 0 = OMPL's default
     simplify: bool = True
     # hand openings tried for the transit and approach, as fractions of the way from the
-    # grasp's pre-grasp DOF values (0) to fully open (1); the first with a clear approach wins
-    approach_openings: tuple[float, ...] = (1.0, 0.5, 0.0)
+    # grasp's pre-grasp DOF values (0) to fully open (1); the first with a clear approach
+    # wins. The pre-grasp posture first: the hand then closes from where the grasp planner
+    # left it, and opening at the grasp (whose finger sweep nothing checks) is not needed
+    approach_openings: tuple[float, ...] = (0.0, 0.5, 1.0)
     object_clearance: float = 0.01  # m the hand keeps from the target before the approach
     end_penetration: float = 0.005  # m the hand may reach into the target at the grasp
     hand_spacing: float = 0.004  # m between sample points on the hand's link shapes

@@ -2,8 +2,8 @@
 
 One attempt, within ``config.time_limit`` seconds:
 
-0. the hand openings to try (``approach_openings``: fully open first, then half, then the
-   grasp's own pre-grasp DOF values) are screened by the hand alone: its pose at the
+0. the hand openings to try (``approach_openings``: the grasp's own pre-grasp DOF values
+   first, then half open, then fully open) are screened by the hand alone: its pose at the
    pre-grasp, along the approach line and at the grasp does not depend on the arm, so an
    opening whose hand collides there is dropped before any IK;
 1. the pre-grasp pose and distinct collision-free IK solutions of it, first seeded by the

@@ -128,7 +128,8 @@ def parse_plan(body) -> PlanRequest:
     cfg = PlannerConfig(steps=_int(b, "steps", 10000, 1, _MAX_STEPS),
                         seed=_int(b, "seed", 0, 0, 2**31 - 1), best_size=best,
                         candidates=max(best, _int(b, "candidates", 80, 1, 4000)),
-                        restarts=restarts, approach_retry=retry)
+                        restarts=restarts, approach_retry=retry,
+                        clear_fingers=base.clear_fingers)
     energy = b.get("energy", "reachability")
     if not isinstance(energy, str):
         raise InputError("'energy' must be an energy name")
