@@ -16,7 +16,7 @@ def report(tmp_path_factory):
     rc = main(["evaluate", "paper", "--robots", "fetch", "--scenes", "1", "--steps", "300",
                "--pick-steps", "300", "--crowded-steps", "300", "600", "--trials", "1",
                "--fig4-methods", "SA-C&P", "SA-Ours+obstacles", "--no-pictures",
-               "--no-progress", "-o", str(out)])
+               "--grid", "test-coarse", "--no-progress", "-o", str(out)])
     assert rc == 0
     return out
 
@@ -38,6 +38,8 @@ def test_report_files_and_tables(report):
         ("SA-Ours+obst pickable", 300)}
     # the paper's figures sit beside ours
     assert "(2.75)" in text and "(0.95)" in text and "(1.00)" in text
+    assert "`test-coarse` (not the paper's grids)" in text and d["config"]["grid"] == \
+        "test-coarse"
 
 
 def test_rows_are_consistent(report):

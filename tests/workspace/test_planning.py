@@ -56,14 +56,24 @@ def test_an_explicit_config_wins(prepared):
                                                              strict=True)]))
 
 
-def test_the_hand_misses_the_robots_fixtures():
+def test_the_hand_misses_the_robots_fixtures(tmp_path, staubli):
     """A Staubli cell's table is a robot fixture, not a scene table: the planner's hand must
-    miss it too (no returned grasp puts a hand sample inside it)."""
-    from reachgrasp.grasping.world import hand_link_poses
-    from reachgrasp.workspace.prepare import prepare
-    from reachgrasp.workspace.scene import load_scene
+    miss it too (no returned grasp puts a hand sample inside it). The bundled scene, on a
+    small map of its own."""
+    import yaml
 
-    ps = prepare(load_scene("staubli_barrett/mustard_3"))
+    from reachgrasp.grasping.world import hand_link_poses
+    from reachgrasp.reachability.build import build_map
+    from reachgrasp.reachability.grid import preset
+    from reachgrasp.reachability.storage import save
+    from reachgrasp.workspace.prepare import prepare
+    from reachgrasp.workspace.scene import bundled_scenes, load_scene
+
+    save(build_map(staubli, preset("test-coarse"), progress=False), tmp_path / "c.reach")
+    sc = yaml.safe_load(bundled_scenes()["staubli_barrett/mustard_3"].read_text())
+    sc.update(reachability=str(tmp_path / "c.reach"), name="test/staubli_mustard")
+    (tmp_path / "scene.yaml").write_text(yaml.safe_dump(sc))
+    ps = prepare(load_scene(str(tmp_path / "scene.yaml")))
     assert ps.scene.table is None
     table = next(f for f in ps.robot.fixtures if f.name == "table")
     res = plan_scene(ps, config=PlannerConfig(steps=1500, seed=0, restarts=0))

@@ -61,6 +61,10 @@ def register(subparsers) -> None:
     q.add_argument("--time-limit", type=float, default=1.0,
                    help="seconds per motion planning attempt (default 1.0)")
     q.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
+    q.add_argument("--grid", default=None, metavar="GRID",
+                   help="a grid preset, grid file or .reach file that every scene's map comes "
+                        "from instead of its own (e.g. test-coarse for a quick check; the "
+                        "report says so); default: the scenes' paper grids")
     q.add_argument("--executor", choices=["local", "ray"], default="local",
                    help="run the tasks in this process or as Ray tasks")
     q.add_argument("--address", default=None,
@@ -79,7 +83,7 @@ def _config(args: argparse.Namespace):
     from reachgrasp.evaluation.paper import PaperConfig
 
     cfg = PaperConfig.quick_config() if args.quick else PaperConfig()
-    over: dict = {"seed": args.seed, "time_limit": args.time_limit}
+    over: dict = {"seed": args.seed, "time_limit": args.time_limit, "grid": args.grid}
     if args.robots:
         over["robots"] = tuple(dict.fromkeys(args.robots))
     if args.scenes is not None:

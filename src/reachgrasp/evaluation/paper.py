@@ -84,7 +84,9 @@ class PaperConfig:
     """What the study runs. ``*_scenes``: scenes per robot (spread over objects and poses,
     crowded scenes excluded); ``crowded_runs``: (method label, steps) of Tables II/III;
     ``crowded_trials``: trials per robot; ``time_limit``: seconds per motion planning attempt;
-    seeds are ``seed + scene index`` (Fig. 4, V-B) and ``seed + trial`` (crowded)."""
+    seeds are ``seed + scene index`` (Fig. 4, V-B) and ``seed + trial`` (crowded);
+    ``grid``: a grid preset, grid file or ``.reach`` file every scene's map comes from
+    instead of the scene's own (None: the paper's grids of the bundled scenes)."""
 
     robots: tuple[str, ...] = ROBOTS
     fig4_scenes: int = 36
@@ -100,6 +102,7 @@ class PaperConfig:
     time_limit: float = 1.0
     seed: int = 0
     quick: bool = False
+    grid: str | None = None
 
     def __post_init__(self) -> None:
         for r in self.robots:
@@ -193,7 +196,7 @@ def run_paper(cfg: PaperConfig, pool: Pool | None = None, progress: bool = True,
     out = PaperResult(cfg)
     scenes = [t.scene for t in (*fig4, *vb, *crowded)]
     t = time.perf_counter()
-    maps = load_maps(scenes, progress) if scenes else {}
+    maps = load_maps(scenes, progress, cfg.grid) if scenes else {}
     out.seconds["maps"] = time.perf_counter() - t
     stages: list[tuple[str, list, type[PickRunner] | None]] = [
         ("fig4", fig4, None), ("picks", vb, PickRunner), ("crowded", crowded, PickRunner)]

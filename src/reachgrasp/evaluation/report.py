@@ -222,6 +222,8 @@ def _markdown(res: PaperResult, s: Summary, pictures: dict[str, str], command: s
     L = [f"# reachgrasp: the paper's evaluation{' (quick)' if cfg.quick else ''}", ""]
     if command:
         L += [f"Command: `{command}`", ""]
+    if cfg.grid is not None:
+        L += [f"Every scene's map: `{cfg.grid}` (not the paper's grids).", ""]
     order = sorted(res.seconds, key=lambda k: k == "total")  # the total last
     secs = ", ".join(f"{k} {res.seconds[k]:.0f} s" for k in order)
     L += [f"Wall time: {secs}.", "",

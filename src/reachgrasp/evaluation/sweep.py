@@ -131,10 +131,13 @@ def _map_key(scene) -> tuple[str, str]:
     return scene.robot, scene.reachability
 
 
-def load_maps(scenes: Iterable[str], progress: bool = True) -> dict[tuple[str, str],
-                                                                     ReachabilityMap]:
+def load_maps(scenes: Iterable[str], progress: bool = True, grid: str | None = None
+              ) -> dict[tuple[str, str], ReachabilityMap]:
     """The reachability maps of ``scenes`` (presets from the cache, built there if missing;
-    ``.reach`` files loaded and checked against the scene's robot), keyed by (robot, map)."""
+    ``.reach`` files loaded and checked against the scene's robot), keyed by (robot, map).
+
+    ``grid``: a grid preset, grid file or ``.reach`` file every scene uses instead of its
+    own ``reachability`` entry (e.g. ``test-coarse`` for a quick check of a study)."""
     from reachgrasp.workspace import resources
 
     out: dict[tuple[str, str], ReachabilityMap] = {}
@@ -142,7 +145,8 @@ def load_maps(scenes: Iterable[str], progress: bool = True) -> dict[tuple[str, s
         sc = load_scene(name)
         key = _map_key(sc)
         if key not in out:
-            out[key] = resources.reach_map(sc.robot, sc.reachability, progress=progress)
+            out[key] = resources.reach_map(sc.robot, sc.reachability if grid is None else grid,
+                                           progress=progress)
     return out
 
 
