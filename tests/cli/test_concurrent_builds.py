@@ -1,5 +1,6 @@
-"""Concurrent builds of one map do the work once: 8 ``plan --scene`` runs on an empty preset
-cache, and two ``reach build -o`` of the same file. The rest wait and load the map.
+"""Concurrent builds of one map do the work once: 4 ``plan --scene`` runs on an empty preset
+cache, and two ``reach build -o`` of the same file. The rest wait and load the map. (The
+issue's 8 runs are ``benchmarks/hardening.py --runs 8``; 4 keep the suite's time.)
 
 To make the race certain, the test holds the map's lock itself until every process has
 reached it and says it is waiting; then it lets go.
@@ -58,11 +59,12 @@ def _strip_times(obj):
     return obj
 
 
+RUNS = 4
 PLAN = ["plan", "--scene", "scene.yaml", "--steps", "100", "--best", "2", "--candidates", "4",
         "--restarts", "0", "--no-arm-rule", "--select", "energy"]
 
 
-def test_eight_scene_plans_build_the_preset_map_once(tmp_path, monkeypatch):
+def test_concurrent_scene_plans_build_the_preset_map_once(tmp_path, monkeypatch):
     cache = tmp_path / "cache"
     cache.mkdir()
     scene = scene_dict("test-coarse")  # a grid preset: the map comes from the cache
@@ -78,7 +80,7 @@ def test_eight_scene_plans_build_the_preset_map_once(tmp_path, monkeypatch):
     monkeypatch.setenv("REACHGRASP_CACHE", str(cache))
     path = cached_map_path("fetch", "test-coarse", model_hash)
     with file_lock(path):
-        procs = [_start(PLAN + ["-o", f"g{i}.json"], env, tmp_path) for i in range(8)]
+        procs = [_start(PLAN + ["-o", f"g{i}.json"], env, tmp_path) for i in range(RUNS)]
         _wait_until_all_wait(procs, "waiting for another process building")
     results = [_finish(p) for p in procs]
     wall = time.perf_counter() - t0
@@ -89,9 +91,9 @@ def test_eight_scene_plans_build_the_preset_map_once(tmp_path, monkeypatch):
     maps = [p.name for p in cache.iterdir() if ".reach" in p.name]
     assert maps == [path.name]  # one map; no chunks or lock left behind
     outputs = [_strip_times(json.loads((tmp_path / f"g{i}.json").read_text()))
-               for i in range(8)]
+               for i in range(RUNS)]
     assert outputs[0]["grasps"] and all(o == outputs[0] for o in outputs[1:])
-    print(f"8 concurrent plan --scene on an empty cache: {wall:.1f} s wall, 1 build")
+    print(f"{RUNS} concurrent plan --scene on an empty cache: {wall:.1f} s wall, 1 build")
 
 
 def test_two_builds_of_one_output_build_once(tmp_path):
