@@ -75,3 +75,25 @@ def test_reach_build_with_robot_file_and_command_line_grid(tmp_path, panda_path,
                  "--bounds", "0.2", "0.4", "0", "0.2", "0.4", "0.6", "-o",
                  str(tmp_path / "c.reach"), "--no-progress", "--json"]) == 0
     assert "grid" in json.loads(capsys.readouterr().out)
+
+
+def test_a_ready_pose_in_collision_fails_the_check(tmp_path, panda_path, capsys):
+    """A small fixture box at the elbow of the (upright) ready pose: the check reports the
+    pair and exits 1, in text and in JSON."""
+    out = tmp_path / "panda.yaml"
+    assert main(["robots", "init", panda_path, "--base", "panda_link0", "--tip", "panda_link8",
+                 "-o", str(out)]) == 0
+    d = yaml.safe_load(out.read_text())
+    d["fixtures"] = [{"type": "box", "name": "crate", "size": [0.1, 0.1, 0.1],
+                      "xyz": [0.0, 0.0, 0.8]}]  # where the upright arm's elbow is
+    out.write_text(yaml.safe_dump(d))
+    capsys.readouterr()
+    assert main(["robots", "check", str(out), "--json"]) == 1
+    io = capsys.readouterr()
+    r = json.loads(io.out)
+    assert not r["ready"]["collision_free"]
+    assert any("fixture:crate" in p for p in r["ready"]["colliding_pairs"])
+    assert "ready pose of 'panda' is in collision" in io.err and io.err.count("\n") == 1
+    assert main(["robots", "check", str(out)]) == 1
+    io = capsys.readouterr()
+    assert "IN COLLISION" in io.out and "fixture:crate" in io.err

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -134,6 +135,7 @@ def robot_check(name_or_path: str) -> dict:
         hand["mount_xyz_rpy"] = [round(float(v), 6) for v in pose_to_xyz_rpy(spec.hand.pose)]
     q = robot.ready_configuration()
     ready_free = not bool(col.in_collision(q))
+    pairs = [] if ready_free else sorted(sorted(p) for p in col.colliding_pairs(q))
     grid = robot_grid(robot)
     fixtures = [f.name for f in robot.fixtures]
     return {
@@ -153,7 +155,7 @@ def robot_check(name_or_path: str) -> dict:
             "margin_m": col.margin},
         "hand": hand,
         "ready": {"q": [float(v) for v in q], "named": bool(spec.ready),
-                  "collision_free": ready_free},
+                  "collision_free": ready_free, "colliding_pairs": pairs},
         "grid": {"name": grid_key(grid), "shape": list(grid.shape), "cells": grid.n_cells,
                  "source": "robot file" if spec.grid is not None else "derived from reach",
                  "x": [grid.x_min, grid.x_max], "y": [grid.y_min, grid.y_max],
@@ -161,11 +163,23 @@ def robot_check(name_or_path: str) -> dict:
     }
 
 
+def _ready_status(r: dict) -> int:
+    """1 (with one line on stderr) when the ready pose collides: motion planning and
+    execution start there and refuse it."""
+    rd = r["ready"]
+    if rd["collision_free"]:
+        return 0
+    what = " ({} with {})".format(*rd["colliding_pairs"][0]) if rd["colliding_pairs"] else ""
+    print(f"reachgrasp: robots check: the ready pose of '{r['name']}' is in collision{what}; "
+          "give a collision-free 'ready' in the robot file", file=sys.stderr)
+    return 1
+
+
 def cmd_check(args) -> int:
     r = robot_check(args.file)
     if args.json:
         print(json.dumps(r, indent=1))
-        return 0
+        return _ready_status(r)
     print(f"{r['name']}: {r['file']}")
     print(f"  urdf {r['urdf']}" + (f"\n  srdf {r['srdf']}" if r["srdf"] else ""))
     print(f"  chain {' -> '.join(r['chain'])} ({r['dof']} joints); tool {r['tool_link']}")
@@ -189,4 +203,4 @@ def cmd_check(args) -> int:
     g = r["grid"]
     print(f"  grid {g['name']} ({g['source']}): {' x '.join(map(str, g['shape']))} = "
           f"{g['cells']:,} cells, x {g['x']}, y {g['y']}, z {g['z']} m")
-    return 0
+    return _ready_status(r)
