@@ -10,6 +10,8 @@
   one process at a time; the others wait. The kernel drops it when its holder exits, even
   after ``kill -9`` (the stale file is then simply locked again). Where ``fcntl`` is missing
   (Windows) it is a no-op.
+* :func:`jsonable` turns metadata with numpy values into plain JSON (map headers, service
+  answers).
 """
 
 from __future__ import annotations
@@ -23,6 +25,8 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import IO, Any
 
+import numpy as np
+
 from reachgrasp.errors import InputError
 
 try:
@@ -30,7 +34,7 @@ try:
 except ImportError:  # pragma: no cover - not POSIX
     fcntl = None  # type: ignore[assignment]
 
-__all__ = ["check_output", "atomic_write", "file_mode", "file_lock", "LockInfo"]
+__all__ = ["check_output", "atomic_write", "file_mode", "file_lock", "LockInfo", "jsonable"]
 
 
 def _reason(exc: OSError) -> str:
@@ -164,3 +168,19 @@ def file_lock(path: str | Path, on_wait: Callable[[], None] | None = None
         with contextlib.suppress(OSError):
             os.unlink(lock)
         os.close(fd)  # releases the lock
+
+
+def jsonable(obj: Any) -> Any:
+    """Plain-JSON copy of ``obj``: mapping keys as strings, tuples and arrays as lists, numpy
+    scalars as Python numbers, and non-finite floats as None."""
+    if isinstance(obj, dict):
+        return {str(k): jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return jsonable(obj.tolist())
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if isinstance(obj, float) and not np.isfinite(obj):
+        return None
+    return obj

@@ -42,7 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from reachgrasp.errors import FileFormatError, InputError
-from reachgrasp.fileio import atomic_write
+from reachgrasp.fileio import atomic_write, jsonable
 from reachgrasp.reachability.field import ReachabilityField
 from reachgrasp.reachability.grid import GridSpec
 from reachgrasp.reachability.header import (
@@ -164,21 +164,6 @@ def _npy_bytes(a: np.ndarray) -> bytes:
     return buf.getvalue()
 
 
-def _jsonable(obj):
-    """Plain-JSON copy of metadata (numpy scalars/arrays to lists and numbers)."""
-    if isinstance(obj, dict):
-        return {str(k): _jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _jsonable(obj.tolist())
-    if isinstance(obj, np.generic):
-        return obj.item()
-    if isinstance(obj, float) and not np.isfinite(obj):
-        return None
-    return obj
-
-
 def save(rmap: ReachabilityMap, path: str | Path) -> Path:
     """Write ``rmap`` to ``path`` atomically; returns the path."""
     path = Path(path)
@@ -194,10 +179,10 @@ def save(rmap: ReachabilityMap, path: str | Path) -> Path:
         "robot": rmap.robot,
         "model_hash": rmap.model_hash,
         "joint_names": list(rmap.joint_names),
-        "fixtures": _jsonable(rmap.fixtures),
-        "build": _jsonable(rmap.build),
-        "timings": _jsonable(rmap.timings),
-        "sdf_info": _jsonable(rmap.sdf_info),
+        "fixtures": jsonable(rmap.fixtures),
+        "build": jsonable(rmap.build),
+        "timings": jsonable(rmap.timings),
+        "sdf_info": jsonable(rmap.sdf_info),
         "arrays": {name: {"member": f"{name}.npy", "dtype": str(arrays[name].dtype),
                           "shape": list(arrays[name].shape),
                           "sha256": hashlib.sha256(b).hexdigest()}

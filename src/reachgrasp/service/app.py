@@ -13,13 +13,13 @@ import time
 import traceback
 from typing import Any
 
-import numpy as np
 from starlette.applications import Starlette
 from starlette.requests import Request
 from starlette.responses import JSONResponse, Response
 from starlette.routing import Route
 
 from reachgrasp.errors import InputError, ReachgraspError
+from reachgrasp.fileio import jsonable
 from reachgrasp.geometry.shapes import shape_from_dict
 from reachgrasp.service.pool import PlanningPool, Saturated
 from reachgrasp.service.schema import parse_plan, parse_pose, parse_rank, parse_scene
@@ -42,20 +42,6 @@ async def _body(request: Request) -> Any:
     except (json.JSONDecodeError, UnicodeDecodeError) as exc:
         raise InputError(f"the request body is not JSON ({exc.msg if hasattr(exc, 'msg') else exc})"
                          ) from None
-
-
-def _jsonable(obj: Any) -> Any:
-    if isinstance(obj, dict):
-        return {str(k): _jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _jsonable(obj.tolist())
-    if isinstance(obj, np.generic):
-        return obj.item()
-    if isinstance(obj, float) and not np.isfinite(obj):
-        return None
-    return obj
 
 
 def create_app(state: ServiceState, pool: PlanningPool) -> Starlette:
@@ -82,7 +68,7 @@ def create_app(state: ServiceState, pool: PlanningPool) -> Starlette:
             result = dict(result)
             result.setdefault("service", {}).update(
                 queue_seconds=waited, seconds=time.perf_counter() - t0)
-        return JSONResponse(_jsonable(result))
+        return JSONResponse(jsonable(result))
 
     def plan(body) -> dict:
         from reachgrasp.workspace.planning import plan_scene
