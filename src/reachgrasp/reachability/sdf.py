@@ -147,6 +147,16 @@ def _ring_cost(n, w, periodic, cost):
 
 
 @njit(cache=True, nogil=True)
+def _line_scratch(n, w, periodic):
+    """Work arrays of :func:`_lines` for lines of length ``n`` (one set per parallel chunk):
+    ``f``, ``out``, ``pos``, ``fv``, ``z`` and the ring cost of spacing ``w``."""
+    m = 2 * n + 2
+    cost = np.empty(n)
+    _ring_cost(n, w, periodic, cost)
+    return np.empty(n), np.empty(n), np.empty(m + 1), np.empty(m + 1), np.empty(m + 2), cost
+
+
+@njit(cache=True, nogil=True)
 def _lines(D1, D2, start, n, B, w, periodic, lo, hi, f, out, pos, fv, z, cost):
     """Pass over lines ``lo..hi`` of the ``(A, n, B)`` view of ``D1``/``D2`` at ``start``."""
     for line in range(lo, hi):
@@ -170,14 +180,7 @@ def _edt_pass(D1, D2, A, n, B, w, periodic, nchunks):
     L = A * B
     per = (L + nchunks - 1) // nchunks
     for c in prange(nchunks):
-        m = 2 * n + 2
-        f = np.empty(n)
-        out = np.empty(n)
-        pos = np.empty(m + 1)
-        fv = np.empty(m + 1)
-        z = np.empty(m + 2)
-        cost = np.empty(n)
-        _ring_cost(n, w, periodic, cost)
+        f, out, pos, fv, z, cost = _line_scratch(n, w, periodic)
         lo = c * per
         hi = min(L, lo + per)
         _lines(D1, D2, 0, n, B, w, periodic, lo, hi, f, out, pos, fv, z, cost)

@@ -28,8 +28,8 @@ from reachgrasp.reachability.arm_check import threads_for
 from reachgrasp.reachability.grid import GridSpec
 from reachgrasp.reachability.sdf import (
     _diagonal,
+    _line_scratch,
     _lines,
-    _ring_cost,
     _slab_passes,
     axis_spacing,
 )
@@ -52,14 +52,7 @@ def _passes_at(D1, D2, starts, n, B, lines, w, periodic):
     L = starts.shape[0] * lines.shape[0]
     nchunks = min(L, 256)
     for c in prange(nchunks):
-        m = 2 * n + 2
-        f = np.empty(n)
-        out = np.empty(n)
-        pos = np.empty(m + 1)
-        fv = np.empty(m + 1)
-        z = np.empty(m + 2)
-        cost = np.empty(n)
-        _ring_cost(n, w, periodic, cost)
+        f, out, pos, fv, z, cost = _line_scratch(n, w, periodic)
         for k in range(c * L // nchunks, (c + 1) * L // nchunks):
             i = k // lines.shape[0]
             j = k - i * lines.shape[0]
