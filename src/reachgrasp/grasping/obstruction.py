@@ -5,7 +5,9 @@ table, a wall, a box next to the object). A finger stopped by an obstacle holds 
 yet the contacts left on the object can still be in force closure in the quality model, and
 in physics such a grasp pushes the object away from the blocked finger. Here a link is
 *obstructed* when it moves with the hand's DOFs and one of its collision samples lies
-within ``tol`` (m) of an obstacle at the final posture.
+within ``tol`` (m) of an obstacle at the final posture. Obstacles are measured as the
+legality test sees them (:func:`~reachgrasp.geometry.packing.primitive_distance`: a mesh
+obstacle by its oriented bounding box).
 
 Object frame, metres and radians, as :mod:`reachgrasp.grasping.world`.
 """
@@ -14,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from reachgrasp.geometry.packing import primitive_distance
 from reachgrasp.grasping.contacts import CONTACT_TOL
 from reachgrasp.grasping.world import CollisionWorld, hand_link_poses
 
@@ -42,6 +45,6 @@ def obstructed_links(hand, world: CollisionWorld, T_hand: np.ndarray, q: np.ndar
         if not m or not len(lk.points):
             continue
         P = lk.points @ T[:3, :3].T + T[:3, 3]
-        if min(float(np.min(s.signed_distance(P))) for s in world.obstacles) < tol:
+        if min(float(np.min(primitive_distance(s, P))) for s in world.obstacles) < tol:
             out.append(lk.name)
     return tuple(out)
