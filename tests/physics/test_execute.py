@@ -128,5 +128,7 @@ def test_a_hand_that_approached_open_preshapes_before_closing():
     # approached at the pre-grasp opening itself: nothing to preshape
     same = ex.run(path, grasp, approach_dofs=grasp["dofs"])
     assert "preshape" not in [p.name for p in same.phases]
-    with pytest.raises(ReachgraspError, match="4 finite values"):
+    with pytest.raises(ReachgraspError, match=r"approach DOFs has shape \(2,\), expected \(4,\)"):
         ex.run(path, grasp, approach_dofs=[0, 0])
+    with pytest.raises(ReachgraspError, match="approach DOFs has NaN"):
+        ex.run(path, grasp, approach_dofs=[0, float("nan"), 0, 0])

@@ -23,7 +23,7 @@ from reachgrasp.geometry.shapes import Shape
 from reachgrasp.physics.arm_mjcf import add_arm
 from reachgrasp.physics.decomposition import convex_parts
 from reachgrasp.physics.hand_mjcf import handles
-from reachgrasp.physics.inputs import grasp_spec, joint_path, resolve
+from reachgrasp.physics.inputs import finite_array, grasp_spec, joint_path, resolve
 from reachgrasp.physics.lift import is_supported
 from reachgrasp.physics.mjcf import MJCF
 from reachgrasp.physics.params import ContactModel, PhysicsParams, load_params
@@ -228,9 +228,7 @@ class ArmExecution:
         if approach_dofs is None:
             start = self._approach_dofs(spec.start_dofs)
         else:
-            start = np.asarray(approach_dofs, float).reshape(-1)
-            if start.shape != spec.start_dofs.shape or not np.all(np.isfinite(start)):
-                raise InputError(f"approach DOFs need {spec.start_dofs.size} finite values")
+            start = finite_array("approach DOFs", approach_dofs, spec.start_dofs.shape)
         rig.set_hand_joints(start)
         rig.hand_ctrl(start)
         rig.set_object_pose(self.object_pose)

@@ -9,7 +9,7 @@ import numpy as np
 
 from reachgrasp.errors import InputError
 
-__all__ = ["GraspSpec", "grasp_spec", "joint_path", "resolve"]
+__all__ = ["GraspSpec", "grasp_spec", "finite_array", "joint_path", "resolve"]
 
 
 @dataclass(frozen=True)
@@ -28,15 +28,17 @@ def _field(grasp, name: str):
     return getattr(grasp, name, None)
 
 
-def _finite(name: str, value, shape: tuple) -> np.ndarray:
+def finite_array(what: str, value, shape: tuple) -> np.ndarray:
+    """``value`` as a float array of ``shape`` with finite entries; a one-line InputError
+    naming ``what`` otherwise."""
     try:
         a = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
-        raise InputError(f"grasp {name} is not numeric") from None
+        raise InputError(f"{what} is not numeric") from None
     if a.shape != shape:
-        raise InputError(f"grasp {name} has shape {a.shape}, expected {shape}")
+        raise InputError(f"{what} has shape {a.shape}, expected {shape}")
     if not np.all(np.isfinite(a)):
-        raise InputError(f"grasp {name} has NaN or infinite values")
+        raise InputError(f"{what} has NaN or infinite values")
     return a
 
 
@@ -55,12 +57,12 @@ def grasp_spec(grasp, hand) -> GraspSpec:
         raise InputError("grasp has no pose_object (4x4 hand pose in the object frame)")
     if dofs is None:
         raise InputError(f"grasp has no dofs ({hand.n_dofs} values for hand {hand.name})")
-    T = _finite("pose_object", pose, (4, 4))
+    T = finite_array("grasp pose_object", pose, (4, 4))
     R = T[:3, :3]
     if not (np.allclose(R.T @ R, np.eye(3), atol=1e-5) and np.linalg.det(R) > 0
             and np.allclose(T[3], [0, 0, 0, 1])):
         raise InputError("grasp pose_object is not a rigid transform")
-    d = _finite("dofs", dofs, (hand.n_dofs,))
+    d = finite_array("grasp dofs", dofs, (hand.n_dofs,))
     lo, hi = hand.dof_limits[:, 0], hand.dof_limits[:, 1]
     if np.any(d < lo - 1e-6) or np.any(d > hi + 1e-6):
         raise InputError(f"grasp dofs {np.round(d, 4).tolist()} are outside the limits of "
