@@ -103,3 +103,23 @@ def test_lock_survives_a_killed_holder(tmp_path):
     t0 = time.perf_counter()
     with file_lock(tmp_path / "m.reach"):
         assert time.perf_counter() - t0 < 5
+
+
+def test_read_yaml_errors_name_the_file(tmp_path):
+    from reachgrasp.errors import InputError, ModelError
+    from reachgrasp.fileio import read_yaml
+
+    good = tmp_path / "g.yaml"
+    good.write_text("a: [1, 2]\n")
+    assert read_yaml(good, "grid file") == {"a": [1, 2]}
+    cases = [(tmp_path / "missing.yaml", "grid file not found"),
+             (tmp_path / "bytes.yaml", "not valid YAML"),  # not UTF-8 text
+             (tmp_path / "bad.yaml", "not valid YAML")]
+    cases[1][0].write_bytes(b"\xff\xfe\x00grid")
+    cases[2][0].write_text("a: [1\n")
+    for p, msg in cases:
+        with pytest.raises(InputError, match=msg) as e:
+            read_yaml(p, "grid file")
+        assert str(p) in str(e.value) and "\n" not in str(e.value)
+    with pytest.raises(ModelError, match="robot file .*bytes.yaml: not valid YAML"):
+        read_yaml(cases[1][0], "robot file", ModelError)

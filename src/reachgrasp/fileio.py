@@ -10,6 +10,7 @@
   one process at a time; the others wait. The kernel drops it when its holder exits, even
   after ``kill -9`` (the stale file is then simply locked again). Where ``fcntl`` is missing
   (Windows) it is a no-op.
+* :func:`read_yaml` reads a YAML input file with one-line errors.
 * :func:`jsonable` turns metadata with numpy values into plain JSON (map headers, service
   answers).
 """
@@ -34,7 +35,8 @@ try:
 except ImportError:  # pragma: no cover - not POSIX
     fcntl = None  # type: ignore[assignment]
 
-__all__ = ["check_output", "atomic_write", "file_mode", "file_lock", "LockInfo", "jsonable"]
+__all__ = ["check_output", "atomic_write", "file_mode", "file_lock", "LockInfo", "jsonable",
+           "read_yaml"]
 
 
 def _reason(exc: OSError) -> str:
@@ -184,3 +186,17 @@ def jsonable(obj: Any) -> Any:
     if isinstance(obj, float) and not np.isfinite(obj):
         return None
     return obj
+
+
+def read_yaml(path: str | Path, what: str, error: type[Exception] = InputError) -> Any:
+    """The parsed YAML file at ``path``; ``error`` with one line naming ``what`` (e.g.
+    ``"grid file"``) when the file is missing, not UTF-8 text or not valid YAML."""
+    import yaml
+
+    p = Path(path)
+    if not p.is_file():
+        raise error(f"{what} not found: {p}")
+    try:
+        return yaml.safe_load(p.read_text())
+    except (yaml.YAMLError, UnicodeDecodeError) as exc:
+        raise error(f"{what} {p}: not valid YAML: {str(exc).splitlines()[0]}") from None

@@ -97,3 +97,13 @@ def test_a_ready_pose_in_collision_fails_the_check(tmp_path, panda_path, capsys)
     assert main(["robots", "check", str(out)]) == 1
     io = capsys.readouterr()
     assert "IN COLLISION" in io.out and "fixture:crate" in io.err
+
+
+def test_files_that_are_not_text_are_one_line_errors(tmp_path, capsys):
+    bad = tmp_path / "bad.yaml"
+    bad.write_bytes(b"\xff\xfe\x00\x81 binary")
+    for argv in (["robots", "check", str(bad)],
+                 ["reach", "build", "--grid", str(bad), "-o", str(tmp_path / "m.reach")]):
+        assert main(argv) == 2
+        err = capsys.readouterr().err.strip()
+        assert "not valid YAML" in err and str(bad) in err and "\n" not in err

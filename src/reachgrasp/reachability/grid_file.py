@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from reachgrasp.errors import InputError
+from reachgrasp.fileio import read_yaml
 from reachgrasp.reachability.grid import AXIS_NAMES, PRESETS, TWO_PI, GridSpec, preset
 
 __all__ = ["grid_from_mapping", "grid_to_mapping", "load_grid", "save_grid", "resolve_grid",
@@ -125,17 +126,8 @@ def grid_to_mapping(spec: GridSpec) -> dict:
 
 def load_grid(path: str | Path) -> GridSpec:
     """Read a grid file (YAML); raises :class:`InputError` with the file named."""
-    import yaml
-
     p = Path(path)
-    if not p.is_file():
-        raise InputError(f"grid file not found: {p}")
-    try:
-        data = yaml.safe_load(p.read_text())
-    except yaml.YAMLError as exc:
-        raise InputError(f"grid file {p}: not valid YAML: {str(exc).splitlines()[0]}") \
-            from None
-    return grid_from_mapping(data, where=f"grid file {p}")
+    return grid_from_mapping(read_yaml(p, "grid file"), where=f"grid file {p}")
 
 
 def save_grid(spec: GridSpec, path: str | Path) -> None:

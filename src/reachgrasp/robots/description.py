@@ -36,6 +36,7 @@ from typing import Any
 import numpy as np
 
 from reachgrasp.errors import ModelError
+from reachgrasp.fileio import read_yaml
 from reachgrasp.transforms import pose_from_xyz_rpy, pose_to_xyz_rpy
 
 __all__ = ["HandMount", "RobotSpec", "load_description", "description_dict",
@@ -252,17 +253,8 @@ def description_from_dict(d: Any, source: Path) -> RobotSpec:
 
 def load_description(path: str | Path) -> RobotSpec:
     """Read and validate a robot description file (YAML); raises :class:`ModelError`."""
-    import yaml
-
     p = Path(path)
-    if not p.is_file():
-        raise ModelError(f"robot file not found: {p}")
-    try:
-        data = yaml.safe_load(p.read_text())
-    except yaml.YAMLError as exc:
-        raise ModelError(f"robot file {p}: not valid YAML: {str(exc).splitlines()[0]}") \
-            from None
-    return description_from_dict(data, p)
+    return description_from_dict(read_yaml(p, "robot file", ModelError), p)
 
 
 def _rel(path: str, folder: Path) -> str:
