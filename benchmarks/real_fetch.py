@@ -86,7 +86,8 @@ def main() -> None:
                     "robot (the bundled one keeps its 0.01)")
     ap.add_argument("--save-dir", help="write both maps here")
     args = ap.parse_args()
-    spec = preset(args.grid)
+    fetch = BUNDLED["fetch"]
+    spec = preset(args.grid).bind_default(fetch.base, fetch.reach_link)
 
     t = time.perf_counter()
     real = real_fetch(spec.link, args.mesh_spheres, args.margin)
@@ -94,10 +95,9 @@ def main() -> None:
     t_load = time.perf_counter() - t
     bundled = load_robot("fetch", tip=spec.link)
     # a small build of each first, so that neither timed build pays the compilation
-    warm = preset("test-coarse")
-    if warm.link == spec.link and warm.frame == spec.frame:
-        for robot in (bundled, real):
-            build_map(robot, warm, progress=False)
+    warm = preset("test-coarse").bind_default(spec.frame, spec.link)
+    for robot in (bundled, real):
+        build_map(robot, warm, progress=False)
 
     times, maps = {}, {}
     for name, robot in (("bundled", bundled), ("real", real)):

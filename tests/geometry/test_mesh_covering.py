@@ -85,3 +85,33 @@ def test_cache_returns_the_computed_spheres(tmp_path, monkeypatch):
         np.testing.assert_array_equal(a, b)
     files[0].write_bytes(b"garbage")  # a damaged entry is recomputed, not trusted
     np.testing.assert_allclose(cached_covering(mesh.vertices, mesh.faces, 6)[0], first[0])
+
+
+def _naive_greedy(member, limit):
+    """Plain greedy set cover, gains recounted at every step (the reference)."""
+    left = np.ones(member.shape[1], dtype=bool)
+    chosen = []
+    while left.any():
+        gain = (member & left[None]).sum(axis=1)
+        if len(chosen) >= limit or gain.max() == 0:
+            return None
+        j = int(np.argmax(gain))
+        chosen.append(j)
+        left &= ~member[j]
+    return chosen
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(1, 12), st.integers(1, 40), st.integers(1, 6), st.integers(0, 10_000))
+def test_incremental_greedy_is_the_plain_greedy(n_balls, n_vertices, limit, seed):
+    from reachgrasp.geometry.mesh_covering import _greedy, _smallest_tol
+
+    rng = np.random.default_rng(seed)
+    excess = rng.uniform(-0.05, 0.1, (n_balls, n_vertices)).astype(np.float32)
+    tol = float(rng.uniform(0.0, 0.05))
+    got = _greedy(excess, tol, limit)
+    assert got == _naive_greedy(excess <= tol, limit)
+    if got is not None:
+        assert len(got) <= limit and (excess[got] <= tol).any(axis=0).all()
+    tol2, cover = _smallest_tol(excess, 0.01, n_balls)  # n_balls always suffice eventually
+    assert len(cover) <= n_balls and (excess[cover] <= tol2).any(axis=0).all()

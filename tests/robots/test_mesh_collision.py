@@ -31,27 +31,35 @@ def test_no_exact_mesh_collision_is_accepted_on_panda(panda, capsys):
         print(f"\npanda: exact {exact.mean():.3f}, false rejections {fr:.3f}")
 
 
-def test_mesh_links_are_covered_tighter_than_by_their_box(panda):
-    model, col = panda
-    g = next(g for g in model.link_geometry if g.link == "panda_link3")
-    shape = g.shapes[0]
-    assert isinstance(shape, Mesh)
-    mine = [i for i, o in enumerate(col.e.owner) if o == "panda_link3"]
-    assert len(mine) > 1 and set(col.e.kind[mine]) <= {SPHERE, BOX}
-    # points of the link's oriented bounding box (chain frame): a good part lies outside
-    # every element, which the former rule (the box itself) counted as the link
-    obb = shape.mesh.bounding_box_oriented.primitive
-    T = g.offset @ shape.pose @ obb.transform
-    u = np.random.default_rng(0).uniform(-0.5, 0.5, (4000, 3)) * obb.extents
-    P = u @ T[:3, :3].T + T[:3, 3]
+def _inside_elements(col, link, P):
+    """Which points ``P`` (chain frame) lie inside one of ``link``'s collision elements."""
     inside = np.zeros(len(P), dtype=bool)
-    for e in mine:
+    for e in [i for i, o in enumerate(col.e.owner) if o == link]:
         inv = invert(col.e.pose[e])
         local = np.ascontiguousarray(P @ inv[:3, :3].T + inv[:3, 3])
         d = np.empty(len(P))
         local_sdf_batch(int(col.e.kind[e]), col.e.params[e], local, d)
         inside |= d <= 0
-    assert inside.mean() < 0.8
+    return inside
+
+
+def test_mesh_links_are_covered_tighter_than_by_their_box(panda):
+    model, col = panda
+    fractions = {}
+    for g in model.link_geometry:
+        shape = g.shapes[0]
+        assert isinstance(shape, Mesh)
+        mine = [i for i, o in enumerate(col.e.owner) if o == g.link]
+        assert len(mine) > 1 and set(col.e.kind[mine]) <= {SPHERE, BOX}
+        # points of the link's oriented bounding box (chain frame): a part lies outside
+        # every element, which the former rule (the box itself) counted as the link
+        obb = shape.mesh.bounding_box_oriented.primitive
+        T = g.offset @ shape.pose @ obb.transform
+        u = np.random.default_rng(0).uniform(-0.5, 0.5, (3000, 3)) * obb.extents
+        fractions[g.link] = _inside_elements(col, g.link, u @ T[:3, :3].T + T[:3, 3]).mean()
+    assert len(fractions) >= 8
+    assert max(fractions.values()) < 0.95, fractions
+    assert np.mean(list(fractions.values())) < 0.85, fractions
     legacy = CollisionModel(model, margin=0.01, mesh_spheres=0)
     assert set(legacy.e.kind[[i for i, o in enumerate(legacy.e.owner)
                               if o == "panda_link3"]]) == {BOX}

@@ -16,7 +16,12 @@ __all__ = ["MESH_COVERING_VERSION", "mesh_covering_spheres", "cached_covering",
            "spheres_contain_triangles"]
 
 # Bumped whenever the algorithm changes the spheres it returns (part of mesh robots' hash).
-MESH_COVERING_VERSION = 4
+MESH_COVERING_VERSION = 5
+
+# The greedy cover sees at most this many candidate centres and surface vertices (voxel
+# thinned); containment does not depend on it, since the radii hold every triangle.
+_CAND_CAP = 3000
+_VERTEX_CAP = 4000
 
 
 def _subdivide(V: np.ndarray, F: np.ndarray, max_edge: float) -> tuple[np.ndarray, np.ndarray]:
@@ -82,32 +87,57 @@ def _radii(V: np.ndarray, F: np.ndarray, C: np.ndarray, base: np.ndarray
     return label, R
 
 
-def _greedy(cand: np.ndarray, rho: np.ndarray, V: np.ndarray, limit: int) -> list[int] | None:
-    """Greedy set cover of the vertices ``V`` by balls (``cand``, ``rho``); None if more than
-    ``limit`` balls are needed."""
-    from scipy import sparse
-    from scipy.spatial import cKDTree
+def _thin(P: np.ndarray, cap: int, pitch: float) -> np.ndarray:
+    """Indices (sorted) of at most ``cap`` points of ``P``: one per voxel (the first in
+    order), the voxel ``pitch`` (m) grown by 1.25x until few enough remain."""
+    idx = np.arange(len(P))
+    while len(idx) > cap:
+        cell = np.floor((P - P.min(axis=0)) / pitch).astype(np.int64)
+        key = (cell[:, 0] * (cell[:, 1].max() + 1) + cell[:, 1]) * (cell[:, 2].max() + 1) \
+            + cell[:, 2]
+        idx = np.sort(np.unique(key, return_index=True)[1])
+        pitch *= 1.25
+    return idx
 
-    tree = cKDTree(V)
-    rows = tree.query_ball_point(cand, rho)
-    lens = np.fromiter((len(x) for x in rows), np.int64, len(rows))
-    if lens.sum() == 0:
-        return None
-    A = sparse.csr_matrix((np.ones(lens.sum()), (np.repeat(np.arange(len(cand)), lens),
-                                                 np.concatenate(rows).astype(np.int64))),
-                          shape=(len(cand), len(V)))
-    left = np.ones(len(V))
+
+def _greedy(excess: np.ndarray, tol: float, limit: int) -> list[int] | None:
+    """Greedy set cover: ball j holds vertex v when ``excess[j, v] <= tol`` (its distance
+    minus the ball's depth, m); None if more than ``limit`` balls are needed. Each step takes
+    the ball holding the most uncovered vertices (the lowest index among equals)."""
+    member = excess <= tol
+    gain = member.sum(axis=1, dtype=np.int64)  # uncovered vertices each ball holds
+    left = np.ones(member.shape[1], dtype=bool)
     chosen: list[int] = []
     while left.any():
         if len(chosen) >= limit:
             return None
-        gain = A @ left
         j = int(np.argmax(gain))
-        if gain[j] <= 0:
+        if gain[j] == 0:
             return None
         chosen.append(j)
-        left[A[j].indices] = 0.0
+        newly = np.flatnonzero(left & member[j])
+        gain -= member[:, newly].sum(axis=1, dtype=np.int64)
+        left[newly] = False
     return chosen
+
+
+def _smallest_tol(excess: np.ndarray, tol: float, limit: int, refine: int = 4
+                  ) -> tuple[float, list[int]]:
+    """The smallest tolerance (m) found whose greedy cover needs at most ``limit`` balls:
+    ``tol`` grown by 1.5x until one does, then ``refine`` bisection steps (geometric) between
+    the last failure and the first success; with that cover's balls."""
+    lo, chosen = 0.0, _greedy(excess, tol, limit)
+    while chosen is None:
+        lo, tol = tol, tol * 1.5
+        chosen = _greedy(excess, tol, limit)
+    for _ in range(refine if lo > 0 else 0):
+        mid = float(np.sqrt(lo * tol))
+        c = _greedy(excess, mid, limit)
+        if c is None:
+            lo = mid
+        else:
+            tol, chosen = mid, c
+    return tol, chosen
 
 
 def mesh_covering_spheres(vertices: np.ndarray, faces: np.ndarray, n_spheres: int = 16,
@@ -121,10 +151,12 @@ def mesh_covering_spheres(vertices: np.ndarray, faces: np.ndarray, n_spheres: in
     ``max_edge`` (m): triangles are first split until no edge is longer (default 1/40 of the
     mesh's largest extent). Candidate centres fill the volume (and lie on the surface); a
     candidate at distance ``d`` from the surface gets radius ``d + tol``, which reaches at
-    most about ``tol`` out of the solid. The smallest ``tol`` (doubling from 1/100 of the
-    extent) whose greedy cover of the vertices needs at most ``n_spheres`` balls is kept;
-    then every triangle goes to the ball that needs the least radius to hold its three
-    vertices, and each radius becomes exactly what its triangles need. Deterministic
+    most about ``tol`` out of the solid. The smallest ``tol`` whose greedy cover of the
+    vertices needs at most ``n_spheres`` balls is searched (grown by 1.5x from 1/100 of the
+    extent, then bisected); the greedy sees voxel-thinned candidates and vertices (at most
+    3,000 and 4,000). Then every triangle goes to the ball that needs the least radius to
+    hold its three vertices, and each radius becomes exactly what its triangles need, so the
+    thinning never costs containment. Deterministic
     (``seed`` is kept for the signature's stability).
     """
     from scipy.spatial import cKDTree
@@ -144,14 +176,17 @@ def mesh_covering_spheres(vertices: np.ndarray, faces: np.ndarray, n_spheres: in
     surf = cKDTree(Vu)
     vol = _volume_points(V, F, ext / 30.0)
     cand = np.vstack([vol, Vu[:: max(1, len(Vu) // 2000)]])
+    cand = cand[_thin(cand, _CAND_CAP, ext / 50.0)]
     depth = surf.query(cand)[0]
-    tol = ext / 100.0
-    chosen = None
-    while chosen is None:
-        chosen = _greedy(cand, depth + tol, Vu, n_spheres)
-        tol *= 1.5
+    Vg = Vu[_thin(Vu, _VERTEX_CAP, ext / 100.0)]
+    excess = np.empty((len(cand), len(Vg)), np.float32)
+    for a in range(0, len(cand), 512):  # distances in blocks (bounded temporaries)
+        c = cand[a:a + 512]
+        excess[a:a + 512] = np.linalg.norm(c[:, None, :] - Vg[None, :, :], axis=2) - \
+            depth[a:a + 512, None]
+    tol, chosen = _smallest_tol(excess, ext / 100.0, n_spheres)
     C = cand[chosen]
-    label, R = _radii(V, F, C, depth[chosen] + tol / 1.5)
+    label, R = _radii(V, F, C, depth[chosen] + tol)
     keep = np.flatnonzero(np.bincount(label, minlength=len(C)) > 0)
     R = R[keep] * (1.0 + 1e-12) + 1e-12  # floating-point slack for the containment test
     C = np.ascontiguousarray(C[keep])

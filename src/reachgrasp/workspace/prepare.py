@@ -134,7 +134,7 @@ class PreparedScene:
             if len(set(names)) != len(names):
                 raise InputError("obstacle names must be unique in a scene")
             scene = dataclasses.replace(self.scene, obstacles=kept + add)
-            check_object_clear(scene, self.obj, self.robot.fixtures)
+            check_object_clear(scene, self.obj, only=add)  # the rest was checked before
             if self.embedding is None:
                 raise InputError("this prepared scene has no embedding to update")
             up = self.embedding.update(remove=list(remove), add=add)

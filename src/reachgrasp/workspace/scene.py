@@ -163,10 +163,12 @@ def check_object_in_workspace(scene: Scene, spec, margin: float = WORKSPACE_MARG
 
 
 def check_object_clear(scene: Scene, obj, fixtures: list[Shape] | None = None,
-                       tolerance: float = CLEAR_TOLERANCE) -> None:
+                       tolerance: float = CLEAR_TOLERANCE, only: list[Shape] | None = None
+                       ) -> None:
     """Refuse a scene whose object (a loaded :class:`GraspObject` of ``scene.object_spec``)
     overlaps the table, an obstacle or one of the robot's ``fixtures`` (base frame) by more
-    than ``tolerance`` m.
+    than ``tolerance`` m; with ``only``, just those shapes of the scene (the ones an update
+    adds) are checked.
 
     Both ways: the object's vertices and surface samples against each shape's signed
     distance, and the object's distance-grid nodes more than ``tolerance`` inside it against
@@ -180,8 +182,9 @@ def check_object_clear(scene: Scene, obj, fixtures: list[Shape] | None = None,
     g = obj.distance_grid
     deep = g.lo + g.pitch * np.argwhere(g.values < -tolerance)
     shapes = [(s, "the table" if s is scene.table else f"obstacle '{s.name}'")
-              for s in scene.world_shapes()]
-    shapes += [(f, f"the robot's fixture '{f.name}'") for f in fixtures or []]
+              for s in (scene.world_shapes() if only is None else only)]
+    if only is None:
+        shapes += [(f, f"the robot's fixture '{f.name}'") for f in fixtures or []]
     for s, what in shapes:
         for pts in (surface, deep):
             if not len(pts):
