@@ -81,6 +81,7 @@ def scene_section(robots, every: int, steps: int, peer: bool) -> None:
 
 
 def move_section(moves: int) -> None:
+    from reachgrasp.errors import InputError
     from reachgrasp.reachability.embedding import SceneEmbedding
     from reachgrasp.reachability.sdf import compute_sdf
     from reachgrasp.workspace.prepare import prepare
@@ -91,15 +92,21 @@ def move_section(moves: int) -> None:
     emb = ps.embedding
     assert emb is not None
     rng = np.random.default_rng(0)
-    times, full_t, cells, pos, equal = [], [], [], [], 0
+    times, full_t, cells, pos, equal, refused = [], [], [], [], 0, 0
     names = [o.name for o in ps.scene.obstacles]
-    for i in range(moves):
+    i = 0
+    while len(times) < moves:
         name = names[i % len(names)]
+        i += 1
         o = next(x for x in ps.scene.obstacles if x.name == name)
         T = o.pose.copy()
         T[:2, 3] += rng.uniform(-0.06, 0.06, 2)
         t = time.perf_counter()
-        up = ps.move_obstacle(name, T)
+        try:
+            up = ps.move_obstacle(name, T)
+        except InputError:  # moved into the object: refused, the scene unchanged
+            refused += 1
+            continue
         times.append(time.perf_counter() - t)
         cells.append(up.cells_changed)
         pos.append(up.columns_recomputed)
@@ -112,10 +119,11 @@ def move_section(moves: int) -> None:
         equal += ok
     print("| moves | update ms (median / max), PreparedScene.move_obstacle | cells changed "
           "(median) | SDF columns recomputed (median, of 264) | equal to full recompute | "
-          "peer: embedding from scratch, ms (median) |")
-    print("|---|---|---|---|---|---|")
+          "refused (into the object) | peer: embedding from scratch, ms (median) |")
+    print("|---|---|---|---|---|---|---|")
     print(f"| {moves} | {1e3 * _med(times):.1f} / {1e3 * max(times):.1f} | {int(_med(cells))} | "
-          f"{int(_med(pos))} | {equal}/{moves} | {1e3 * _med(full_t):.1f} |", flush=True)
+          f"{int(_med(pos))} | {equal}/{moves} | {refused} | {1e3 * _med(full_t):.1f} |",
+          flush=True)
 
 
 def service_section(clients: int, requests: int, steps: int) -> None:

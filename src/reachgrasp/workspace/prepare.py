@@ -37,7 +37,12 @@ from reachgrasp.robots.ik import IKSolver
 from reachgrasp.robots.registry import Robot
 from reachgrasp.transforms import invert
 from reachgrasp.workspace import resources
-from reachgrasp.workspace.scene import Scene, check_object_clear, check_object_in_workspace
+from reachgrasp.workspace.scene import (
+    Scene,
+    check_object_clear,
+    check_object_in_workspace,
+    object_probes,
+)
 
 __all__ = ["PreparedScene", "prepare", "hand_to_link"]
 
@@ -64,6 +69,7 @@ class PreparedScene:
     embedding: SceneEmbedding | None = None
     _solver: IKSolver | None = None
     _hand: Hand | None = None
+    _probes: tuple[np.ndarray, np.ndarray] | None = field(default=None, repr=False)
     _lock: threading.RLock = field(default_factory=threading.RLock, repr=False)
 
     def loaded_hand(self) -> Hand:
@@ -134,7 +140,10 @@ class PreparedScene:
             if len(set(names)) != len(names):
                 raise InputError("obstacle names must be unique in a scene")
             scene = dataclasses.replace(self.scene, obstacles=kept + add)
-            check_object_clear(scene, self.obj, only=add)  # the rest was checked before
+            if self._probes is None:
+                self._probes = object_probes(self.obj)
+            # the rest was checked before
+            check_object_clear(scene, self.obj, only=add, probes=self._probes)
             if self.embedding is None:
                 raise InputError("this prepared scene has no embedding to update")
             up = self.embedding.update(remove=list(remove), add=add)

@@ -162,9 +162,21 @@ def check_object_in_workspace(scene: Scene, spec, margin: float = WORKSPACE_MARG
                          f"map's workspace ({box} m, +{margin:g} m)")
 
 
+def object_probes(obj, tolerance: float = CLEAR_TOLERANCE) -> tuple[np.ndarray, np.ndarray]:
+    """The points :func:`check_object_clear` tests, in the object frame (m): its vertices
+    and 2,000 surface samples, and its distance-grid nodes more than ``tolerance`` inside."""
+    import trimesh
+
+    surface = np.vstack([np.asarray(obj.mesh.vertices, float),
+                         trimesh.sample.sample_surface(obj.mesh, 2000, seed=0)[0]])
+    g = obj.distance_grid
+    deep = g.lo + g.pitch * np.argwhere(g.values < -tolerance)
+    return surface, deep
+
+
 def check_object_clear(scene: Scene, obj, fixtures: list[Shape] | None = None,
-                       tolerance: float = CLEAR_TOLERANCE, only: list[Shape] | None = None
-                       ) -> None:
+                       tolerance: float = CLEAR_TOLERANCE, only: list[Shape] | None = None,
+                       probes: tuple[np.ndarray, np.ndarray] | None = None) -> None:
     """Refuse a scene whose object (a loaded :class:`GraspObject` of ``scene.object_spec``)
     overlaps the table, an obstacle or one of the robot's ``fixtures`` (base frame) by more
     than ``tolerance`` m; with ``only``, just those shapes of the scene (the ones an update
@@ -172,15 +184,11 @@ def check_object_clear(scene: Scene, obj, fixtures: list[Shape] | None = None,
 
     Both ways: the object's vertices and surface samples against each shape's signed
     distance, and the object's distance-grid nodes more than ``tolerance`` inside it against
-    each shape (a small obstacle inside a large object).
+    each shape (a small obstacle inside a large object); ``probes`` are those points
+    (:func:`object_probes`) when already computed.
     """
-    import trimesh
-
     T = scene.object_pose
-    surface = np.vstack([np.asarray(obj.mesh.vertices, float),
-                         trimesh.sample.sample_surface(obj.mesh, 2000, seed=0)[0]])
-    g = obj.distance_grid
-    deep = g.lo + g.pitch * np.argwhere(g.values < -tolerance)
+    surface, deep = object_probes(obj, tolerance) if probes is None else probes
     shapes = [(s, "the table" if s is scene.table else f"obstacle '{s.name}'")
               for s in (scene.world_shapes() if only is None else only)]
     if only is None:
