@@ -52,7 +52,9 @@ class CollisionArrays(NamedTuple):
     broad phase of :func:`collides`. Pairs with a mesh link also hold the other direction
     (spheres of the second link against elements of the first), entries ``c_s``, ``c_e``
     ``c_start[g]:c_start[g + 1]`` with a bounding sphere of their elements (``c_fb``,
-    ``c_cb``, ``c_rb``): such a pair collides only when both directions hit."""
+    ``c_cb``, ``c_rb``): such a pair collides only when both directions hit. The spheres
+    on chain frame f are ``fs_idx[fs_start[f]:fs_start[f + 1]]``, its elements
+    ``fe_idx[fe_start[f]:fe_start[f + 1]]``."""
 
     s_frame: np.ndarray
     s_centre: np.ndarray
@@ -76,6 +78,10 @@ class CollisionArrays(NamedTuple):
     c_fb: np.ndarray
     c_cb: np.ndarray
     c_rb: np.ndarray
+    fs_idx: np.ndarray
+    fs_start: np.ndarray
+    fe_idx: np.ndarray
+    fe_start: np.ndarray
 
 
 @dataclass
@@ -91,21 +97,84 @@ class _Elements:
 def collides(frames, arrays, world_c, inv_e, clearance):
     """True if any checked (sphere, element) pair of ``arrays`` (:class:`CollisionArrays`) is
     closer than the sphere's radius + ``clearance`` (m), the chain at ``frames (F, 4, 4)``.
-    ``world_c (S, 3)`` and ``inv_e (E, 4, 4)`` are scratch arrays; allocates nothing."""
-    s_frame, s_centre, s_radius = arrays.s_frame, arrays.s_centre, arrays.s_radius
-    e_frame, e_kind, e_params, e_pose = arrays.e_frame, arrays.e_kind, arrays.e_params, \
-        arrays.e_pose
-    pair_s, pair_e = arrays.pair_s, arrays.pair_e
-    S = s_frame.shape[0]
-    for i in range(S):
-        F = frames[s_frame[i]]
-        c = s_centre[i]
+    ``world_c (S, 3)`` and ``inv_e (E, 4, 4)`` are scratch arrays; allocates nothing.
+
+    The spheres and elements of a chain frame are placed in the world only when a link
+    pair on that frame passes its broad phase (bit masks of the frames placed; chains of
+    more than 62 frames place everything first)."""
+    F = arrays.fs_start.shape[0] - 1
+    done_s = 0
+    done_e = 0
+    if F > 62:
+        for f in range(F):
+            _place_spheres(f, frames, arrays, world_c)
+            _place_elements(f, frames, arrays, inv_e)
+        done_s = -1
+        done_e = -1
+    g_start = arrays.g_start
+    for g in range(g_start.shape[0] - 1):
+        # broad phase: the group's two bounding spheres (slack for rounding)
+        fa, fb = arrays.g_fa[g], arrays.g_fb[g]
+        Fa, ca = frames[fa], arrays.g_ca[g]
+        Fb, cb = frames[fb], arrays.g_cb[g]
+        bx = Fb[0, 0] * cb[0] + Fb[0, 1] * cb[1] + Fb[0, 2] * cb[2] + Fb[0, 3]
+        by = Fb[1, 0] * cb[0] + Fb[1, 1] * cb[1] + Fb[1, 2] * cb[2] + Fb[1, 3]
+        bz = Fb[2, 0] * cb[0] + Fb[2, 1] * cb[1] + Fb[2, 2] * cb[2] + Fb[2, 3]
+        ax = Fa[0, 0] * ca[0] + Fa[0, 1] * ca[1] + Fa[0, 2] * ca[2] + Fa[0, 3] - bx
+        ay = Fa[1, 0] * ca[0] + Fa[1, 1] * ca[1] + Fa[1, 2] * ca[2] + Fa[1, 3] - by
+        az = Fa[2, 0] * ca[0] + Fa[2, 1] * ca[1] + Fa[2, 2] * ca[2] + Fa[2, 3] - bz
+        d2 = ax * ax + ay * ay + az * az
+        reach = arrays.g_ra[g] + arrays.g_rb[g] + clearance + 1e-9
+        if d2 >= reach * reach:
+            continue
+        if not (done_s >> fa) & 1:
+            _place_spheres(fa, frames, arrays, world_c)
+            done_s |= 1 << fa
+        if not (done_e >> fb) & 1:
+            _place_elements(fb, frames, arrays, inv_e)
+            done_e |= 1 << fb
+        if not _entries_hit(arrays.pair_s, arrays.pair_e, g_start[g], g_start[g + 1], bx, by,
+                            bz, arrays.g_rb[g], world_c, inv_e, arrays.s_radius,
+                            arrays.e_kind, arrays.e_params, clearance):
+            continue
+        c0, c1 = arrays.c_start[g], arrays.c_start[g + 1]
+        if c0 == c1:
+            return True
+        fc = arrays.c_fb[g]
+        if not (done_s >> fb) & 1:  # the other way: spheres of the second link's frame
+            _place_spheres(fb, frames, arrays, world_c)
+            done_s |= 1 << fb
+        if not (done_e >> fc) & 1:
+            _place_elements(fc, frames, arrays, inv_e)
+            done_e |= 1 << fc
+        F2, c2 = frames[fc], arrays.c_cb[g]
+        qx = F2[0, 0] * c2[0] + F2[0, 1] * c2[1] + F2[0, 2] * c2[2] + F2[0, 3]
+        qy = F2[1, 0] * c2[0] + F2[1, 1] * c2[1] + F2[1, 2] * c2[2] + F2[1, 3]
+        qz = F2[2, 0] * c2[0] + F2[2, 1] * c2[1] + F2[2, 2] * c2[2] + F2[2, 3]
+        if _entries_hit(arrays.c_s, arrays.c_e, c0, c1, qx, qy, qz, arrays.c_rb[g], world_c,
+                        inv_e, arrays.s_radius, arrays.e_kind, arrays.e_params, clearance):
+            return True
+    return False
+
+
+@nb.njit(cache=True)
+def _place_spheres(f, frames, arrays, world_c):
+    """Centres of the spheres on chain frame ``f`` in the world, into ``world_c``."""
+    F = frames[f]
+    for k in range(arrays.fs_start[f], arrays.fs_start[f + 1]):
+        i = arrays.fs_idx[k]
+        c = arrays.s_centre[i]
         for a in range(3):
             world_c[i, a] = F[a, 0] * c[0] + F[a, 1] * c[1] + F[a, 2] * c[2] + F[a, 3]
-    E = e_frame.shape[0]
-    for e in range(E):
-        F = frames[e_frame[e]]
-        G = e_pose[e]
+
+
+@nb.njit(cache=True)
+def _place_elements(f, frames, arrays, inv_e):
+    """Inverse world poses of the elements on chain frame ``f``, into ``inv_e``."""
+    F = frames[f]
+    for k in range(arrays.fe_start[f], arrays.fe_start[f + 1]):
+        e = arrays.fe_idx[k]
+        G = arrays.e_pose[e]
         # element pose P = F G; its inverse (R^T, -R^T t) goes to inv_e[e] (column b of P
         # becomes row b of the inverse), written without a temporary
         t0 = F[0, 0] * G[0, 3] + F[0, 1] * G[1, 3] + F[0, 2] * G[2, 3] + F[0, 3]
@@ -119,36 +188,6 @@ def collides(frames, arrays, world_c, inv_e, clearance):
             inv_e[e, b, 1] = p1
             inv_e[e, b, 2] = p2
             inv_e[e, b, 3] = -(p0 * t0 + p1 * t1 + p2 * t2)
-    g_start = arrays.g_start
-    for g in range(g_start.shape[0] - 1):
-        # broad phase: the group's two bounding spheres (slack for rounding)
-        Fa, ca = frames[arrays.g_fa[g]], arrays.g_ca[g]
-        Fb, cb = frames[arrays.g_fb[g]], arrays.g_cb[g]
-        bx = Fb[0, 0] * cb[0] + Fb[0, 1] * cb[1] + Fb[0, 2] * cb[2] + Fb[0, 3]
-        by = Fb[1, 0] * cb[0] + Fb[1, 1] * cb[1] + Fb[1, 2] * cb[2] + Fb[1, 3]
-        bz = Fb[2, 0] * cb[0] + Fb[2, 1] * cb[1] + Fb[2, 2] * cb[2] + Fb[2, 3]
-        ax = Fa[0, 0] * ca[0] + Fa[0, 1] * ca[1] + Fa[0, 2] * ca[2] + Fa[0, 3] - bx
-        ay = Fa[1, 0] * ca[0] + Fa[1, 1] * ca[1] + Fa[1, 2] * ca[2] + Fa[1, 3] - by
-        az = Fa[2, 0] * ca[0] + Fa[2, 1] * ca[1] + Fa[2, 2] * ca[2] + Fa[2, 3] - bz
-        d2 = ax * ax + ay * ay + az * az
-        reach = arrays.g_ra[g] + arrays.g_rb[g] + clearance + 1e-9
-        if d2 >= reach * reach:
-            continue
-        if not _entries_hit(pair_s, pair_e, g_start[g], g_start[g + 1], bx, by, bz,
-                            arrays.g_rb[g], world_c, inv_e, s_radius, e_kind, e_params,
-                            clearance):
-            continue
-        c0, c1 = arrays.c_start[g], arrays.c_start[g + 1]
-        if c0 == c1:
-            return True
-        F2, c2 = frames[arrays.c_fb[g]], arrays.c_cb[g]
-        qx = F2[0, 0] * c2[0] + F2[0, 1] * c2[1] + F2[0, 2] * c2[2] + F2[0, 3]
-        qy = F2[1, 0] * c2[0] + F2[1, 1] * c2[1] + F2[1, 2] * c2[2] + F2[1, 3]
-        qz = F2[2, 0] * c2[0] + F2[2, 1] * c2[1] + F2[2, 2] * c2[2] + F2[2, 3]
-        if _entries_hit(arrays.c_s, arrays.c_e, c0, c1, qx, qy, qz, arrays.c_rb[g], world_c,
-                        inv_e, s_radius, e_kind, e_params, clearance):
-            return True
-    return False
 
 
 @nb.njit(cache=True, inline="always")
@@ -367,7 +406,17 @@ class CollisionModel:
         """This checker's arrays for :func:`collides`."""
         return CollisionArrays(self.s_frame, self.s_centre, self.s_radius, self.e.frame,
                                self.e.kind, self.e.params, self.e.pose, self.pair_s,
-                               self.pair_e, *self._group_arrays())
+                               self.pair_e, *self._group_arrays(), *self._frame_index())
+
+    def _frame_index(self) -> tuple[np.ndarray, ...]:
+        """Spheres and elements by chain frame (see :class:`CollisionArrays`)."""
+        F = self.model.n_frames
+        out = []
+        for frame in (np.asarray(self.s_frame, np.int64), np.asarray(self.e.frame, np.int64)):
+            idx = np.argsort(frame, kind="stable").astype(np.int64)
+            start = np.searchsorted(frame[idx], np.arange(F + 1)).astype(np.int64)
+            out += [idx, start]
+        return tuple(out)
 
     def _group_arrays(self) -> tuple[np.ndarray, ...]:
         key = (id(self.pair_link), len(self.pair_link))
