@@ -10,8 +10,10 @@ Sections (each prints a table; the peer of each is named in it):
   result checked equal to a fresh embedding and to a full SDF recompute; peer: embedding the
   moved scene from scratch.
 * ``service``: 200 plan requests from 4 concurrent clients to ``reachgrasp serve`` on
-  127.0.0.1, every answer checked against an in-process plan of the same seed; peer: the
-  in-process plan time.
+  127.0.0.1, every answer checked against an in-process plan of the same request (the
+  service's own request parser, so the same selection and defaults); peers: one in-process
+  plan, and the same clients and requests in process on as many threads as the service has
+  workers (the load without HTTP and JSON).
 * ``cli``: wall time of ``reachgrasp plan --scene fetch/crowded`` with warm caches.
 * ``cold`` (only with ``--cold``): the first plan with an empty numba cache, and after
   ``reachgrasp warmup``.
@@ -127,8 +129,8 @@ def move_section(moves: int) -> None:
 
 
 def service_section(clients: int, requests: int, steps: int) -> None:
-    from reachgrasp.grasping.planner import PlannerConfig
     from reachgrasp.service.client import ServiceError, request
+    from reachgrasp.service.schema import parse_plan
     from reachgrasp.service.server import Background, make_service
     from reachgrasp.workspace.planning import plan_scene
     from reachgrasp.workspace.prepare import prepare
@@ -138,10 +140,20 @@ def service_section(clients: int, requests: int, steps: int) -> None:
           f"{steps} steps, 127.0.0.1)\n")
     ps = prepare(load_scene("fetch/crowded"))
     seeds = 10
+
+    def body(s: int) -> dict:
+        return {"scene": "fetch/crowded", "steps": steps, "seed": s}
+
+    def local_plan(s: int):
+        """The plan the service makes of ``body(s)``, in this process."""
+        req = parse_plan(body(s))
+        return plan_scene(ps, energy=req.energy, embed=req.embed, config=req.config,
+                          select=req.select)
+
     ref, inproc = {}, []
     for s in range(seeds):
         t = time.perf_counter()
-        r = plan_scene(ps, config=PlannerConfig(steps=steps, seed=s), select="verified")
+        r = local_plan(s)
         inproc.append(time.perf_counter() - t)
         ref[s] = np.array([g.pose_object for g in r.grasps])
     app, pool = make_service("fetch")
@@ -155,8 +167,7 @@ def service_section(clients: int, requests: int, steps: int) -> None:
             s = i % seeds
             t = time.perf_counter()
             try:
-                d = request(bg.url, "/plan", {"scene": "fetch/crowded", "steps": steps,
-                                              "seed": s})
+                d = request(bg.url, "/plan", body(s))
             except ServiceError as exc:
                 with lock:
                     (refused if exc.status == 503 else lost)[0] += 1
@@ -175,13 +186,35 @@ def service_section(clients: int, requests: int, steps: int) -> None:
         t.join()
     wall = time.perf_counter() - t0
     bg.stop()
+    workers = pool.workers
+    # the same load in process: the same clients and requests on a pool of as many threads
+    # as the service has workers, without HTTP and JSON
+    from concurrent.futures import ThreadPoolExecutor
+
+    lat_in: list = []
+    with ThreadPoolExecutor(workers) as ex:
+        def local(k: int) -> None:
+            for i in range(k, requests, clients):
+                s = i % seeds
+                t = time.perf_counter()
+                ex.submit(local_plan, s).result()
+                with lock:
+                    lat_in.append(time.perf_counter() - t)
+        threads = [threading.Thread(target=local, args=(k,)) for k in range(clients)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
     q = np.quantile(lat, [0.5, 0.99]) if lat else [np.nan, np.nan]
+    q_in = float(np.quantile(lat_in, 0.5))
     print("| answered | wrong | lost (5xx/other) | refused (503) | p50 s | p99 s | "
-          "throughput req/s | workers | peer: in-process plan s (median) | p50 / in-process |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+          "throughput req/s | workers | peer: one in-process plan s (median) | "
+          "p50 / one plan | peer: in process, same clients on the same threads, p50 s | "
+          "p50 / in process under the same load |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     print(f"| {len(lat)} | {wrong[0]} | {lost[0]} | {refused[0]} | {q[0]:.3f} | {q[1]:.3f} | "
-          f"{len(lat) / wall:.2f} | {pool.workers} | {_med(inproc):.3f} | "
-          f"{q[0] / _med(inproc):.2f} |", flush=True)
+          f"{len(lat) / wall:.2f} | {workers} | {_med(inproc):.3f} | "
+          f"{q[0] / _med(inproc):.2f} | {q_in:.3f} | {q[0] / q_in:.2f} |", flush=True)
 
 
 def _cli_plan(env=None, repeats: int = 1) -> list[float]:
