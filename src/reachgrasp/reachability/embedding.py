@@ -370,14 +370,13 @@ class SceneEmbedding:
         ji = base.joint_indices
         keep = self.reachable.ravel()[ji] if len(ji) else np.zeros(0, bool)
         rows = np.flatnonzero(keep)
+        # np.take: a row gather several times faster than fancy indexing here (a new array)
+        q = np.take(base.joint_values, rows, axis=0)
         if self.arm is not None and len(rows):
             ch = self._choice[rows].astype(np.int64)
-            q = base.joint_values[rows].copy()
             alt_rows = np.flatnonzero(ch > 0)
             if len(alt_rows):
                 q[alt_rows] = base.joint_alternatives[rows[alt_rows], ch[alt_rows] - 1]
-        else:
-            q = base.joint_values[rows]
         gone = base.reachable & ~self.reachable
         by_pos = np.repeat(self._count > 0, self._n_rot).reshape(base.spec.shape)
         record = {"obstacles": [shape_to_dict(o) for o in self.obstacles],
