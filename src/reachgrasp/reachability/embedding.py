@@ -17,11 +17,12 @@ metres), whatever the order of the updates that led to it:
 The SDF (method ``"edt"``, the plain map's metric) is kept by an
 :class:`~reachgrasp.reachability.sdf_update.IncrementalSdf`.
 
-Updates touch only what can change: adding an obstacle re-checks the cells whose current
-configuration hits it (and moves on from there along their list); removing one re-checks the
-cells that use a later configuration, or none, and one of whose earlier configurations hits
-it; the positions inside the obstacle follow its count, and cells at positions it frees are
-checked from their first configuration. The SDF then recomputes the columns with a change.
+Updates touch only what can change, in one pass for all the obstacles an update removes and
+adds (a move is one of each): cells one of whose configurations before the kept one hits a
+removed obstacle, and cells at positions that no obstacle blocks any more, are checked again
+from their first configuration; cells whose kept configuration hits an added obstacle move
+on from there along their list; the positions inside obstacles follow their count. The SDF
+then recomputes the columns with a change.
 The result equals a new :class:`SceneEmbedding` of the same obstacles, cell for cell (a
 property test checks it).
 """
@@ -292,16 +293,14 @@ class SceneEmbedding:
                 raise InputError(f"an obstacle named '{o.name}' is already in the scene")
             names.append(o.name)
         old = self.reachable
-        for o in gone:
-            inside = self._inside.pop(o.name)
-            self._count[inside] -= 1
-            del self._shapes[o.name]
-            if self.arm is not None:
-                self._after_removal(o, inside[self._count[inside] == 0])
-        for o in add:
-            o = self._insert(o)
-            if self.arm is not None:
-                self._after_addition(o)
+        if self.arm is not None:
+            self._update_arm(gone, add)
+        else:
+            for o in gone:
+                self._count[self._inside.pop(o.name)] -= 1
+                del self._shapes[o.name]
+            for o in add:
+                self._insert(o)
         self.reachable = self._reach()
         up = self._sdf.update(self.reachable)
         self._map = None
@@ -321,40 +320,53 @@ class SceneEmbedding:
         mark[positions] = True
         return np.flatnonzero(mark[self._row_pos])
 
-    def _after_addition(self, o: Shape) -> None:
-        assert self.arm is not None
-        newly = self._rows_at(self._inside[o.name])
-        newly = newly[self._choice[newly] != _BLOCKED]
-        self._set_choice(newly, np.full(len(newly), _BLOCKED, np.int16))
-        one = self._obstacles([o])
-        hit_rows = []
-        for k in range(self.arm.n_configs):
-            rows = np.flatnonzero(self._choice == k)
-            if len(rows):
-                hit_rows.append(rows[self.arm.hits(rows, k, one)])
-        rows = np.concatenate(hit_rows) if hit_rows else np.zeros(0, np.int64)
-        if len(rows):
-            start = self._choice[rows].astype(np.int64) + 1
-            self._set_choice(rows, self._first_free(rows, start, self._obstacles()))
+    def _update_arm(self, gone: list[Shape], add: list[Shape]) -> None:
+        """The arm rule after removing ``gone`` and adding ``add``, in one pass.
 
-    def _after_removal(self, o: Shape, freed: np.ndarray) -> None:
-        """Update after ``o`` left; ``freed``: the grid positions no obstacle blocks now."""
-        assert self.arm is not None
-        one = self._obstacles([o])
+        With ``c`` a row's kept configuration before the update: its configurations before
+        ``c`` all hit a kept obstacle unless one of them hit a removed one, so only rows
+        with such a hit (and rows at positions freed) are solved again from their first
+        configuration; configuration ``c`` misses every kept obstacle, so a row goes on from
+        ``c + 1`` only if ``c`` hits an added one. Rows at blocked positions are blocked."""
+        arm = self.arm
+        assert arm is not None
         ch = self._choice.astype(np.int64)
         # configurations tried before the one kept (all when none is free; none if blocked)
-        tried = np.where(ch == _BLOCKED, 0, np.where(ch < 0, self.arm.n_configs, ch))
-        touched = np.zeros(len(ch), dtype=bool)
-        for k in range(self.arm.n_configs):
-            rows = np.flatnonzero((tried > k) & ~touched)
-            if len(rows):
-                exists = np.ones(len(rows), bool) if k == 0 else self.arm.alt_ok[rows, k - 1]
-                touched[rows[self.arm.hits(rows, k, one) & exists]] = True
-        touched[self._rows_at(freed)] = True
-        rows = np.flatnonzero(touched)
+        tried = np.where(ch == _BLOCKED, 0, np.where(ch < 0, arm.n_configs, ch))
+        was_blocked = self._count > 0
+        for o in gone:
+            self._count[self._inside.pop(o.name)] -= 1
+            del self._shapes[o.name]
+        added = [self._insert(o) for o in add]
+        blocked = self._count > 0
+        redo = np.zeros(len(ch), dtype=bool)
+        if gone:
+            rem = self._obstacles(gone)
+            for k in range(arm.n_configs):
+                rows = np.flatnonzero((tried > k) & ~redo)
+                if len(rows):
+                    exists = np.ones(len(rows), bool) if k == 0 else arm.alt_ok[rows, k - 1]
+                    redo[rows[arm.hits(rows, k, rem) & exists]] = True
+        redo[self._rows_at(np.flatnonzero(was_blocked & ~blocked))] = True
+        row_blocked = blocked[self._row_pos]
+        newly = np.flatnonzero(row_blocked & (self._choice != _BLOCKED))
+        self._set_choice(newly, np.full(len(newly), _BLOCKED, np.int16))
+        redo &= ~row_blocked
+        more = np.zeros(len(ch), dtype=bool)
+        if added:
+            new = self._obstacles(added)
+            for k in range(arm.n_configs):
+                rows = np.flatnonzero((self._choice == k) & ~redo)
+                if len(rows):
+                    more[rows[arm.hits(rows, k, new)]] = True
+        obs = self._obstacles()
+        rows = np.flatnonzero(redo)
         if len(rows):
-            self._set_choice(rows, self._first_free(rows, np.zeros(len(rows), np.int64),
-                                                    self._obstacles()))
+            self._set_choice(rows, self._first_free(rows, np.zeros(len(rows), np.int64), obs))
+        rows = np.flatnonzero(more)
+        if len(rows):
+            self._set_choice(rows, self._first_free(rows, self._choice[rows].astype(np.int64)
+                                                    + 1, obs))
 
     # ------------------------------------------------------------------ result
     @property
