@@ -54,7 +54,8 @@ class CollisionArrays(NamedTuple):
     ``c_start[g]:c_start[g + 1]`` with a bounding sphere of their elements (``c_fb``,
     ``c_cb``, ``c_rb``): such a pair collides only when both directions hit. The spheres
     on chain frame f are ``fs_idx[fs_start[f]:fs_start[f + 1]]``, its elements
-    ``fe_idx[fe_start[f]:fe_start[f + 1]]``."""
+    ``fe_idx[fe_start[f]:fe_start[f + 1]]``; ``e_reach (E,)`` bounds each element's extent
+    from its origin (m)."""
 
     s_frame: np.ndarray
     s_centre: np.ndarray
@@ -82,6 +83,7 @@ class CollisionArrays(NamedTuple):
     fs_start: np.ndarray
     fe_idx: np.ndarray
     fe_start: np.ndarray
+    e_reach: np.ndarray
 
 
 @dataclass
@@ -135,7 +137,7 @@ def collides(frames, arrays, world_c, inv_e, clearance):
             done_e |= 1 << fb
         if not _entries_hit(arrays.pair_s, arrays.pair_e, g_start[g], g_start[g + 1], bx, by,
                             bz, arrays.g_rb[g], world_c, inv_e, arrays.s_radius,
-                            arrays.e_kind, arrays.e_params, clearance):
+                            arrays.e_kind, arrays.e_params, arrays.e_reach, clearance):
             continue
         c0, c1 = arrays.c_start[g], arrays.c_start[g + 1]
         if c0 == c1:
@@ -152,7 +154,8 @@ def collides(frames, arrays, world_c, inv_e, clearance):
         qy = F2[1, 0] * c2[0] + F2[1, 1] * c2[1] + F2[1, 2] * c2[2] + F2[1, 3]
         qz = F2[2, 0] * c2[0] + F2[2, 1] * c2[1] + F2[2, 2] * c2[2] + F2[2, 3]
         if _entries_hit(arrays.c_s, arrays.c_e, c0, c1, qx, qy, qz, arrays.c_rb[g], world_c,
-                        inv_e, arrays.s_radius, arrays.e_kind, arrays.e_params, clearance):
+                        inv_e, arrays.s_radius, arrays.e_kind, arrays.e_params, arrays.e_reach,
+                        clearance):
             return True
     return False
 
@@ -188,13 +191,18 @@ def _place_elements(f, frames, arrays, inv_e):
             inv_e[e, b, 1] = p1
             inv_e[e, b, 2] = p2
             inv_e[e, b, 3] = -(p0 * t0 + p1 * t1 + p2 * t2)
+        inv_e[e, 3, 0] = t0  # the element's origin in the world (row 3 is free)
+        inv_e[e, 3, 1] = t1
+        inv_e[e, 3, 2] = t2
 
 
 @nb.njit(cache=True, inline="always")
 def _entries_hit(pair_s, pair_e, start, end, bx, by, bz, b_radius, world_c, inv_e, s_radius,
-                 e_kind, e_params, clearance):
+                 e_kind, e_params, e_reach, clearance):
     """True if an entry ``start:end`` (sphere, element) is closer than the sphere's radius
-    + ``clearance``; ``(bx, by, bz)`` and ``b_radius`` bound the entries' elements (world)."""
+    + ``clearance``; ``(bx, by, bz)`` and ``b_radius`` bound the entries' elements (world).
+    An element whose bounding sphere (origin ``inv_e[e, 3, :3]``, radius ``e_reach[e]``)
+    the sphere cannot reach is skipped before its exact distance."""
     rb = b_radius + clearance + 1e-9
     k = start
     while k < end:
@@ -208,6 +216,11 @@ def _entries_hit(pair_s, pair_e, start, end, bx, by, bz, b_radius, world_c, inv_
             continue
         e = pair_e[k]
         M = inv_e[e]
+        dx, dy, dz = w[0] - M[3, 0], w[1] - M[3, 1], w[2] - M[3, 2]
+        lim = s_radius[i] + e_reach[e] + clearance + 1e-9
+        if dx * dx + dy * dy + dz * dz >= lim * lim:
+            k += 1
+            continue
         x = M[0, 0] * w[0] + M[0, 1] * w[1] + M[0, 2] * w[2] + M[0, 3]
         y = M[1, 0] * w[0] + M[1, 1] * w[1] + M[1, 2] * w[2] + M[1, 3]
         z = M[2, 0] * w[0] + M[2, 1] * w[1] + M[2, 2] * w[2] + M[2, 3]
@@ -406,17 +419,23 @@ class CollisionModel:
         """This checker's arrays for :func:`collides`."""
         return CollisionArrays(self.s_frame, self.s_centre, self.s_radius, self.e.frame,
                                self.e.kind, self.e.params, self.e.pose, self.pair_s,
-                               self.pair_e, *self._group_arrays(), *self._frame_index())
+                               self.pair_e, *self._group_arrays(), *self._element_index())
 
-    def _frame_index(self) -> tuple[np.ndarray, ...]:
-        """Spheres and elements by chain frame (see :class:`CollisionArrays`)."""
-        F = self.model.n_frames
-        out = []
-        for frame in (np.asarray(self.s_frame, np.int64), np.asarray(self.e.frame, np.int64)):
-            idx = np.argsort(frame, kind="stable").astype(np.int64)
-            start = np.searchsorted(frame[idx], np.arange(F + 1)).astype(np.int64)
-            out += [idx, start]
-        return tuple(out)
+    def _element_index(self) -> tuple[np.ndarray, ...]:
+        """Spheres and elements by chain frame, and the elements' reach (see
+        :class:`CollisionArrays`), computed once per element set."""
+        if getattr(self, "_eidx_for", None) is not self.e:
+            F = self.model.n_frames
+            out = []
+            for frame in (np.asarray(self.s_frame, np.int64),
+                          np.asarray(self.e.frame, np.int64)):
+                idx = np.argsort(frame, kind="stable").astype(np.int64)
+                start = np.searchsorted(frame[idx], np.arange(F + 1)).astype(np.int64)
+                out += [idx, start]
+            out.append(_element_reach(self.e.kind, self.e.params))
+            self._eidx = tuple(out)
+            self._eidx_for = self.e  # held: identity stays valid while cached
+        return self._eidx
 
     def _group_arrays(self) -> tuple[np.ndarray, ...]:
         key = (id(self.pair_link), len(self.pair_link))

@@ -385,4 +385,4 @@ EMPTY_COLLISION = CollisionArrays(
     np.zeros(0), np.zeros(0, np.int64), np.zeros((0, 3)), np.zeros(0), np.zeros(0, np.int64),
     np.zeros(0, np.int64), np.zeros(1, np.int64), np.zeros(0, np.int64), np.zeros((0, 3)),
     np.zeros(0), np.zeros(0, np.int64), np.zeros(1, np.int64), np.zeros(0, np.int64),
-    np.zeros(1, np.int64))
+    np.zeros(1, np.int64), np.zeros(0))
