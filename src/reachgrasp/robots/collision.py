@@ -9,7 +9,9 @@ than its radius to an element of the other; because the spheres contain the shap
 configuration whose exact geometry intersects is ever accepted (the covering's excess and
 the margin cost a small false-rejection rate, measured in the tests and in
 ``benchmarks/mesh_collision.py``). Each link pair first tests two bounding spheres (one of
-its probes, one of its elements), then each probe against the elements' bounding sphere.
+its probes, one of its elements), then each probe against the elements' bounding sphere and
+each element's own, before the exact distance; a chain frame's spheres and elements are
+placed in the world only when a pair on it gets past the first test.
 
 Checked pairs: links of different chain frames, minus URDF parent/child pairs across a joint,
 minus the SRDF's ``disable_collisions`` when the model has an SRDF; without one, minus the
