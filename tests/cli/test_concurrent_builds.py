@@ -19,8 +19,7 @@ import yaml
 from bad_files import scene_dict
 
 from reachgrasp.fileio import file_lock
-from reachgrasp.reachability.cache import cached_map_path
-from reachgrasp.reachability.grid import preset
+from reachgrasp.reachability.cache import map_path
 from reachgrasp.reachability.storage import load
 from reachgrasp.robots.registry import load_robot
 
@@ -70,15 +69,14 @@ def test_concurrent_scene_plans_build_the_preset_map_once(tmp_path, monkeypatch)
     scene = scene_dict("test-coarse")  # a grid preset: the map comes from the cache
     (tmp_path / "scene.yaml").write_text(yaml.safe_dump(scene))
     env = _env(cache)
-    spec = preset("test-coarse")
-    model_hash = load_robot("fetch", tip=spec.link).model.model_hash
+    fetch = load_robot("fetch")
     # compile the planner's kernels once first (8 processes compiling at once on 2 cores
     # would time out); this run has a map cache of its own
     warm = _finish(_start(PLAN + ["-o", "warm.json"], _env(tmp_path / "warm"), tmp_path))
     assert warm[0] == 0, warm[2]
     t0 = time.perf_counter()
     monkeypatch.setenv("REACHGRASP_CACHE", str(cache))
-    path = cached_map_path("fetch", "test-coarse", model_hash)
+    path = map_path(fetch, "test-coarse")
     with file_lock(path):
         procs = [_start(PLAN + ["-o", f"g{i}.json"], env, tmp_path) for i in range(RUNS)]
         _wait_until_all_wait(procs, "waiting for another process building")

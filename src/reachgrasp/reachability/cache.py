@@ -1,13 +1,16 @@
 """On-disk cache of reachability maps of robots on grid presets or custom grids.
 
 ``cached_map("fetch", "fetch-paper")`` loads ``$REACHGRASP_CACHE`` (default
-``~/.cache/reachgrasp``) ``/fetch-fetch-paper-<model hash>.reach`` or builds it once (about a
-minute for fetch-paper on two cores) and saves it atomically. Any robot (a robot file) and
-any grid work the same way. A map built for an older robot model is never reused: the model
-hash is part of the name and checked on load; a damaged file is built again. Maps of format 2
-(with alternative arm configurations) carry ``-v2`` in their name; a format-1 map of the
-same build key is brought up to date once (:func:`~.build.with_alternatives`) rather than
-built again, and left in place for older copies of reachgrasp. Processes that want the same
+``~/.cache/reachgrasp``) ``/fetch-fetch-paper-<build key>-v2.reach`` or builds it once (about
+a minute for fetch-paper on two cores) and saves it atomically. Any robot (a robot file) and
+any grid work the same way. The build key (:func:`~.build.build_key`) covers everything the
+map depends on: the robot model, its collision margin and fixtures, the grid, the seed and
+the IK settings; so a map built for an older model, another margin or other fixtures is never
+reused, and the model hash is checked on load too; a damaged file is built again. Maps that
+older copies of reachgrasp named by the model hash alone (format 2, ``-v2``, and format 1)
+are taken over when their stored build key matches: a format-1 map is brought up to date once
+(:func:`~.build.with_alternatives`) rather than built again; both are left in place for those
+copies. Processes that want the same
 missing map at once build it once: the first holds a lock
 (:func:`reachgrasp.fileio.file_lock`), the others wait for it and then load its map.
 """
@@ -33,7 +36,7 @@ from reachgrasp.reachability.grid_file import grid_key
 from reachgrasp.reachability.storage import ReachabilityMap, load, save
 from reachgrasp.robots.registry import Robot
 
-__all__ = ["cache_dir", "cached_map", "cached_map_path"]
+__all__ = ["cache_dir", "cached_map", "cached_map_path", "map_path"]
 
 
 def cache_dir() -> Path:
@@ -46,12 +49,21 @@ def cache_dir() -> Path:
     return d
 
 
-def cached_map_path(robot_name: str, grid: str, model_hash: str, version: int = 2) -> Path:
-    """Where the cache keeps the map of robot ``robot_name`` (model hash ``model_hash``) on
-    the grid named ``grid`` (a preset's name or :func:`grid_key`); format 2 maps (with
-    alternative configurations) carry ``-v2`` in the name."""
-    stem = f"{robot_name}-{grid}-{model_hash[:12]}"
+def cached_map_path(robot_name: str, grid: str, key: str, version: int = 2) -> Path:
+    """Where the cache keeps the map of robot ``robot_name`` on the grid named ``grid`` (a
+    preset's name or :func:`grid_key`) under ``key``: the map's build key (older copies used
+    the model hash); format 2 maps (with alternative configurations) carry ``-v2`` in the
+    name."""
+    stem = f"{robot_name}-{grid}-{key[:12]}"
     return cache_dir() / (f"{stem}-v2.reach" if version == 2 else f"{stem}.reach")
+
+
+def map_path(robot: Robot, grid: str | dict | GridSpec | None = None) -> Path:
+    """The cache path of ``robot``'s map on ``grid`` (see :func:`cached_map`)."""
+    spec = robot_grid(robot, grid)
+    bound = spec.bind_default(robot.model.base, robot.model.tip)
+    return cached_map_path(robot.name, grid_key(spec),
+                           build_key(robot, bound, 0, BUILD_IK_SETTINGS))
 
 
 def cached_map(robot: str | Robot, grid: str | dict | GridSpec | None = None,
@@ -63,7 +75,9 @@ def cached_map(robot: str | Robot, grid: str | dict | GridSpec | None = None,
 
     rob = load_robot(robot) if isinstance(robot, str) else robot
     spec = robot_grid(rob, grid)
-    path = cached_map_path(rob.name, grid_key(spec), rob.model.model_hash)
+    bound = spec.bind_default(rob.model.base, rob.model.tip)
+    key = build_key(rob, bound, 0, BUILD_IK_SETTINGS)
+    path = cached_map_path(rob.name, grid_key(spec), key)
 
     def cached(p: Path) -> ReachabilityMap:
         return load(p, expect_model_hash=rob.model.model_hash, expect_robot=rob.name)
@@ -84,17 +98,19 @@ def cached_map(robot: str | Robot, grid: str | dict | GridSpec | None = None,
                 return cached(path)
             except FileFormatError:
                 pass
-        # format 1, built with the same seed: add the alternatives
-        old = cached_map_path(rob.name, grid_key(spec), rob.model.model_hash, version=1)
-        if old.exists():
+        # an older copy's map named by the model hash, built with the same key: format 2 is
+        # taken as it is, format 1 gets the alternatives
+        for version in (2, 1):
+            old = cached_map_path(rob.name, grid_key(spec), rob.model.model_hash, version)
+            if not old.exists():
+                continue
             try:
                 rmap = cached(old)
             except FileFormatError:
-                rmap = None
-            bound = spec.bind_default(rob.model.base, rob.model.tip)
-            if rmap is not None and rmap.build.get("key") == build_key(rob, bound, 0,
-                                                                       BUILD_IK_SETTINGS):
-                rmap = with_alternatives(rmap, rob)
+                continue
+            if rmap.build.get("key") == key:
+                if version == 1:
+                    rmap = with_alternatives(rmap, rob)
                 save(rmap, path)
                 return rmap
         chunks = path.with_name(path.name + ".chunks")
