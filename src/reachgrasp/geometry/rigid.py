@@ -10,7 +10,8 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-__all__ = ["compose", "axis_rotation", "compose_joint", "JOINT_ROTATION", "JOINT_TRANSLATION"]
+__all__ = ["compose", "invert_composed", "axis_rotation", "compose_joint", "JOINT_ROTATION",
+           "JOINT_TRANSLATION"]
 
 #: ``kind`` of :func:`compose_joint`: rotation about, or translation along, the joint axis.
 JOINT_ROTATION, JOINT_TRANSLATION = 0, 1
@@ -29,6 +30,25 @@ def compose(A, B, C):
     C[3, 1] = 0.0
     C[3, 2] = 0.0
     C[3, 3] = 1.0
+
+
+@nb.njit(cache=True, inline="always")
+def invert_composed(F, G, out):
+    """Rows 0-2 of ``out`` = the inverse of ``F @ G`` (rigid, 4x4), written without a
+    temporary (column b of the product becomes row b of the inverse); row 3 is left alone.
+    Returns the product's translation (its origin in ``F``'s parent frame)."""
+    t0 = F[0, 0] * G[0, 3] + F[0, 1] * G[1, 3] + F[0, 2] * G[2, 3] + F[0, 3]
+    t1 = F[1, 0] * G[0, 3] + F[1, 1] * G[1, 3] + F[1, 2] * G[2, 3] + F[1, 3]
+    t2 = F[2, 0] * G[0, 3] + F[2, 1] * G[1, 3] + F[2, 2] * G[2, 3] + F[2, 3]
+    for b in range(3):
+        p0 = F[0, 0] * G[0, b] + F[0, 1] * G[1, b] + F[0, 2] * G[2, b]
+        p1 = F[1, 0] * G[0, b] + F[1, 1] * G[1, b] + F[1, 2] * G[2, b]
+        p2 = F[2, 0] * G[0, b] + F[2, 1] * G[1, b] + F[2, 2] * G[2, b]
+        out[b, 0] = p0
+        out[b, 1] = p1
+        out[b, 2] = p2
+        out[b, 3] = -(p0 * t0 + p1 * t1 + p2 * t2)
+    return t0, t1, t2
 
 
 @nb.njit(cache=True, inline="always")

@@ -26,6 +26,7 @@ import numba as nb
 import numpy as np
 
 from reachgrasp.geometry.kernels import local_sdf
+from reachgrasp.geometry.rigid import invert_composed
 from reachgrasp.grasping.distance_grid import grid_distance
 from reachgrasp.robots.collision import CollisionModel
 from reachgrasp.robots.kinematics import chain_arrays, chain_frames, configurations
@@ -87,19 +88,7 @@ def _robot_collides(frames, s_frame, s_centre, s_radius, e_frame, e_kind, e_para
     """True if any (sphere, element) pair is closer than the sphere's radius."""
     E = e_frame.shape[0]
     for e in range(E):
-        F = frames[e_frame[e]]
-        G = e_pose[e]
-        t0 = F[0, 0] * G[0, 3] + F[0, 1] * G[1, 3] + F[0, 2] * G[2, 3] + F[0, 3]
-        t1 = F[1, 0] * G[0, 3] + F[1, 1] * G[1, 3] + F[1, 2] * G[2, 3] + F[1, 3]
-        t2 = F[2, 0] * G[0, 3] + F[2, 1] * G[1, 3] + F[2, 2] * G[2, 3] + F[2, 3]
-        for b in range(3):
-            p0 = F[0, 0] * G[0, b] + F[0, 1] * G[1, b] + F[0, 2] * G[2, b]
-            p1 = F[1, 0] * G[0, b] + F[1, 1] * G[1, b] + F[1, 2] * G[2, b]
-            p2 = F[2, 0] * G[0, b] + F[2, 1] * G[1, b] + F[2, 2] * G[2, b]
-            inv_e[e, b, 0] = p0
-            inv_e[e, b, 1] = p1
-            inv_e[e, b, 2] = p2
-            inv_e[e, b, 3] = -(p0 * t0 + p1 * t1 + p2 * t2)
+        invert_composed(frames[e_frame[e]], e_pose[e], inv_e[e])
     for g in range(g_frame.shape[0]):
         F = frames[g_frame[g]]
         e = g_elem[g]

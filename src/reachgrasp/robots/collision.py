@@ -33,6 +33,7 @@ import numpy as np
 from reachgrasp.geometry.covering import covering_spheres
 from reachgrasp.geometry.kernels import BOX, CYLINDER, SPHERE, local_sdf
 from reachgrasp.geometry.packing import primitive_of
+from reachgrasp.geometry.rigid import invert_composed
 from reachgrasp.geometry.shapes import Mesh, Shape
 from reachgrasp.robots.kinematics import chain_arrays, chain_frames, configurations
 from reachgrasp.robots.model import RobotModel
@@ -179,20 +180,8 @@ def _place_elements(f, frames, arrays, inv_e):
     F = frames[f]
     for k in range(arrays.fe_start[f], arrays.fe_start[f + 1]):
         e = arrays.fe_idx[k]
-        G = arrays.e_pose[e]
-        # element pose P = F G; its inverse (R^T, -R^T t) goes to inv_e[e] (column b of P
-        # becomes row b of the inverse), written without a temporary
-        t0 = F[0, 0] * G[0, 3] + F[0, 1] * G[1, 3] + F[0, 2] * G[2, 3] + F[0, 3]
-        t1 = F[1, 0] * G[0, 3] + F[1, 1] * G[1, 3] + F[1, 2] * G[2, 3] + F[1, 3]
-        t2 = F[2, 0] * G[0, 3] + F[2, 1] * G[1, 3] + F[2, 2] * G[2, 3] + F[2, 3]
-        for b in range(3):
-            p0 = F[0, 0] * G[0, b] + F[0, 1] * G[1, b] + F[0, 2] * G[2, b]
-            p1 = F[1, 0] * G[0, b] + F[1, 1] * G[1, b] + F[1, 2] * G[2, b]
-            p2 = F[2, 0] * G[0, b] + F[2, 1] * G[1, b] + F[2, 2] * G[2, b]
-            inv_e[e, b, 0] = p0
-            inv_e[e, b, 1] = p1
-            inv_e[e, b, 2] = p2
-            inv_e[e, b, 3] = -(p0 * t0 + p1 * t1 + p2 * t2)
+        # element pose P = F G (G its pose on the frame); rows 0-2 of inv_e[e]: P^-1
+        t0, t1, t2 = invert_composed(F, arrays.e_pose[e], inv_e[e])
         inv_e[e, 3, 0] = t0  # the element's origin in the world (row 3 is free)
         inv_e[e, 3, 1] = t1
         inv_e[e, 3, 2] = t2
