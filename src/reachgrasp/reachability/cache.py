@@ -58,12 +58,17 @@ def cached_map_path(robot_name: str, grid: str, key: str, version: int = 2) -> P
     return cache_dir() / (f"{stem}-v2.reach" if version == 2 else f"{stem}.reach")
 
 
-def map_path(robot: Robot, grid: str | dict | GridSpec | None = None) -> Path:
-    """The cache path of ``robot``'s map on ``grid`` (see :func:`cached_map`)."""
+def _grid_and_key(robot: Robot, grid: str | dict | GridSpec | None) -> tuple[GridSpec, str]:
+    """``robot``'s grid for ``grid`` and the build key its cached map is made with."""
     spec = robot_grid(robot, grid)
     bound = spec.bind_default(robot.model.base, robot.model.tip)
-    return cached_map_path(robot.name, grid_key(spec),
-                           build_key(robot, bound, 0, BUILD_IK_SETTINGS))
+    return spec, build_key(robot, bound, 0, BUILD_IK_SETTINGS)
+
+
+def map_path(robot: Robot, grid: str | dict | GridSpec | None = None) -> Path:
+    """The cache path of ``robot``'s map on ``grid`` (see :func:`cached_map`)."""
+    spec, key = _grid_and_key(robot, grid)
+    return cached_map_path(robot.name, grid_key(spec), key)
 
 
 def cached_map(robot: str | Robot, grid: str | dict | GridSpec | None = None,
@@ -74,9 +79,7 @@ def cached_map(robot: str | Robot, grid: str | dict | GridSpec | None = None,
     from reachgrasp.robots.registry import load_robot
 
     rob = load_robot(robot) if isinstance(robot, str) else robot
-    spec = robot_grid(rob, grid)
-    bound = spec.bind_default(rob.model.base, rob.model.tip)
-    key = build_key(rob, bound, 0, BUILD_IK_SETTINGS)
+    spec, key = _grid_and_key(rob, grid)
     path = cached_map_path(rob.name, grid_key(spec), key)
 
     def cached(p: Path) -> ReachabilityMap:

@@ -140,8 +140,6 @@ class PreparedScene:
             if len(set(names)) != len(names):
                 raise InputError("obstacle names must be unique in a scene")
             scene = dataclasses.replace(self.scene, obstacles=kept + add)
-            if self._probes is None:
-                self._probes = object_probes(self.obj)
             # the rest was checked before
             check_object_clear(scene, self.obj, only=add, probes=self._probes)
             if self.embedding is None:
@@ -198,7 +196,8 @@ def prepare(scene: Scene, rmap: ReachabilityMap | None = None, margin: float = 0
     H = hand_to_link(robot, scene.hand_link, scene.hand_mount)
     check_object_in_workspace(scene, rmap.spec)
     obj = load_object(scene.object_spec)
-    check_object_clear(scene, obj, robot.fixtures)
+    probes = object_probes(obj)  # kept: obstacle updates test the object with them again
+    check_object_clear(scene, obj, robot.fixtures, probes=probes)
     # The hand's contact with the object, table and obstacles is the planner's legality test,
     # done with the real finger posture; the truth IK checks everything else (arm links
     # against the scene, self-collision, the robot's own fixtures).
@@ -211,4 +210,4 @@ def prepare(scene: Scene, rmap: ReachabilityMap | None = None, margin: float = 0
     emb = SceneEmbedding(rmap, scene.world_shapes(), margin=margin, arm=arm, sdf=sdf0)
     embed_s = time.perf_counter() - t
     return PreparedScene(scene, robot, rmap, emb.rmap, H, col, obj, embed_s,
-                         arm_rule=bool(arm_rule), embedding=emb)
+                         arm_rule=bool(arm_rule), embedding=emb, _probes=probes)
