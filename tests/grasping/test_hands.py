@@ -99,6 +99,9 @@ virtual_contacts:
 def test_new_hand_is_just_a_file(tmp_path):
     h = load_hand(write(tmp_path, GOOD))
     assert h.name == "t" and h.n_dofs == 1 and h.eg_max_jump[0] == pytest.approx(0.01)
+    assert h.min_epsilon == 0.0  # force closure is enough unless the file says otherwise
+    assert load_hand(write(tmp_path, GOOD.replace("name: t\n", "name: t\nmin_epsilon: 0.02\n"))
+                     ).min_epsilon == pytest.approx(0.02)
 
 
 @pytest.mark.parametrize("change", [
@@ -113,6 +116,8 @@ def test_new_hand_is_just_a_file(tmp_path):
     ("type: box, size: [0.05, 0.05, 0.02]", "type: box, size: [0.05, -1, 0.02]"),
     ("links:", "links: [\n"),
     ("closing: -1}", "closing: -1, centring: true}"),  # one jaw only
+    ("name: t\n", "name: t\nmin_epsilon: -0.1\n"),
+    ("name: t\n", "name: t\nmin_epsilon: high\n"),
 ])
 def test_bad_hand_files_raise_model_error(tmp_path, change):
     text = GOOD.replace(*change)

@@ -4,6 +4,7 @@
 import numpy as np
 import pytest
 
+from reachgrasp.errors import InputError
 from reachgrasp.grasping.planner import GraspPlanner, PlannerConfig, plan_grasps
 
 
@@ -152,3 +153,34 @@ def test_a_verifier_decides_which_grasps_are_good():
         assert (asked is not None) == g.force_closure
         if asked:
             assert g.pose_object[0, 3] > 0
+
+
+@pytest.mark.parametrize("value", [-0.01, 1.0, float("nan"), "0.1", True])
+def test_min_epsilon_is_checked(value):
+    with pytest.raises(InputError, match="min_epsilon"):
+        PlannerConfig(min_epsilon=value)
+
+
+def test_min_epsilon_decides_which_grasps_are_good():
+    """A grasp below ``min_epsilon`` is not good: the good ones lead the list and all reach
+    it, the verifier never sees the weak ones, and None takes the hand's own floor."""
+    kw = dict(steps=1500, seed=3, candidates=40, restarts=0)
+    obj = "box:0.06:0.05:0.12"
+    free = GraspPlanner("fetch_gripper", obj, config=PlannerConfig(**kw, min_epsilon=0.0))
+    eps = sorted(g.epsilon for g in free.plan().grasps if g.force_closure)
+    floor = eps[len(eps) // 2]  # about half of the force-closure grasps fall below it
+    seen: list[float] = []
+
+    def accept_all(grasps):
+        seen.extend(g.epsilon for g in grasps)
+        return [True] * len(grasps)
+
+    strict = GraspPlanner("fetch_gripper", obj, verifier=accept_all,
+                          config=PlannerConfig(**kw, min_epsilon=floor))
+    res = strict.plan()
+    good = [g.force_closure and g.epsilon >= floor for g in res.grasps]
+    assert any(good) and good == sorted(good, reverse=True)
+    assert any(g.force_closure and g.epsilon < floor for g in res.grasps)
+    assert seen and min(seen) >= floor
+    hand = GraspPlanner("fetch_gripper", obj, config=PlannerConfig(**kw, min_epsilon=None))
+    assert hand.min_epsilon == hand.hand.min_epsilon > 0  # the shipped gripper sets one

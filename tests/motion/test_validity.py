@@ -3,10 +3,14 @@ brute-force hand-object distance; segments visit every state at the step."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from reachgrasp.geometry.packing import primitive_distance
+from reachgrasp.geometry.shapes import Box
 from reachgrasp.motion.goals import pregrasp_pose
 from reachgrasp.motion.results import interpolate_path
 from reachgrasp.motion.validity import Checker
@@ -46,8 +50,36 @@ def test_hand_check_equals_brute_force(prepared, ms, good, seed, clearance):
     inv = invert(prepared.scene.object_pose)
     d = np.array([prepared.obj.signed_distance(surf.points @ (inv @ f)[:3, :3].T
                                                + (inv @ f)[:3, 3]).min() for f in F])
-    want = ~ms.collision.in_collision(Q) & (d >= clearance)
+    # and every obstacle (the table and the box here) at least the obstacle clearance away
+    assert len(surf.obstacles) >= 2 and surf.obstacle_clearance > 0
+    o = np.array([min(primitive_distance(s, surf.points @ f[:3, :3].T + f[:3, 3]).min()
+                      for s in surf.obstacles) for f in F])
+    want = ~ms.collision.in_collision(Q) & (d >= clearance) & (o >= surf.obstacle_clearance)
     np.testing.assert_array_equal(chk.valid(Q), want)
+
+
+def test_hand_description_is_checked_against_obstacles(prepared, ms, good):
+    """The hand at the grasp's opening must keep the obstacle clearance from an obstacle
+    that the robot's own (open) hand links might miss."""
+    res = ms.goal_ik.solve((good.pose_world @ prepared.hand_to_link)[None], seed=0)
+    assert res.success[0]
+    q = res.q[0]
+    arrive = ms.checkers(good.hand_dofs).arrive
+    surf = arrive.hand
+    assert arrive.valid(q)
+    F = frame_poses(ms.model, q[None])[0, -1]
+    tip = surf.points @ F[:3, :3].T + F[:3, 3]
+    p = tip[np.argmax(tip[:, 2])]  # the hand's highest point: nothing else above it
+    clear = surf.obstacle_clearance
+
+    def with_box(dz: float) -> bool:
+        box = Box(pose_from_xyz_rpy(p + [0, 0, dz + 0.01], [0, 0, 0]), size=[0.02] * 3)
+        return bool(arrive.with_hand(replace(surf, obstacles=(box,)), -0.005).valid(q))
+
+    assert not with_box(-0.001)  # the point is inside the box
+    assert not with_box(0.6 * clear)  # closer than the clearance
+    assert with_box(clear + 0.002)
+    assert with_box(1.0)
 
 
 @settings(max_examples=30, deadline=None)

@@ -128,4 +128,5 @@ def planner_config(args: argparse.Namespace, defaults: dict | None = None) -> Pl
     return PlannerConfig(steps=args.steps, seed=args.seed, schedule=SCHEDULES[args.schedule],
                          chains=args.chains, processes=args.processes, best_size=args.best,
                          candidates=max(args.candidates, args.best), restarts=restarts,
-                         approach_retry=retry, clear_fingers=base.clear_fingers)
+                         approach_retry=retry, clear_fingers=base.clear_fingers,
+                         min_epsilon=base.min_epsilon)

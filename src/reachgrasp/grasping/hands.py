@@ -7,6 +7,7 @@ File format (units metres and radians; see ``grasping/hands/*.yaml``)::
     approach: {xyz: [...], direction: [...]}   # approach frame in the root frame
     mount: {xyz: [...], rpy: [...]} # arm flange / wrist link in the root frame (optional)
     sample_spacing: 0.006           # collision sample spacing on link surfaces (m)
+    min_epsilon: 0.0                # optional: the 6-D epsilon a grasp needs to hold
     links:   [{name, material, collision: [shape mappings as geometry.shapes],
               sample_spacing?}]   # per-link override
     joints:  [{name, type: revolute|prismatic|fixed, parent, child, xyz, rpy, axis,
@@ -114,6 +115,9 @@ class Hand:
     mount: np.ndarray = field(default_factory=lambda: np.eye(4))
     source: str = ""
     centring: list[Centring] = field(default_factory=list)
+    #: the smallest 6-D epsilon of a grasp this hand holds (``PlannerConfig.min_epsilon``
+    #: None uses it; 0: force closure is enough)
+    min_epsilon: float = 0.0
     #: the kernels' view of the hand (set by :func:`load_hand`)
     arrays: HandArrays = field(default=None, repr=False)  # type: ignore[assignment]
 
@@ -383,12 +387,16 @@ def _build_hand(data, src: str, base: Path) -> Hand:
     centring = [_centring(src, joints, dof_names, i) for i, c in enumerate(dcentre) if c]
     if not isinstance(data["name"], str) or not data["name"]:
         raise ModelError(f"{src}: 'name' must be a non-empty string")
+    min_eps = data.get("min_epsilon", 0.0)
+    if isinstance(min_eps, bool) or not isinstance(min_eps, (int, float)) \
+            or not 0.0 <= float(min_eps) < 1.0:
+        raise ModelError(f"{src}: min_epsilon must be a number in [0, 1), got {min_eps!r}")
     hand = Hand(name=str(data["name"]), links=links, joints=joints, dof_names=dof_names,
                 dof_limits=dlim, dof_default=ddef, dof_closing=dclose, eigengrasps=E,
                 eg_origin=origin, eg_limits=elim, eg_max_jump=mj, eg_closing=closing,
                 vc_link=np.array(vl, dtype=np.int64), vc_point=np.array(vp),
                 vc_normal=np.array(vn), approach=A, mount=mount, source=src,
-                centring=centring)
+                centring=centring, min_epsilon=float(min_eps))
     hand.arrays = pack_hand(hand)
     return hand
 

@@ -85,6 +85,11 @@ class PlannerConfig:
     #: posture, :mod:`reachgrasp.grasping.obstruction`) is not good: the finger holds
     #: nothing. Off: GraspIt's rule (only the object's contacts count).
     clear_fingers: bool = False
+    #: a good grasp needs a 6-D epsilon of at least this (0: force closure is enough,
+    #: GraspIt's rule; None: the hand's own ``min_epsilon``). Epsilon is the radius of the
+    #: largest wrench ball, torques scaled by the object's largest radius, inside the hull
+    #: of unit contact forces.
+    min_epsilon: float | None = 0.0
 
     def __post_init__(self) -> None:
         for name in LIMITS:
@@ -93,6 +98,12 @@ class PlannerConfig:
                 setattr(self, name, check_int(name, v))
         if not isinstance(self.schedule, AnnealingSchedule):
             raise InputError("schedule must be an AnnealingSchedule")
+        e = self.min_epsilon
+        if e is not None:
+            if isinstance(e, bool) or not isinstance(e, (int, float, np.floating)) \
+                    or not 0.0 <= float(e) < 1.0:
+                raise InputError(f"min_epsilon must be a number in [0, 1) or None, got {e!r}")
+            self.min_epsilon = float(e)
 
 
 class GraspPlanner:
@@ -129,6 +140,8 @@ class GraspPlanner:
                                        mu=hand_mu(self.hand, self.obj), scene=scene)
         self.space = SearchSpace.for_hand(self.hand)
         self.config = config or PlannerConfig()
+        me = self.config.min_epsilon
+        self.min_epsilon = float(self.hand.min_epsilon if me is None else me)
         self.verifier = verifier
         self._verified: dict[int, bool] = {}  # id(grasp) -> verifier's answer
         self.energy.bind(self.context)
@@ -203,11 +216,16 @@ class GraspPlanner:
     def _good(self, g: Grasp) -> bool:
         """In force closure and accepted by the verifier, or without one admissible to the
         energy (e.g. inside the map's reachable region)."""
-        if not g.force_closure or g.obstructed:
+        if not self._strong(g):
             return False
         if self.verifier is not None:
             return self._verified.get(id(g), False)
         return bool(self.energy.admissible(g.terms))
+
+    def _strong(self, g: Grasp) -> bool:
+        """In force closure with at least ``min_epsilon``, no moving link obstructed."""
+        return bool(g.force_closure and not g.obstructed
+                    and g.epsilon >= self.min_epsilon)
 
     def verified(self, g: Grasp) -> bool | None:
         """The verifier's answer for a grasp of the last plan (None: not asked)."""
@@ -215,8 +233,7 @@ class GraspPlanner:
 
     def _verify(self, grasps: list[Grasp]) -> None:
         """Ask the verifier about the force-closure grasps not asked yet."""
-        todo = [g for g in grasps if g.force_closure and not g.obstructed
-                and id(g) not in self._verified]
+        todo = [g for g in grasps if self._strong(g) and id(g) not in self._verified]
         if self.verifier is None or not todo:
             return
         for g, ok in zip(todo, self.verifier(todo), strict=True):

@@ -35,6 +35,11 @@ class MotionConfig:
     # left it, and opening at the grasp (whose finger sweep nothing checks) is not needed
     approach_openings: tuple[float, ...] = (0.0, 0.5, 1.0)
     object_clearance: float = 0.01  # m the hand keeps from the target before the approach
+    # m the hand description's points keep from the table, obstacles and fixtures at the
+    # opening it moves with (the robot's own hand links are checked at theirs, with the
+    # collision margin); a few millimetres more than half of ``hand_spacing``, so that no
+    # edge slips between two points
+    obstacle_clearance: float = 0.005
     end_penetration: float = 0.005  # m the hand may reach into the target at the grasp
     hand_spacing: float = 0.004  # m between sample points on the hand's link shapes
 
@@ -49,6 +54,7 @@ class MotionConfig:
             raise InputError("motion setting approach_openings needs fractions in [0, 1]")
         if self.goal_samples < 1 or self.max_goals < 1:
             raise InputError("motion settings goal_samples and max_goals must be at least 1")
-        for name in ("planner_range", "end_penetration", "object_clearance"):
+        for name in ("planner_range", "end_penetration", "object_clearance",
+                     "obstacle_clearance"):
             if not getattr(self, name) >= 0:
                 raise InputError(f"motion setting {name} must be >= 0")

@@ -95,8 +95,12 @@ class MotionScene:
         if hand_dofs is None:
             return self.robot_hand
         poses = _description_poses(self.prepared.loaded_hand(), hand_dofs, self.hand_offset)
-        return _checkers(self.robot_hand.free, self.hand_parts.placed(poses, self.prepared),
-                         self.config)
+        # the robot's collision model carries its own hand links at their opening; the
+        # description at this opening is checked against the same shapes here
+        others = tuple(f for f in self.collision.fixtures if f.name != OBJECT)
+        surf = self.hand_parts.placed(poses, self.prepared, others,
+                                      self.config.obstacle_clearance)
+        return _checkers(self.robot_hand.free, surf, self.config)
 
 
 def hand_links(model) -> list[str]:
@@ -140,9 +144,11 @@ class HandParts:
             R.append(r)
         return cls(P, S, C, R)
 
-    def placed(self, poses: np.ndarray, ps: PreparedScene) -> HandSurface:
+    def placed(self, poses: np.ndarray, ps: PreparedScene, obstacles: tuple = (),
+               clearance: float = 0.0) -> HandSurface:
         """The parts at ``poses (parts, 4, 4)`` (in the last chain frame), against the scene's
-        target object."""
+        target object and the ``obstacles`` (shapes, base frame; kept ``clearance`` m
+        from)."""
         pts, st, cs, rs = [], [0], [], []
         n = 0
         for P, S, C, R, T in zip(self.points, self.starts, self.centres, self.radii, poses,
@@ -156,7 +162,7 @@ class HandParts:
         return HandSurface(np.vstack(pts), np.array(st, dtype=np.int64), np.vstack(cs),
                            np.concatenate(rs), invert(ps.scene.object_pose),
                            np.asarray(sdf.lo, float), float(sdf.pitch),
-                           np.asarray(sdf.values, float))
+                           np.asarray(sdf.values, float), tuple(obstacles), float(clearance))
 
 
 def _robot_parts(model, spacing: float) -> HandParts:

@@ -21,17 +21,20 @@ from __future__ import annotations
 
 import copy
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numba as nb
 import numpy as np
 
 from reachgrasp.geometry.kernels import local_sdf
+from reachgrasp.geometry.packing import pack_shapes
 from reachgrasp.geometry.rigid import invert_composed
+from reachgrasp.geometry.shapes import Shape
 from reachgrasp.grasping.distance_grid import grid_distance
 from reachgrasp.robots.collision import CollisionModel
 from reachgrasp.robots.kinematics import chain_arrays, chain_frames, configurations
 
-__all__ = ["HandSurface", "Checker", "bounding_groups"]
+__all__ = ["HandSurface", "HandObstacles", "Checker", "bounding_groups"]
 
 
 @dataclass(frozen=True)
@@ -41,7 +44,10 @@ class HandSurface:
     ``points (M, 3)`` in the chain's last frame, in groups: ``starts (G + 1,)`` the first
     point of each, ``centres (G, 3)`` / ``radii (G,)`` a sphere containing each; ``obj_inv``
     the inverse object pose (4x4, base frame -> object frame); ``lo``, ``pitch``, ``values``:
-    the object's SDF lattice (object frame, m, negative inside).
+    the object's SDF lattice (object frame, m, negative inside). ``obstacles``: shapes the
+    points must also keep ``obstacle_clearance`` (m) from (e.g. the scene's table, obstacles
+    and the robot's fixtures, base frame), for a hand posture the robot's own collision model
+    does not carry.
     """
 
     points: np.ndarray
@@ -52,6 +58,8 @@ class HandSurface:
     lo: np.ndarray
     pitch: float
     values: np.ndarray
+    obstacles: tuple[Shape, ...] = ()
+    obstacle_clearance: float = 0.0
 
 
 def bounding_groups(centres: np.ndarray, radii: np.ndarray, starts: np.ndarray
@@ -107,9 +115,11 @@ def _robot_collides(frames, s_frame, s_centre, s_radius, e_frame, e_kind, e_para
 
 
 @nb.njit(cache=True)
-def _hand_clear(F, pts, h_start, h_centre, h_radius, obj_inv, lo, pitch, vals, min_clear):
-    """True if every hand point is at least ``min_clear`` (m) from the object; ``F`` is the
-    last chain frame's pose."""
+def _hand_clear(F, pts, h_start, h_centre, h_radius, obj_inv, lo, pitch, vals, min_clear,
+                obs):
+    """True if every hand point is at least ``min_clear`` (m) from the object and
+    ``obs.clearance`` from each of the :class:`HandObstacles`; ``F`` is the last chain
+    frame's pose."""
     M = np.empty((3, 4))
     for a in range(3):
         for b in range(4):
@@ -125,14 +135,26 @@ def _hand_clear(F, pts, h_start, h_centre, h_radius, obj_inv, lo, pitch, vals, m
             x, y, z = _apply(M, pts[i])
             if grid_distance(x, y, z, lo, pitch, vals) < min_clear:
                 return False
+    for k in range(obs.kind.shape[0]):
+        W = obs.inv_pose[k]
+        for g in range(h_centre.shape[0]):
+            wx, wy, wz = _apply(F, h_centre[g])
+            x, y, z = _in_frame(W, wx, wy, wz)
+            if local_sdf(obs.kind[k], obs.params[k], x, y, z) >= h_radius[g] + obs.clearance:
+                continue
+            for i in range(h_start[g], h_start[g + 1]):
+                wx, wy, wz = _apply(F, pts[i])
+                x, y, z = _in_frame(W, wx, wy, wz)
+                if local_sdf(obs.kind[k], obs.params[k], x, y, z) < obs.clearance:
+                    return False
     return True
 
 
 @nb.njit(cache=True)
 def state_ok(q, chain, s_frame, s_centre, s_radius, e_frame, e_kind, e_params,
              e_pose, g_frame, g_centre, g_radius, g_elem, g_start, ent_s, use_hand, pts,
-             h_start, h_centre, h_radius, obj_inv, lo, pitch, vals, min_clear, frames, pre,
-             inv_e):
+             h_start, h_centre, h_radius, obj_inv, lo, pitch, vals, min_clear, obs, frames,
+             pre, inv_e):
     """One configuration; ``frames``, ``pre``, ``inv_e`` are scratch arrays."""
     chain_frames(q, chain, frames, pre)
     if _robot_collides(frames, s_frame, s_centre, s_radius, e_frame, e_kind, e_params, e_pose,
@@ -140,7 +162,7 @@ def state_ok(q, chain, s_frame, s_centre, s_radius, e_frame, e_kind, e_params,
         return False
     if use_hand:
         return _hand_clear(frames[chain.origins.shape[0]], pts, h_start, h_centre, h_radius,
-                           obj_inv, lo, pitch, vals, min_clear)
+                           obj_inv, lo, pitch, vals, min_clear, obs)
     return True
 
 
@@ -153,20 +175,20 @@ def scratch(J, E):
 @nb.njit(cache=True)
 def _states_ok(Q, chain, s_frame, s_centre, s_radius, e_frame, e_kind, e_params,
                e_pose, g_frame, g_centre, g_radius, g_elem, g_start, ent_s, use_hand, pts,
-               h_start, h_centre, h_radius, obj_inv, lo, pitch, vals, min_clear, out):
+               h_start, h_centre, h_radius, obj_inv, lo, pitch, vals, min_clear, obs, out):
     frames, pre, inv_e = scratch(chain.origins.shape[0], e_frame.shape[0])
     for n in range(Q.shape[0]):
         out[n] = state_ok(Q[n], chain, s_frame, s_centre, s_radius, e_frame,
                           e_kind, e_params, e_pose, g_frame, g_centre, g_radius, g_elem,
                           g_start, ent_s, use_hand, pts, h_start, h_centre, h_radius, obj_inv,
-                          lo, pitch, vals, min_clear, frames, pre, inv_e)
+                          lo, pitch, vals, min_clear, obs, frames, pre, inv_e)
 
 
 @nb.njit(cache=True)
 def segment_ok(q0, q1, step, include_end, chain, s_frame, s_centre, s_radius,
                e_frame, e_kind, e_params, e_pose, g_frame, g_centre, g_radius, g_elem, g_start,
                ent_s, use_hand, pts, h_start, h_centre, h_radius, obj_inv, lo, pitch, vals,
-               min_clear, frames, pre, inv_e):
+               min_clear, obs, frames, pre, inv_e):
     """States ``q0 + t (q1 - q0)``, ``t = k / n`` for ``k = 1..n`` (``n - 1`` without the end),
     with ``n = ceil(|q1 - q0| / step)``; the end first, then coarse to fine."""
     dof = q0.shape[0]
@@ -179,7 +201,7 @@ def segment_ok(q0, q1, step, include_end, chain, s_frame, s_centre, s_radius,
         if not state_ok(q1, chain, s_frame, s_centre, s_radius, e_frame, e_kind,
                         e_params, e_pose, g_frame, g_centre, g_radius, g_elem, g_start, ent_s,
                         use_hand, pts, h_start, h_centre, h_radius, obj_inv, lo, pitch, vals,
-                        min_clear, frames, pre, inv_e):
+                        min_clear, obs, frames, pre, inv_e):
             return False
     # a queue of intervals [lo, hi] of k, each checked at its middle
     queue = np.empty((2 * n + 1, 2), dtype=np.int64)
@@ -200,7 +222,7 @@ def segment_ok(q0, q1, step, include_end, chain, s_frame, s_centre, s_radius,
         if not state_ok(q, chain, s_frame, s_centre, s_radius, e_frame, e_kind,
                         e_params, e_pose, g_frame, g_centre, g_radius, g_elem, g_start, ent_s,
                         use_hand, pts, h_start, h_centre, h_radius, obj_inv, lo, pitch, vals,
-                        min_clear, frames, pre, inv_e):
+                        min_clear, obs, frames, pre, inv_e):
             return False
         queue[tail, 0] = a0
         queue[tail, 1] = k
@@ -214,18 +236,18 @@ def segment_ok(q0, q1, step, include_end, chain, s_frame, s_centre, s_radius,
 def _segment_call(q0, q1, step, include_end, chain, s_frame, s_centre, s_radius,
                   e_frame, e_kind, e_params, e_pose, g_frame, g_centre, g_radius, g_elem,
                   g_start, ent_s, use_hand, pts, h_start, h_centre, h_radius, obj_inv, lo, pitch,
-                  vals, min_clear):
+                  vals, min_clear, obs):
     frames, pre, inv_e = scratch(chain.origins.shape[0], e_frame.shape[0])
     return segment_ok(q0, q1, step, include_end, chain, s_frame, s_centre,
                       s_radius, e_frame, e_kind, e_params, e_pose, g_frame, g_centre, g_radius,
                       g_elem, g_start, ent_s, use_hand, pts, h_start, h_centre, h_radius,
-                      obj_inv, lo, pitch, vals, min_clear, frames, pre, inv_e)
+                      obj_inv, lo, pitch, vals, min_clear, obs, frames, pre, inv_e)
 
 
 @nb.njit(cache=True)
 def _hand_poses_ok(F, n_frames, s_frame, s_centre, s_radius, e_frame, e_kind, e_params, e_pose,
                    g_frame, g_centre, g_radius, g_elem, g_start, ent_s, use_hand, pts, h_start,
-                   h_centre, h_radius, obj_inv, lo, pitch, vals, min_clear, out):
+                   h_centre, h_radius, obj_inv, lo, pitch, vals, min_clear, obs, out):
     """Last-frame poses ``F (N, 4, 4)`` against the base-frame elements (groups given) and,
     with ``use_hand``, the object: the checks that depend on the hand's pose alone."""
     frames = np.zeros((n_frames, 4, 4))
@@ -240,7 +262,7 @@ def _hand_poses_ok(F, n_frames, s_frame, s_centre, s_radius, e_frame, e_kind, e_
                                  g_start, ent_s, inv_e)
         if ok and use_hand:
             ok = _hand_clear(F[n], pts, h_start, h_centre, h_radius, obj_inv, lo, pitch, vals,
-                             min_clear)
+                             min_clear, obs)
         out[n] = ok
 
 
@@ -277,6 +299,21 @@ _NO_HAND = (np.zeros((0, 3)), np.zeros(1, dtype=np.int64), np.zeros((0, 3)), np.
             np.eye(4), np.zeros(3), 1.0, np.zeros((2, 2, 2)))
 
 
+class HandObstacles(NamedTuple):
+    """Shapes the hand's points keep ``clearance`` (m) from, as the kernel's primitives:
+    ``kind (K,)``, ``params (K, 3)`` and ``inv_pose (K, 4, 4)`` (base frame -> shape)."""
+
+    kind: np.ndarray
+    params: np.ndarray
+    inv_pose: np.ndarray
+    clearance: float
+
+    @classmethod
+    def of(cls, shapes, clearance: float) -> HandObstacles:
+        p = pack_shapes(list(shapes))
+        return cls(p.kind, p.params, p.inv, float(clearance))
+
+
 class Checker:
     """Validity of configurations and straight segments for one collision model.
 
@@ -303,7 +340,9 @@ class Checker:
         self.min_clearance = float(min_clearance)
         if hand is None:
             h = _NO_HAND
+            obs = HandObstacles.of((), 0.0)
         else:
+            obs = HandObstacles.of(hand.obstacles, hand.obstacle_clearance)
             h = (np.ascontiguousarray(hand.points, dtype=float),
                  np.ascontiguousarray(hand.starts, dtype=np.int64),
                  np.ascontiguousarray(hand.centres, dtype=float),
@@ -311,8 +350,8 @@ class Checker:
                  np.ascontiguousarray(hand.obj_inv, dtype=float),
                  np.ascontiguousarray(hand.lo, dtype=float), float(hand.pitch),
                  np.ascontiguousarray(hand.values, dtype=float))
-        self.args = (*self._robot, hand is not None, *h, self.min_clearance)
-        self._pose_args = (*self._pose, hand is not None, *h, self.min_clearance)
+        self.args = (*self._robot, hand is not None, *h, self.min_clearance, obs)
+        self._pose_args = (*self._pose, hand is not None, *h, self.min_clearance, obs)
 
     def with_hand(self, hand: HandSurface | None, min_clearance: float) -> Checker:
         """The same robot checks with another hand-object check (shares the arrays)."""

@@ -125,7 +125,7 @@ class ProtocolParams:
 class PhysicsParams:
     """All parameters of the lift tests (see ``params.yaml`` for meaning and units)."""
 
-    timestep: float = 0.002
+    timestep: float = 0.001
     integrator: str = "implicitfast"
     solver: SolverParams = field(default_factory=SolverParams)
     contact: ContactParams = field(default_factory=ContactParams)

@@ -4,7 +4,8 @@
 # overrides these defaults key by key: `load_params("mine.yaml")`).
 
 # --- integration ---------------------------------------------------------------------------
-timestep: 0.002            # s; MuJoCo step
+timestep: 0.001            # s; MuJoCo step. At 2 ms a grasp held by a hand on a 6-8 joint arm
+                           # (level b) often slipped where 1 ms and 0.5 ms agree that it holds
 integrator: implicitfast   # Euler | implicit | implicitfast | RK4
 solver:
   cone: elliptic           # elliptic friction cones (pyramidal under-resists slip in grasps)

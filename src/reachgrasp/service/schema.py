@@ -129,7 +129,7 @@ def parse_plan(body) -> PlanRequest:
                         seed=_int(b, "seed", 0, 0, 2**31 - 1), best_size=best,
                         candidates=max(best, _int(b, "candidates", 80, 1, 4000)),
                         restarts=restarts, approach_retry=retry,
-                        clear_fingers=base.clear_fingers)
+                        clear_fingers=base.clear_fingers, min_epsilon=base.min_epsilon)
     energy = b.get("energy", "reachability")
     if not isinstance(energy, str):
         raise InputError("'energy' must be an energy name")
