@@ -6,6 +6,7 @@ table top (no arm path)."""
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -20,6 +21,7 @@ from reachgrasp.evaluation.execution import (
     execute_grasps,
 )
 from reachgrasp.motion import MotionConfig
+from reachgrasp.physics.params import ContactModel
 from reachgrasp.robots.kinematics import forward_kinematics
 from reachgrasp.workspace.prepare import prepare
 from reachgrasp.workspace.scene import load_scene
@@ -57,6 +59,27 @@ def test_grasps_are_tried_in_order_and_the_first_valid_one_is_lifted(
     assert d["tried"][0]["path"] == [] and d["tried"][0]["lift_success"] is None
     assert len(d["tried"][1]["path"][0]) == len(d["tried"][1]["joint_names"]) == model.dof
     assert not list(tmp_path.glob(".*.tmp"))
+
+
+def test_a_grasp_that_fails_its_proof_is_tried_after_the_proven_ones(exec_prepared, back_entry,
+                                                                    good_entry):
+    """With a proof, the grasp 5 cm back (which drops the object) is passed over before any
+    motion planning, and the good one behind it is the first valid; alone, the failed
+    grasp is still tried after the proofs (a pick is never refused for want of proof)."""
+    cfg = ExecutionConfig(motion=MotionConfig(time_limit=2.0), prove=ContactModel("soft", 0.5))
+    proving = Picker(exec_prepared, cfg)
+    res = proving.run(grasps_file(exec_prepared, [back_entry, good_entry]))
+    assert [(p.grasp_index, p.success) for p in res.proofs] == [(0, False), (1, True)]
+    assert res.attempts == 1 and res.first_valid == 1 and res.lift_success is True
+    assert res.proofs[0].lift.contact_model == "soft" and res.proofs[0].lift.friction == 0.5
+    d = json.loads(json.dumps(res.to_dict()))
+    assert [p["success"] for p in d["proofs"]] == [False, True] and d["proof_seconds"] > 0
+    alone = proving.run(grasps_file(exec_prepared, [back_entry]))
+    assert len(alone.proofs) == 1 and alone.attempts == 1 and alone.first_valid == 0
+    assert alone.lift_success is False
+    capped = Picker(exec_prepared, replace(cfg, max_proofs=0)).run(
+        grasps_file(exec_prepared, [back_entry, good_entry]))
+    assert capped.proofs == [] and capped.first_valid == 0
 
 
 def test_a_grasp_5cm_back_plans_but_does_not_lift(picker, exec_prepared, back_entry):
@@ -122,6 +145,11 @@ def test_a_start_configuration_in_collision_is_refused(exec_scene, exec_prepared
     with pytest.raises(ReachgraspError, match="start configuration .* is in collision") as e:
         Picker(ps)
     assert "\n" not in str(e.value) and "at_ready" in str(e.value)
+
+
+def test_bad_proof_cap_is_refused():
+    with pytest.raises(InputError, match="max_proofs"):
+        ExecutionConfig(max_proofs=-1)
 
 
 def test_bad_lift_level_is_refused():

@@ -38,7 +38,8 @@ def _positive_float(text: str) -> float:
     return v
 
 
-def add_execution_arguments(p: argparse.ArgumentParser, lift_default: str = "hand") -> None:
+def add_execution_arguments(p: argparse.ArgumentParser, lift_default: str = "hand",
+                            prove_default: bool = False) -> None:
     """Options of the execution (shared with ``plan --execute``)."""
     p.add_argument("--lift", choices=["hand", "arm", "none"], default=lift_default,
                    help="lift test of the first valid grasp: 'hand' (the hand alone at the "
@@ -53,6 +54,11 @@ def add_execution_arguments(p: argparse.ArgumentParser, lift_default: str = "han
     p.add_argument("--time-limit", type=_positive_float, default=1.0,
                    help="seconds per motion planning attempt (default 1.0); an attempt "
                         "that runs out of time is a failed attempt")
+    p.add_argument("--prove", action=argparse.BooleanOptionalAction, default=prove_default,
+                   help="prove each grasp by a hand-level lift with the soft finger at "
+                        "friction 0.5 before its plan attempt; a grasp that drops the object "
+                        "is tried only after every proven one (default: "
+                        f"{'on' if prove_default else 'off'})")
     p.add_argument("--max-attempts", type=positive_int, default=None,
                    help="grasps tried at most (default: all)")
     p.add_argument("--motion-seed", type=int, default=0,
@@ -61,7 +67,7 @@ def add_execution_arguments(p: argparse.ArgumentParser, lift_default: str = "han
 
 def execution_config(args: argparse.Namespace):
     """The :class:`~reachgrasp.evaluation.execution.ExecutionConfig` of the options."""
-    from reachgrasp.evaluation.execution import ExecutionConfig
+    from reachgrasp.evaluation.execution import PROOF_CONTACT, ExecutionConfig
     from reachgrasp.motion import MotionConfig
     from reachgrasp.physics.params import ContactModel, load_params
 
@@ -72,7 +78,8 @@ def execution_config(args: argparse.Namespace):
                                d.friction if args.friction is None else args.friction)
     return ExecutionConfig(lift=args.lift, contact=contact, max_attempts=args.max_attempts,
                            motion=MotionConfig(time_limit=args.time_limit,
-                                               seed=args.motion_seed))
+                                               seed=args.motion_seed),
+                           prove=PROOF_CONTACT if args.prove else None)
 
 
 def execute(ps, grasps, args: argparse.Namespace):
@@ -92,6 +99,10 @@ def summary_line(res) -> str:
                 f", {res.lift_level} lift {'succeeded' if res.lift_success else 'failed'}"
                 f" (object drop {1000 * (v.object_drop_m or 0.0):.1f} mm)")
         what = f"grasp {res.first_valid} planned{lift}"
+    if res.proofs:
+        failed = sum(not p.success for p in res.proofs)
+        what += f"; {len(res.proofs)} proof lift{'s' if len(res.proofs) != 1 else ''}, " \
+                f"{failed} failed ({res.proof_seconds:.2f} s)"
     return (f"{res.scene}: {res.attempts} attempt{'s' if res.attempts != 1 else ''} of "
             f"{res.grasps} grasps, {what}; motion {res.plan_seconds:.2f} s, lift "
             f"{res.lift_seconds:.2f} s ({res.seconds:.1f} s total)")

@@ -67,10 +67,12 @@ def _add_arguments(p: argparse.ArgumentParser) -> None:
                    help="with --scene: then try the grasps in order with the motion planner "
                         "and lift the first valid one (as 'reachgrasp execute'); the output "
                         "gains 'execution'. With the useful selection, a grasp then also needs "
-                        "a clear pre-grasp and straight approach to count as useful")
+                        "a clear pre-grasp and straight approach to count as useful, and each "
+                        "grasp is proven by a hand-level lift before it is tried (--no-prove "
+                        "to skip)")
     from reachgrasp.cli.execute_cmd import add_execution_arguments
 
-    add_execution_arguments(p)
+    add_execution_arguments(p, prove_default=True)
 
 
 def register(subparsers) -> None:

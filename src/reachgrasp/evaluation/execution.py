@@ -12,6 +12,12 @@ stops after motion planning.
     res.attempts, res.first_valid, res.lift_success
     res.write_json("run.json")
 
+With ``ExecutionConfig(prove=ContactModel("soft", 0.5))`` each grasp must first hold in a
+hand-level lift under that (harder) contact model, the object moving less than
+``proof_drop_m`` (1 cm), before the motion planner tries it: a
+grasp that fails the proof is passed over (listed in ``proofs``) and tried only after every
+proven grasp, when none of those planned. Plan attempts count motion planning calls only.
+
 At level (b) the hand approaches at the opening the motion planner checked the path with
 (``MotionPlan.hand_dofs``), preshapes there to the grasp's pre-grasp DOFs and closes from
 them, as at level (a). Bad input (grasps planned for another
@@ -38,12 +44,15 @@ from reachgrasp.physics.results import LiftResult
 from reachgrasp.workspace.prepare import PreparedScene
 from reachgrasp.workspace.results import ScenePlanResult
 
-__all__ = ["FORMAT", "FORMAT_VERSION", "LIFT_LEVELS", "ExecutionConfig", "TriedGrasp",
-           "ExecutionResult", "Picker", "execute_grasps"]
+__all__ = ["FORMAT", "FORMAT_VERSION", "LIFT_LEVELS", "PROOF_CONTACT", "ExecutionConfig",
+           "TriedGrasp", "Proof", "ExecutionResult", "Picker", "execute_grasps"]
 
 FORMAT = "reachgrasp-execution"
 FORMAT_VERSION = 1
 LIFT_LEVELS = ("hand", "arm", "none")
+#: the proof lift's contact model where a pick proves its grasps: the soft finger at half the
+#: default friction, so that a proven grasp holds with a margin
+PROOF_CONTACT = ContactModel("soft", 0.5)
 
 
 @dataclass(frozen=True)
@@ -51,12 +60,18 @@ class ExecutionConfig:
     """``lift``: ``hand`` (level a), ``arm`` (level b) or ``none``; ``contact``: the
     hand-object contact model (None: the parameter file's default); ``max_attempts``: grasps
     tried at most (None: all); ``motion``: the motion planner's settings (time limit per
-    attempt, seed)."""
+    attempt, seed); ``prove``: the contact model of the hand-level lift a grasp must pass
+    before it is tried (None: no proof), moving the object less than ``proof_drop_m`` (m,
+    half the lift test's 2 cm by default: a margin); ``max_proofs``: proof lifts at most
+    (then the grasps are tried unproven)."""
 
     lift: str = "hand"
     contact: ContactModel | None = None
     max_attempts: int | None = None
     motion: MotionConfig = field(default_factory=MotionConfig)
+    prove: ContactModel | None = None
+    proof_drop_m: float = 0.01
+    max_proofs: int = 8
 
     def __post_init__(self) -> None:
         if self.lift not in LIFT_LEVELS:
@@ -64,6 +79,10 @@ class ExecutionConfig:
                              f"'{self.lift}'")
         if self.max_attempts is not None and self.max_attempts < 1:
             raise InputError("max_attempts must be at least 1")
+        if self.max_proofs < 0:
+            raise InputError("max_proofs must be at least 0")
+        if not 0 < self.proof_drop_m < float("inf"):
+            raise InputError("proof_drop_m must be positive and finite")
 
 
 @dataclass
@@ -97,6 +116,27 @@ class TriedGrasp:
                 "lift": None if self.lift is None else self.lift.to_dict()}
 
 
+@dataclass(frozen=True)
+class Proof:
+    """A grasp's proof lift: ``grasp_index`` (0-based input position), its result, and the
+    largest object drop (m) that still proves the grasp."""
+
+    grasp_index: int
+    lift: LiftResult
+    max_drop_m: float
+
+    @property
+    def success(self) -> bool:
+        return bool(self.lift.success and self.lift.object_drop_m < self.max_drop_m)
+
+    def to_dict(self) -> dict:
+        return {"grasp_index": self.grasp_index, "success": self.success,
+                "object_drop_m": float(self.lift.object_drop_m),
+                "max_drop_m": float(self.max_drop_m),
+                "contact_model": self.lift.contact_model, "friction": self.lift.friction,
+                "wall_seconds": float(self.lift.wall_seconds)}
+
+
 @dataclass
 class ExecutionResult:
     """Grasps tried in order (``tried``) and the summary.
@@ -105,7 +145,8 @@ class ExecutionResult:
     of the first grasp with a full path (None: none); ``lift_success``: whether that grasp
     lifted the object (False when no grasp planned; None when lifting was off);
     ``seconds``: wall time of the whole run, ``plan_seconds`` of the motion planning,
-    ``lift_seconds`` of the lift test (model build included).
+    ``lift_seconds`` of the lift test (model build included); ``proofs``: the proof lifts
+    run (see the module docstring), ``proof_seconds`` their time.
     """
 
     scene: str
@@ -120,6 +161,8 @@ class ExecutionResult:
     plan_seconds: float = 0.0
     lift_seconds: float = 0.0
     time_limit: float = 0.0
+    proofs: list[Proof] = field(default_factory=list)
+    proof_seconds: float = 0.0
 
     @property
     def attempts(self) -> int:
@@ -154,7 +197,8 @@ class ExecutionResult:
                 "attempts": self.attempts, "first_valid": self.first_valid,
                 "lift_success": self.lift_success, "success": self.success,
                 "seconds": self.seconds, "plan_seconds": self.plan_seconds,
-                "lift_seconds": self.lift_seconds,
+                "lift_seconds": self.lift_seconds, "proof_seconds": self.proof_seconds,
+                "proofs": [p.to_dict() for p in self.proofs],
                 "tried": [t.to_dict() for t in self.tried]}
 
     def write_json(self, path: str | Path) -> Path:
@@ -194,20 +238,23 @@ class Picker:
         self.params = params or load_params()
         self.contact = self.config.contact or self.params.default_contact()
         self.motion = scene if scene is not None else motion_scene(ps, self.config.motion)
-        self._tests: dict[str, object] = {}
+        self._tests: dict[tuple[str, ContactModel], object] = {}
 
-    def lift_test(self, level: str):
-        """The level's MuJoCo test (``HandLiftTest`` or ``ArmExecution``), built once."""
-        if level not in self._tests:
+    def lift_test(self, level: str, contact: ContactModel | None = None):
+        """The level's MuJoCo test (``HandLiftTest`` or ``ArmExecution``) for ``contact``
+        (default the run's contact model), built once."""
+        contact = contact or self.contact
+        key = (level, contact)
+        if key not in self._tests:
             from reachgrasp.physics.execute import ArmExecution
             from reachgrasp.physics.lift import HandLiftTest
 
             ps = self.ps
             kind = HandLiftTest if level == "hand" else ArmExecution
-            self._tests[level] = kind.from_scene(ps.scene, self.contact, self.params,
-                                                 robot=ps.robot, hand=ps.loaded_hand(),
-                                                 obj=ps.obj)
-        return self._tests[level]
+            self._tests[key] = kind.from_scene(ps.scene, contact, self.params,
+                                               robot=ps.robot, hand=ps.loaded_hand(),
+                                               obj=ps.obj)
+        return self._tests[key]
 
     def lift(self, level: str, spec: GraspSpec, plan: MotionPlan) -> LiftResult:
         """Lift test of one grasp with its motion plan at ``level`` (``hand`` or ``arm``)."""
@@ -229,20 +276,47 @@ class Picker:
         out = ExecutionResult(ps.scene.name, ps.robot.name, hand.name, level,
                               self.contact.name, float(self.contact.friction), len(targets),
                               time_limit=float(self.motion.config.time_limit))
-        for k, tg in enumerate(targets[:self.config.max_attempts]):
-            plan = plan_grasp(self.motion, tg)
-            out.plan_seconds += plan.seconds
-            tried = TriedGrasp(k + 1, tg.index, plan)
-            out.tried.append(tried)
-            if plan.success:
-                spec = specs[tg.index]
-                if spec is not None:
-                    t = time.perf_counter()
-                    tried.lift = self.lift(level, spec, plan)
-                    out.lift_seconds = time.perf_counter() - t
+        cfg = self.config
+        deferred: list = []  # targets that failed their proof: tried after the proven ones
+        for tg in targets:
+            if cfg.max_attempts is not None and len(out.tried) >= cfg.max_attempts:
                 break
+            if cfg.prove is not None and len(out.proofs) < cfg.max_proofs:
+                t = time.perf_counter()
+                spec = specs[tg.index] or grasp_spec(sources[tg.index], hand)
+                test = self.lift_test("hand", cfg.prove)
+                proof = Proof(tg.index, test.run(spec),  # type: ignore[attr-defined]
+                              cfg.proof_drop_m)
+                out.proof_seconds += time.perf_counter() - t
+                out.proofs.append(proof)
+                if not proof.success:
+                    deferred.append(tg)
+                    continue
+            if self._attempt(out, tg, specs, level):
+                break
+        else:
+            for tg in deferred:
+                if self._attempt(out, tg, specs, level):
+                    break
         out.seconds = time.perf_counter() - t0
         return out
+
+    def _attempt(self, out: ExecutionResult, tg, specs, level: str) -> bool:
+        """Plan grasp ``tg`` (one attempt); lift it when it planned. True when it planned."""
+        if self.config.max_attempts is not None and len(out.tried) >= self.config.max_attempts:
+            return False
+        plan = plan_grasp(self.motion, tg)
+        out.plan_seconds += plan.seconds
+        tried = TriedGrasp(len(out.tried) + 1, tg.index, plan)
+        out.tried.append(tried)
+        if not plan.success:
+            return False
+        spec = specs[tg.index]
+        if spec is not None:
+            t = time.perf_counter()
+            tried.lift = self.lift(level, spec, plan)
+            out.lift_seconds = time.perf_counter() - t
+        return True
 
 
 def execute_grasps(ps: PreparedScene, grasps, config: ExecutionConfig | None = None,

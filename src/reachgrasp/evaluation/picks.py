@@ -18,7 +18,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from reachgrasp.evaluation.execution import ExecutionConfig, Picker
+from reachgrasp.evaluation.execution import PROOF_CONTACT, ExecutionConfig, Picker
 from reachgrasp.evaluation.sweep import SweepRunner, SweepTask
 from reachgrasp.motion import MotionConfig
 from reachgrasp.physics.inputs import grasp_spec
@@ -48,7 +48,9 @@ class PickRow:
     ``reachable`` / ``useful``: fractions of the returned grasps (truth IK; and force
     closure); ``plan_seconds``: grasp planning; ``motion_seconds``: every attempt;
     ``attempt_seconds``: per attempt; ``outcomes``: per attempt;
-    ``lift_wall_seconds``: wall time per lift (a, b; warm model).
+    ``lift_wall_seconds``: wall time per lift (a, b; warm model); ``proofs`` /
+    ``proofs_failed``: proof lifts run / failed before the first valid grasp (methods with
+    ``prove``), ``proof_seconds`` their time.
     """
 
     robot: str
@@ -72,6 +74,9 @@ class PickRow:
     outcomes: list[str]
     lift_wall_seconds: list[float]
     total_seconds: float
+    proofs: int = 0
+    proofs_failed: int = 0
+    proof_seconds: float = 0.0
     grasps_json: dict | None = field(default=None, repr=False)
     run_json: dict | None = field(default=None, repr=False)
 
@@ -83,23 +88,26 @@ class PickRow:
 
 
 class PickRunner(SweepRunner):
-    """``runner(task) -> PickRow``; keeps a :class:`Picker` per prepared scene and time
-    limit (its MuJoCo models are built on the first lift and reused)."""
+    """``runner(task) -> PickRow``; keeps a :class:`Picker` per prepared scene, time limit
+    and proof setting (its MuJoCo models are built on the first lift and reused). A method
+    with ``prove`` proves each grasp by a hand-level lift at :data:`PROOF_CONTACT` before
+    its plan attempt."""
 
     def __init__(self, maps, keep: int = 8) -> None:
         super().__init__(maps, keep)
-        self._pickers: OrderedDict[tuple[str, float], Picker] = OrderedDict()
+        self._pickers: OrderedDict[tuple[str, float, bool], Picker] = OrderedDict()
 
     def __getstate__(self):
         return {**super().__getstate__(), "_pickers": OrderedDict()}
 
-    def picker(self, scene: str, time_limit: float) -> Picker:
-        key = (scene, float(time_limit))
+    def picker(self, scene: str, time_limit: float, prove: bool = False) -> Picker:
+        key = (scene, float(time_limit), bool(prove))
         p = self._pickers.pop(key, None)
         ps = self.prepared(scene)
         if p is None or p.ps is not ps:
             p = Picker(ps, ExecutionConfig(lift="hand",
-                                           motion=MotionConfig(time_limit=time_limit)))
+                                           motion=MotionConfig(time_limit=time_limit),
+                                           prove=PROOF_CONTACT if prove else None))
         self._pickers[key] = p
         while len(self._pickers) > self.keep:
             self._pickers.popitem(last=False)
@@ -108,7 +116,7 @@ class PickRunner(SweepRunner):
     def __call__(self, task: SweepTask) -> PickRow:  # type: ignore[override]
         t0 = time.perf_counter()
         limit = task.time_limit if isinstance(task, PickTask) else 1.0
-        picker = self.picker(task.scene, limit)
+        picker = self.picker(task.scene, limit, task.method.prove)
         ps, m = picker.ps, task.method
         res = plan_scene(ps, energy=m.energy, embed=m.embed, steps=task.steps, seed=task.seed,
                          select=m.select, config=m.config(task.config),
@@ -135,7 +143,9 @@ class PickRunner(SweepRunner):
             plan_seconds=float(res.plan.seconds), motion_seconds=float(run.plan_seconds),
             attempt_seconds=[float(t.plan.seconds) for t in run.tried],
             outcomes=[str(t.plan.outcome) for t in run.tried], lift_wall_seconds=walls,
-            total_seconds=time.perf_counter() - t0,
+            total_seconds=time.perf_counter() - t0, proofs=len(run.proofs),
+            proofs_failed=sum(not p.success for p in run.proofs),
+            proof_seconds=float(run.proof_seconds),
             grasps_json=res.to_dict() if keep else None,
             run_json=run.to_dict() if keep else None)
 

@@ -152,8 +152,8 @@ def _f(x: float | None, digits: int = 2) -> str:
 def _paper_label(label: str) -> str:
     return {"SA-Ours+obstacles": "SA-Ours (paper's: obstacles embedded, planner's order)",
             "SA-Ours+obst useful": "SA-Ours, useful selection (reachgrasp's default)",
-            "SA-Ours+obst pickable": "SA-Ours, useful selection with a clear approach "
-                                     "(reachgrasp's default for picks)"
+            "SA-Ours+obst pickable": "SA-Ours, useful selection with a clear approach, "
+                                     "proven by a lift (reachgrasp's default for picks)"
             }.get(label, label)
 
 

@@ -44,7 +44,9 @@ class Method:
     planner settings of its own (``(name, value)`` pairs over the task's configuration;
     empty: the task's configuration as it is) and ``approach``: the useful selection also
     demands a clear pre-grasp and straight approach in the motion planner's collision model
-    (:class:`~reachgrasp.motion.precheck.ApproachCheck`)."""
+    (:class:`~reachgrasp.motion.precheck.ApproachCheck`); ``prove``: a pick proves each
+    grasp by a hand-level lift before trying it (:class:`~reachgrasp.evaluation.picks.
+    PickRunner`)."""
 
     label: str
     energy: str
@@ -52,6 +54,7 @@ class Method:
     select: str = "energy"
     settings: tuple[tuple[str, Any], ...] = ()
     approach: bool = False
+    prove: bool = False
 
     def config(self, base: PlannerConfig | None) -> PlannerConfig | None:
         """The planner configuration of a run: ``base`` with this method's settings."""
@@ -70,9 +73,10 @@ FIG4_METHODS = (Method("SA-C&P", "contact_potential", True),
                        tuple(USEFUL_CONFIG.items())))
 
 #: reachgrasp's default for picking: the useful selection whose grasps also have a clear
-#: pre-grasp and straight approach (what a plan attempt checks before its transit stage)
+#: pre-grasp and straight approach (what a plan attempt checks before its transit stage),
+#: each grasp proven by a hand-level lift before its plan attempt
 PICK_METHOD = Method("SA-Ours+obst pickable", "reachability", True, "useful",
-                     tuple(USEFUL_CONFIG.items()), approach=True)
+                     tuple(USEFUL_CONFIG.items()), approach=True, prove=True)
 
 #: every method a study can name
 METHODS = (*FIG4_METHODS, PICK_METHOD)
