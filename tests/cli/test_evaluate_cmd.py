@@ -48,8 +48,14 @@ def test_rows_are_consistent(report):
         assert 1 <= r["attempts"] <= r["grasps"]
         assert len(r["attempt_seconds"]) == len(r["outcomes"]) == r["attempts"]
         assert r["planned"] == ("planned" in r["outcomes"])
+        assert 0 <= r["proofs_failed"] <= r["proofs"] <= 8
+        assert (r["proofs"] > 0) == (r["method"] == "SA-Ours+obst pickable")
         if r["planned"]:
-            assert r["first_valid"] == r["attempts"] - 1 and r["outcomes"][-1] == "planned"
+            assert r["outcomes"][-1] == "planned"
+            # grasps that failed their proof are passed over without a plan attempt
+            assert r["first_valid"] >= r["attempts"] - 1
+            if r["proofs_failed"] == 0:
+                assert r["first_valid"] == r["attempts"] - 1
             assert isinstance(r["lift_hand"], bool) and isinstance(r["lift_arm"], bool)
             assert (r["drop_hand_m"] < 0.02) == r["lift_hand"]
             assert len(r["lift_wall_seconds"]) == 2

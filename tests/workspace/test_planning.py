@@ -131,8 +131,10 @@ def test_an_acceptance_test_reorders_the_useful_selection(prepared):
         F = forward_kinematics(model, q)
         T = g.pose_world @ prepared.hand_to_link
         assert np.linalg.norm(F[:3, 3] - T[:3, 3]) <= 1e-3
-    good = [u and answers.get(id(g), False) for u, g in zip(res.useful, res.grasps,
-                                                            strict=True)]
+    # good: useful, accepted and (the useful selection's rule) at the hand's epsilon floor
+    floor = prepared.loaded_hand().min_epsilon
+    good = [u and answers.get(id(g), False) and g.epsilon >= floor
+            for u, g in zip(res.useful, res.grasps, strict=True)]
     assert good == sorted(good, reverse=True)
     # the truth IK is reported as it is: a rejected grasp can still be IK-reachable
     assert len(res.checks) == len(res.grasps)
