@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from reachgrasp.errors import InputError
+from reachgrasp.grasping.hands import HANDS_DIR, load_hand
 from reachgrasp.grasping.planner import GraspPlanner, PlannerConfig, plan_grasps
 
 
@@ -182,5 +183,18 @@ def test_min_epsilon_decides_which_grasps_are_good():
     assert any(good) and good == sorted(good, reverse=True)
     assert any(g.force_closure and g.epsilon < floor for g in res.grasps)
     assert seen and min(seen) >= floor
-    hand = GraspPlanner("fetch_gripper", obj, config=PlannerConfig(**kw, min_epsilon=None))
-    assert hand.min_epsilon == hand.hand.min_epsilon > 0  # the shipped gripper sets one
+    shipped = GraspPlanner("fetch_gripper", obj, config=PlannerConfig(**kw, min_epsilon=None))
+    assert shipped.min_epsilon == shipped.hand.min_epsilon == 0.0
+
+
+def test_min_epsilon_none_takes_the_hand_files_floor(tmp_path):
+    src = (HANDS_DIR / "fetch_gripper.yaml").read_text()
+    path = tmp_path / "strict_gripper.yaml"
+    path.write_text(src.replace("name: fetch_gripper", "name: strict_gripper\nmin_epsilon: 0.04"))
+    hand = load_hand(path)
+    p = GraspPlanner(hand, "box:0.06:0.05:0.12",
+                     config=PlannerConfig(steps=800, candidates=20, restarts=0, min_epsilon=None))
+    assert p.min_epsilon == pytest.approx(0.04)
+    res = p.plan()
+    good = [g.force_closure and g.epsilon >= 0.04 for g in res.grasps]
+    assert good == sorted(good, reverse=True)

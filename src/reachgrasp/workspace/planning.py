@@ -45,8 +45,7 @@ __all__ = ["plan_scene", "SELECTIONS", "USEFUL_CONFIG", "USEFUL_OFFSET", "TruthC
 
 SELECTIONS = ("useful", "energy", "verified")
 #: planner settings of the ``useful`` selection when no ``config`` is given
-USEFUL_CONFIG: dict[str, Any] = {"approach_retry": True, "restarts": 3, "clear_fingers": True,
-                                 "min_epsilon": None}
+USEFUL_CONFIG: dict[str, Any] = {"approach_retry": True, "restarts": 3, "clear_fingers": True}
 
 
 def selection_defaults(select: str) -> dict[str, Any]:

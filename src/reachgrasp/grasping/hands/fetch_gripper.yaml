@@ -7,10 +7,6 @@ root: gripper_link
 approach: {xyz: [-0.032, 0, 0], direction: [1, 0, 0]}
 mount: {xyz: [-0.16645, 0, 0]}   # wrist_roll_link (gripper_axis joint is 0.16645 m along x)
 sample_spacing: 0.005
-# Two pads hold by friction alone: the useful selection asks this much 6-D epsilon of a grasp
-# (GraspIt's rule, force closure only, stays the paper methods' rule). In the section V-B
-# study the first grasps that slipped out in the lift tests had 0.001-0.026.
-min_epsilon: 0.03
 links:
   - name: gripper_link
     material: plastic
