@@ -66,8 +66,9 @@ def test_a_grasp_that_fails_its_proof_is_tried_after_the_proven_ones(exec_prepar
     """With a proof, the grasp 5 cm back (which drops the object) is passed over before any
     motion planning, and the good one behind it is the first valid; alone, the failed
     grasp is still tried after the proofs (a pick is never refused for want of proof)."""
-    cfg = ExecutionConfig(motion=MotionConfig(time_limit=2.0), prove=ContactModel("soft", 0.5))
+    cfg = ExecutionConfig(motion=MotionConfig(time_limit=2.0), prove=True)
     proving = Picker(exec_prepared, cfg)
+    assert proving.proof_contact == ContactModel("soft", 0.5)  # the parameter file's proof
     res = proving.run(grasps_file(exec_prepared, [back_entry, good_entry]))
     assert [(p.grasp_index, p.success) for p in res.proofs] == [(0, False), (1, True)]
     assert res.attempts == 1 and res.first_valid == 1 and res.lift_success is True

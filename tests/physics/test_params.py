@@ -33,6 +33,13 @@ def test_user_file_overrides_key_by_key(tmp_path):
     assert p.source == str(f)
 
 
+def test_the_proof_lift_is_set_in_the_file(params):
+    assert params.proof_contact() == ContactModel("soft", 0.5)
+    assert params.proof.max_drop_m < params.protocol.success_drop_m  # a margin
+    p = load_params(proof={"model": "rigid", "friction": 0.8, "max_drop_m": 0.005})
+    assert p.proof_contact() == ContactModel("rigid", 0.8) and p.proof.max_drop_m == 0.005
+
+
 def test_per_hand_overrides_apply_only_to_that_hand(params):
     p = load_params(hand={"per_hand": {"barrett": {"revolute": {"force_limit": 9.0}}}})
     assert p.hand.for_hand("barrett").revolute.force_limit == 9.0
@@ -47,6 +54,9 @@ def test_per_hand_overrides_apply_only_to_that_hand(params):
     ({"contact": {"solref": [0.01]}}, "solref"),
     ({"solver": {"multiccd": "yes"}}, "multiccd"),
     ({"hand": {"coupling": "loose"}}, "coupling"),
+    ({"proof": {"model": "sticky"}}, "proof.model"),
+    ({"proof": {"friction": 0}}, "proof.friction"),
+    ({"proof": {"max_drop_m": -0.01}}, "proof.max_drop_m"),
 ])
 def test_bad_parameters_give_one_line_errors(override, needle):
     with pytest.raises(InputError) as e:

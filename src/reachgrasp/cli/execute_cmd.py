@@ -55,9 +55,10 @@ def add_execution_arguments(p: argparse.ArgumentParser, lift_default: str = "han
                    help="seconds per motion planning attempt (default 1.0); an attempt "
                         "that runs out of time is a failed attempt")
     p.add_argument("--prove", action=argparse.BooleanOptionalAction, default=prove_default,
-                   help="prove each grasp by a hand-level lift with the soft finger at "
-                        "friction 0.5 before its plan attempt; a grasp that drops the object "
-                        "is tried only after every proven one (default: "
+                   help="prove each grasp by a hand-level lift before its plan attempt (the "
+                        "physics parameters' proof: soft finger at friction 0.5, object moved "
+                        "under 1 cm); a grasp that fails is tried only after every proven one "
+                        "(default: "
                         f"{'on' if prove_default else 'off'})")
     p.add_argument("--max-attempts", type=positive_int, default=None,
                    help="grasps tried at most (default: all)")
@@ -67,7 +68,7 @@ def add_execution_arguments(p: argparse.ArgumentParser, lift_default: str = "han
 
 def execution_config(args: argparse.Namespace):
     """The :class:`~reachgrasp.evaluation.execution.ExecutionConfig` of the options."""
-    from reachgrasp.evaluation.execution import PROOF_CONTACT, ExecutionConfig
+    from reachgrasp.evaluation.execution import ExecutionConfig
     from reachgrasp.motion import MotionConfig
     from reachgrasp.physics.params import ContactModel, load_params
 
@@ -79,7 +80,7 @@ def execution_config(args: argparse.Namespace):
     return ExecutionConfig(lift=args.lift, contact=contact, max_attempts=args.max_attempts,
                            motion=MotionConfig(time_limit=args.time_limit,
                                                seed=args.motion_seed),
-                           prove=PROOF_CONTACT if args.prove else None)
+                           prove=bool(args.prove))
 
 
 def execute(ps, grasps, args: argparse.Namespace):

@@ -12,9 +12,9 @@ stops after motion planning.
     res.attempts, res.first_valid, res.lift_success
     res.write_json("run.json")
 
-With ``ExecutionConfig(prove=ContactModel("soft", 0.5))`` each grasp must first hold in a
-hand-level lift under that (harder) contact model, the object moving less than
-``proof_drop_m`` (1 cm), before the motion planner tries it: a
+With ``ExecutionConfig(prove=True)`` each grasp must first hold in a hand-level lift under
+the parameter file's proof contact model (``proof``: the soft finger at mu 0.5), the object
+moving less than ``proof.max_drop_m`` (1 cm), before the motion planner tries it: a
 grasp that fails the proof is passed over (listed in ``proofs``) and tried only after every
 proven grasp, when none of those planned. Plan attempts count motion planning calls only.
 
@@ -44,15 +44,12 @@ from reachgrasp.physics.results import LiftResult
 from reachgrasp.workspace.prepare import PreparedScene
 from reachgrasp.workspace.results import ScenePlanResult
 
-__all__ = ["FORMAT", "FORMAT_VERSION", "LIFT_LEVELS", "PROOF_CONTACT", "ExecutionConfig",
+__all__ = ["FORMAT", "FORMAT_VERSION", "LIFT_LEVELS", "ExecutionConfig",
            "TriedGrasp", "Proof", "ExecutionResult", "Picker", "execute_grasps"]
 
 FORMAT = "reachgrasp-execution"
 FORMAT_VERSION = 1
 LIFT_LEVELS = ("hand", "arm", "none")
-#: the proof lift's contact model where a pick proves its grasps: the soft finger at half the
-#: default friction, so that a proven grasp holds with a margin
-PROOF_CONTACT = ContactModel("soft", 0.5)
 
 
 @dataclass(frozen=True)
@@ -60,17 +57,16 @@ class ExecutionConfig:
     """``lift``: ``hand`` (level a), ``arm`` (level b) or ``none``; ``contact``: the
     hand-object contact model (None: the parameter file's default); ``max_attempts``: grasps
     tried at most (None: all); ``motion``: the motion planner's settings (time limit per
-    attempt, seed); ``prove``: the contact model of the hand-level lift a grasp must pass
-    before it is tried (None: no proof), moving the object less than ``proof_drop_m`` (m,
-    half the lift test's 2 cm by default: a margin); ``max_proofs``: proof lifts at most
-    (then the grasps are tried unproven)."""
+    attempt, seed); ``prove``: each grasp must pass a hand-level proof lift before it is
+    tried (the parameter file's ``proof`` settings; a :class:`ContactModel` instead of True
+    overrides its contact model); ``max_proofs``: proof lifts at most (then the grasps are
+    tried unproven)."""
 
     lift: str = "hand"
     contact: ContactModel | None = None
     max_attempts: int | None = None
     motion: MotionConfig = field(default_factory=MotionConfig)
-    prove: ContactModel | None = None
-    proof_drop_m: float = 0.01
+    prove: bool | ContactModel = False
     max_proofs: int = 8
 
     def __post_init__(self) -> None:
@@ -81,8 +77,6 @@ class ExecutionConfig:
             raise InputError("max_attempts must be at least 1")
         if self.max_proofs < 0:
             raise InputError("max_proofs must be at least 0")
-        if not 0 < self.proof_drop_m < float("inf"):
-            raise InputError("proof_drop_m must be positive and finite")
 
 
 @dataclass
@@ -238,6 +232,9 @@ class Picker:
         self.params = params or load_params()
         self.contact = self.config.contact or self.params.default_contact()
         self.motion = scene if scene is not None else motion_scene(ps, self.config.motion)
+        prove = self.config.prove
+        self.proof_contact = (prove if isinstance(prove, ContactModel)
+                              else self.params.proof_contact())
         self._tests: dict[tuple[str, ContactModel], object] = {}
 
     def lift_test(self, level: str, contact: ContactModel | None = None):
@@ -281,12 +278,12 @@ class Picker:
         for tg in targets:
             if cfg.max_attempts is not None and len(out.tried) >= cfg.max_attempts:
                 break
-            if cfg.prove is not None and len(out.proofs) < cfg.max_proofs:
+            if cfg.prove is not False and len(out.proofs) < cfg.max_proofs:
                 t = time.perf_counter()
                 spec = specs[tg.index] or grasp_spec(sources[tg.index], hand)
-                test = self.lift_test("hand", cfg.prove)
+                test = self.lift_test("hand", self.proof_contact)
                 proof = Proof(tg.index, test.run(spec),  # type: ignore[attr-defined]
-                              cfg.proof_drop_m)
+                              self.params.proof.max_drop_m)
                 out.proof_seconds += time.perf_counter() - t
                 out.proofs.append(proof)
                 if not proof.success:

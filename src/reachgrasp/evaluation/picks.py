@@ -18,7 +18,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from reachgrasp.evaluation.execution import PROOF_CONTACT, ExecutionConfig, Picker
+from reachgrasp.evaluation.execution import ExecutionConfig, Picker
 from reachgrasp.evaluation.sweep import SweepRunner, SweepTask
 from reachgrasp.motion import MotionConfig
 from reachgrasp.physics.inputs import grasp_spec
@@ -90,8 +90,8 @@ class PickRow:
 class PickRunner(SweepRunner):
     """``runner(task) -> PickRow``; keeps a :class:`Picker` per prepared scene, time limit
     and proof setting (its MuJoCo models are built on the first lift and reused). A method
-    with ``prove`` proves each grasp by a hand-level lift at :data:`PROOF_CONTACT` before
-    its plan attempt."""
+    with ``prove`` proves each grasp by a hand-level lift before its plan attempt (the
+    physics parameters' ``proof`` settings)."""
 
     def __init__(self, maps, keep: int = 8) -> None:
         super().__init__(maps, keep)
@@ -107,7 +107,7 @@ class PickRunner(SweepRunner):
         if p is None or p.ps is not ps:
             p = Picker(ps, ExecutionConfig(lift="hand",
                                            motion=MotionConfig(time_limit=time_limit),
-                                           prove=PROOF_CONTACT if prove else None))
+                                           prove=bool(prove)))
         self._pickers[key] = p
         while len(self._pickers) > self.keep:
             self._pickers.popitem(last=False)

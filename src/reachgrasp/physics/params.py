@@ -122,6 +122,13 @@ class ProtocolParams:
 
 
 @dataclass(frozen=True)
+class ProofParams:
+    model: str = "soft"
+    friction: float = 0.5
+    max_drop_m: float = 0.01
+
+
+@dataclass(frozen=True)
 class PhysicsParams:
     """All parameters of the lift tests (see ``params.yaml`` for meaning and units)."""
 
@@ -134,10 +141,15 @@ class PhysicsParams:
     hand: HandParams = field(default_factory=HandParams)
     arm: ArmParams = field(default_factory=ArmParams)
     protocol: ProtocolParams = field(default_factory=ProtocolParams)
+    proof: ProofParams = field(default_factory=ProofParams)
     source: str = ""
 
     def default_contact(self) -> ContactModel:
         return ContactModel(self.contact.model, self.contact.friction)
+
+    def proof_contact(self) -> ContactModel:
+        """The contact model of a grasp's proof lift (``proof`` in ``params.yaml``)."""
+        return ContactModel(self.proof.model, self.proof.friction)
 
 
 @dataclass(frozen=True)
@@ -249,6 +261,10 @@ def _validate(p: PhysicsParams) -> PhysicsParams:
         raise InputError("physics parameters: decomposition.method must be auto, vhacd, "
                          "coacd or hull")
     ContactModel(p.contact.model, p.contact.friction)
+    if p.proof.model not in ("rigid", "soft"):
+        raise InputError("physics parameters: proof.model must be rigid or soft")
+    positive("proof.friction", p.proof.friction)
+    positive("proof.max_drop_m", p.proof.max_drop_m)
     for name in ("settle_s", "close_s", "lift_s", "success_drop_m", "early_stop_m"):
         positive(f"protocol.{name}", getattr(p.protocol, name))
     for name in ("rest_s", "squeeze_s", "hold_s", "lift_height_m"):

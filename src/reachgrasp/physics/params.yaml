@@ -122,3 +122,13 @@ protocol:
   hold_s: 2.0              # then held still
   success_drop_m: 0.02     # success: object moved less than this relative to the hand
   early_stop_m: 0.1        # stop once the object is this far from its grip (already failed)
+
+# --- proof lift (reachgrasp.evaluation.execution) -----------------------------------------
+# A pick that proves its grasps (plan --execute, the pick studies) lifts each one with the
+# hand alone before its plan attempt, under this contact model; the grasp is proven when the
+# object moves less than max_drop_m. Half the default friction and half the lift test's
+# success distance: a proven grasp holds with a margin.
+proof:
+  model: soft
+  friction: 0.5
+  max_drop_m: 0.01
