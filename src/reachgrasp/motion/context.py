@@ -67,6 +67,10 @@ class MotionScene:
     approach_dir: np.ndarray  # (3,) approach direction in the hand root frame (unit)
     hand_offset: np.ndarray  # (4, 4) hand root frame in the chain's last frame
     hand_parts: HandParts  # the hand description's links (points in link frames)
+    # the collision model's fixtures but the target: the robot's collision model carries
+    # its own hand links at their opening, the hand description at another opening is
+    # checked against these
+    obstacles: tuple = ()
 
     @property
     def model(self):
@@ -95,10 +99,7 @@ class MotionScene:
         if hand_dofs is None:
             return self.robot_hand
         poses = _description_poses(self.prepared.loaded_hand(), hand_dofs, self.hand_offset)
-        # the robot's collision model carries its own hand links at their opening; the
-        # description at this opening is checked against the same shapes here
-        others = tuple(f for f in self.collision.fixtures if f.name != OBJECT)
-        surf = self.hand_parts.placed(poses, self.prepared, others,
+        surf = self.hand_parts.placed(poses, self.prepared, self.obstacles,
                                       self.config.obstacle_clearance)
         return _checkers(self.robot_hand.free, surf, self.config)
 
@@ -238,7 +239,8 @@ def motion_scene(ps: PreparedScene, config: MotionConfig | None = None,
     _, off_h = model.frame_of(ps.scene.hand_link)
     parts = HandParts.from_points([lk.points for lk in hand.links])
     ms = MotionScene(ps, cfg, q0, name, col, robot_hand, goal_ik, track_ik,
-                     d / np.linalg.norm(d), np.asarray(off_h, float), parts)
+                     d / np.linalg.norm(d), np.asarray(off_h, float), parts,
+                     tuple(f for f in col.fixtures if f.name != OBJECT))
     _warm_up(ms)
     return ms
 

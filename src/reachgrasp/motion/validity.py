@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import copy
 from dataclasses import dataclass
+from functools import cached_property
 from typing import NamedTuple
 
 import numba as nb
@@ -60,6 +61,11 @@ class HandSurface:
     values: np.ndarray
     obstacles: tuple[Shape, ...] = ()
     obstacle_clearance: float = 0.0
+
+    @cached_property
+    def packed_obstacles(self) -> HandObstacles:
+        """:attr:`obstacles` as the kernel's bundle, packed once per surface."""
+        return HandObstacles.of(self.obstacles, self.obstacle_clearance)
 
 
 def bounding_groups(centres: np.ndarray, radii: np.ndarray, starts: np.ndarray
@@ -135,11 +141,13 @@ def _hand_clear(F, pts, h_start, h_centre, h_radius, obj_inv, lo, pitch, vals, m
             x, y, z = _apply(M, pts[i])
             if grid_distance(x, y, z, lo, pitch, vals) < min_clear:
                 return False
-    for k in range(obs.kind.shape[0]):
-        W = obs.inv_pose[k]
-        for g in range(h_centre.shape[0]):
-            wx, wy, wz = _apply(F, h_centre[g])
-            x, y, z = _in_frame(W, wx, wy, wz)
+    if obs.kind.shape[0] == 0:
+        return True
+    for g in range(h_centre.shape[0]):
+        cx, cy, cz = _apply(F, h_centre[g])  # the group's bounding centre, base frame
+        for k in range(obs.kind.shape[0]):
+            W = obs.inv_pose[k]
+            x, y, z = _in_frame(W, cx, cy, cz)
             if local_sdf(obs.kind[k], obs.params[k], x, y, z) >= h_radius[g] + obs.clearance:
                 continue
             for i in range(h_start[g], h_start[g + 1]):
@@ -314,6 +322,9 @@ class HandObstacles(NamedTuple):
         return cls(p.kind, p.params, p.inv, float(clearance))
 
 
+_NO_OBSTACLES = HandObstacles.of((), 0.0)
+
+
 class Checker:
     """Validity of configurations and straight segments for one collision model.
 
@@ -340,9 +351,9 @@ class Checker:
         self.min_clearance = float(min_clearance)
         if hand is None:
             h = _NO_HAND
-            obs = HandObstacles.of((), 0.0)
+            obs = _NO_OBSTACLES
         else:
-            obs = HandObstacles.of(hand.obstacles, hand.obstacle_clearance)
+            obs = hand.packed_obstacles
             h = (np.ascontiguousarray(hand.points, dtype=float),
                  np.ascontiguousarray(hand.starts, dtype=np.int64),
                  np.ascontiguousarray(hand.centres, dtype=float),
