@@ -276,7 +276,7 @@ class Picker:
         cfg = self.config
         deferred: list = []  # targets that failed their proof: tried after the proven ones
         for tg in targets:
-            if cfg.max_attempts is not None and len(out.tried) >= cfg.max_attempts:
+            if self._out_of_attempts(out):
                 break
             if cfg.prove is not False and len(out.proofs) < cfg.max_proofs:
                 t = time.perf_counter()
@@ -293,15 +293,17 @@ class Picker:
                 break
         else:
             for tg in deferred:
-                if self._attempt(out, tg, specs, level):
+                if self._out_of_attempts(out) or self._attempt(out, tg, specs, level):
                     break
         out.seconds = time.perf_counter() - t0
         return out
 
+    def _out_of_attempts(self, out: ExecutionResult) -> bool:
+        cap = self.config.max_attempts
+        return cap is not None and len(out.tried) >= cap
+
     def _attempt(self, out: ExecutionResult, tg, specs, level: str) -> bool:
         """Plan grasp ``tg`` (one attempt); lift it when it planned. True when it planned."""
-        if self.config.max_attempts is not None and len(out.tried) >= self.config.max_attempts:
-            return False
         plan = plan_grasp(self.motion, tg)
         out.plan_seconds += plan.seconds
         tried = TriedGrasp(len(out.tried) + 1, tg.index, plan)
