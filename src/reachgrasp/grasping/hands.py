@@ -41,6 +41,7 @@ import numpy as np
 from reachgrasp.errors import InputError, ModelError
 from reachgrasp.geometry.shapes import Shape, shape_from_dict
 from reachgrasp.grasping.hand_arrays import JOINT_TYPES, HandArrays, cluster_points, pack_hand
+from reachgrasp.grasping.limits import check_min_epsilon
 from reachgrasp.grasping.objects import MATERIALS
 from reachgrasp.grasping.sampling import surface_points
 from reachgrasp.transforms import axis_angle_to_matrix, pose_from_xyz_rpy
@@ -387,16 +388,13 @@ def _build_hand(data, src: str, base: Path) -> Hand:
     centring = [_centring(src, joints, dof_names, i) for i, c in enumerate(dcentre) if c]
     if not isinstance(data["name"], str) or not data["name"]:
         raise ModelError(f"{src}: 'name' must be a non-empty string")
-    min_eps = data.get("min_epsilon", 0.0)
-    if isinstance(min_eps, bool) or not isinstance(min_eps, (int, float)) \
-            or not 0.0 <= float(min_eps) < 1.0:
-        raise ModelError(f"{src}: min_epsilon must be a number in [0, 1), got {min_eps!r}")
+    min_eps = check_min_epsilon(data.get("min_epsilon", 0.0))
     hand = Hand(name=str(data["name"]), links=links, joints=joints, dof_names=dof_names,
                 dof_limits=dlim, dof_default=ddef, dof_closing=dclose, eigengrasps=E,
                 eg_origin=origin, eg_limits=elim, eg_max_jump=mj, eg_closing=closing,
                 vc_link=np.array(vl, dtype=np.int64), vc_point=np.array(vp),
                 vc_normal=np.array(vn), approach=A, mount=mount, source=src,
-                centring=centring, min_epsilon=float(min_eps))
+                centring=centring, min_epsilon=min_eps)
     hand.arrays = pack_hand(hand)
     return hand
 

@@ -7,7 +7,7 @@ import numpy as np
 
 from reachgrasp.errors import InputError
 
-__all__ = ["LIMITS", "check_int"]
+__all__ = ["LIMITS", "check_int", "check_min_epsilon"]
 
 #: Accepted range of each integer :class:`PlannerConfig` field (inclusive). The upper ends
 #: keep a mistyped value from allocating without bound (the energy trace holds ``steps``
@@ -31,3 +31,13 @@ def check_int(name: str, value, what: str | None = None) -> int:
     if v > hi:
         raise InputError(f"{label} {v:,} is above the limit {hi:,}")
     return v
+
+
+def check_min_epsilon(value, none_ok: bool = False) -> float:
+    """``value`` as a float in [0, 1) (an epsilon floor), else :class:`InputError`
+    (``none_ok``: the message says None is accepted too; the caller handles None)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.floating)) \
+            or not 0.0 <= float(value) < 1.0:
+        raise InputError(f"min_epsilon must be a number in [0, 1){' or None' if none_ok else ''}"
+                         f", got {value!r}")
+    return float(value)

@@ -28,7 +28,7 @@ from reachgrasp.grasping.closing import close_candidate
 from reachgrasp.grasping.contacts import hand_mu
 from reachgrasp.grasping.energies import Energy, get_energy
 from reachgrasp.grasping.hands import Hand, load_hand
-from reachgrasp.grasping.limits import LIMITS, check_int
+from reachgrasp.grasping.limits import LIMITS, check_int, check_min_epsilon
 from reachgrasp.grasping.objects import GraspObject, friction, load_object
 from reachgrasp.grasping.obstruction import moving_links, obstructed_links
 from reachgrasp.grasping.quality import epsilon_6d
@@ -98,12 +98,8 @@ class PlannerConfig:
                 setattr(self, name, check_int(name, v))
         if not isinstance(self.schedule, AnnealingSchedule):
             raise InputError("schedule must be an AnnealingSchedule")
-        e = self.min_epsilon
-        if e is not None:
-            if isinstance(e, bool) or not isinstance(e, (int, float, np.floating)) \
-                    or not 0.0 <= float(e) < 1.0:
-                raise InputError(f"min_epsilon must be a number in [0, 1) or None, got {e!r}")
-            self.min_epsilon = float(e)
+        if self.min_epsilon is not None:
+            self.min_epsilon = check_min_epsilon(self.min_epsilon, none_ok=True)
 
 
 class GraspPlanner:
