@@ -4,8 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from reachgrasp.geometry.shapes import Box
+from reachgrasp.geometry.packing import primitive_distance
+from reachgrasp.geometry.shapes import Box, Capsule, Cylinder, Sphere
 from reachgrasp.grasping.autograsp import autograsp
 from reachgrasp.grasping.hands import load_hand
 from reachgrasp.grasping.objects import load_object
@@ -57,6 +60,48 @@ def test_a_box_at_a_fingertip_obstructs_that_finger(wrap):
     assert obstructed_links(hand, CollisionWorld(cyl, [_box_at(palm)]), T, q) == ()
     assert obstructed_links(hand, CollisionWorld(cyl, [_box_at(tip + [1.0, 0, 0])]), T, q) == ()
     assert obstructed_links(hand, CollisionWorld(cyl), T, q) == ()
+
+
+def _brute_force(hand, world, T, q, tol) -> tuple[str, ...]:
+    """Every sample of every moving link against every obstacle (no broad phase)."""
+    poses = hand_link_poses(hand, T, q)
+    out = []
+    for lk, F, m in zip(hand.links, poses, moving_links(hand), strict=True):
+        if m and len(lk.points):
+            P = lk.points @ F[:3, :3].T + F[:3, 3]
+            if min(float(primitive_distance(s, P).min()) for s in world.obstacles) < tol:
+                out.append(lk.name)
+    return tuple(out)
+
+
+_KINDS = (lambda T, a: Box(pose=T, size=np.array([a, 2 * a, 0.5 * a]), name="box"),
+          lambda T, a: Sphere(pose=T, radius=a, name="sphere"),
+          lambda T, a: Cylinder(pose=T, radius=0.5 * a, length=2 * a, name="cyl"),
+          lambda T, a: Capsule(pose=T, radius=0.5 * a, length=a, name="cap"))
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(1, 4),
+       tol=st.sampled_from([0.0, 0.002, 0.01]))
+def test_the_broad_phase_changes_no_answer(wrap, seed, n, tol):
+    """Random obstacles of every kind placed at, near or away from hand samples: the
+    compiled check names exactly the links a brute-force pass over all samples names."""
+    hand, cyl, T, q = wrap
+    rng = np.random.default_rng(seed)
+    poses = hand_link_poses(hand, T, q)
+    obstacles = []
+    for k in range(n):
+        li = int(rng.integers(len(hand.links)))
+        if not len(hand.links[li].points):
+            li = 0
+        F = poses[li]
+        p = hand.links[li].points[int(rng.integers(len(hand.links[li].points)))]
+        P = np.eye(4)
+        P[:3, :3] = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+        P[:3, 3] = F[:3, :3] @ p + F[:3, 3] + rng.normal(0, 0.02, 3)
+        obstacles.append(_KINDS[k % 4](P, float(rng.uniform(0.005, 0.04))))
+    world = CollisionWorld(cyl, obstacles)
+    assert obstructed_links(hand, world, T, q, tol) == _brute_force(hand, world, T, q, tol)
 
 
 def test_the_planner_puts_obstructed_grasps_after_good_ones():

@@ -18,7 +18,8 @@ from reachgrasp.grasping.objects import GraspObject, friction
 from reachgrasp.grasping.world import CollisionWorld, hand_link_poses
 
 __all__ = ["CONTACT_TOL", "Contact", "VirtualContactGeometry", "vc_geometry",
-           "virtual_contacts", "hand_mu", "real_contacts"]
+           "virtual_contacts", "hand_mu", "real_contacts", "sample_distances",
+           "spread_contacts"]
 
 CONTACT_TOL = 0.002      # m: a link sample this close to the object is touching
 
@@ -100,34 +101,104 @@ def virtual_contacts(hand, obj: GraspObject, T_hand: np.ndarray, dofs: np.ndarra
     return VirtualContactGeometry(d, c, p, n, hand_mu(hand, obj))
 
 
+@nb.njit(cache=True, nogil=True)
+def sample_distances(poses, samples, points, grid, tol, slope, out_d, out_g):
+    """Distance ``out_d (n,)`` (m) and unit outward gradient ``out_g (n, 3)`` of the object's
+    ``grid`` at every link sample ``points (n, 3)`` (object frame; the samples of
+    ``samples`` moved by their link frames ``poses``). A sample cluster whose centre lies
+    inside the lattice more than ``tol + slope * radius`` from the surface (``slope``:
+    :attr:`DistanceGrid.slope_bound`) holds no sample within ``tol``: its samples get
+    ``out_d = inf`` and are not queried."""
+    _, link_cl, cl_start, cl_center, cl_radius, _, _ = samples
+    lo, pitch, vals, grad = grid
+    nx, ny, nz = vals.shape
+    hi0, hi1, hi2 = lo[0] + (nx - 1) * pitch, lo[1] + (ny - 1) * pitch, lo[2] + (nz - 1) * pitch
+    for li in range(poses.shape[0]):
+        T = poses[li]
+        for c in range(link_cl[li], link_cl[li + 1]):
+            x = T[0, 0] * cl_center[c, 0] + T[0, 1] * cl_center[c, 1] + T[0, 2] * cl_center[c, 2]
+            y = T[1, 0] * cl_center[c, 0] + T[1, 1] * cl_center[c, 1] + T[1, 2] * cl_center[c, 2]
+            z = T[2, 0] * cl_center[c, 0] + T[2, 1] * cl_center[c, 1] + T[2, 2] * cl_center[c, 2]
+            x, y, z = x + T[0, 3], y + T[1, 3], z + T[2, 3]
+            rc = cl_radius[c] + 1e-9
+            if (lo[0] + rc <= x <= hi0 - rc and lo[1] + rc <= y <= hi1 - rc
+                    and lo[2] + rc <= z <= hi2 - rc):
+                dc = grid_distance_gradient(x, y, z, lo, pitch, vals, grad)[0]
+                if dc - slope * rc > tol + 1e-9:
+                    for i in range(cl_start[c], cl_start[c + 1]):
+                        out_d[i] = np.inf
+                    continue
+            for i in range(cl_start[c], cl_start[c + 1]):
+                d, gx, gy, gz = grid_distance_gradient(points[i, 0], points[i, 1], points[i, 2],
+                                                       lo, pitch, vals, grad)
+                out_d[i] = d
+                out_g[i, 0] = gx
+                out_g[i, 1] = gy
+                out_g[i, 2] = gz
+
+
+@nb.njit(cache=True, nogil=True)
+def spread_contacts(points, dist, start, tol, kmax, spacing, out):
+    """Per link (samples ``start[l]:start[l + 1]``) whose samples come within ``tol`` (m):
+    the deepest sample, then up to ``kmax - 1`` more, each the touching sample farthest from
+    those chosen, while that is at least ``spacing`` (m) away. Writes sample indices into
+    ``out`` and returns how many, in link order."""
+    n = 0
+    for li in range(start.shape[0] - 1):
+        s, e = start[li], start[li + 1]
+        first = n
+        best = -1
+        for i in range(s, e):
+            if dist[i] < tol and (best < 0 or dist[i] < dist[best]):
+                best = i
+        if best < 0:
+            continue
+        out[n] = best
+        n += 1
+        while n - first < kmax:
+            far, far_d = -1, -1.0
+            for i in range(s, e):
+                if not dist[i] < tol:
+                    continue
+                dd = np.inf
+                for j in range(first, n):
+                    k = out[j]
+                    dx = points[i, 0] - points[k, 0]
+                    dy = points[i, 1] - points[k, 1]
+                    dz = points[i, 2] - points[k, 2]
+                    dd = min(dd, np.sqrt(dx * dx + dy * dy + dz * dz))
+                if dd > far_d:
+                    far, far_d = i, dd
+            if far_d < spacing:
+                break
+            out[n] = far
+            n += 1
+    return n
+
+
 def real_contacts(hand, world: CollisionWorld, poses: np.ndarray,
                   contact_tol: float = CONTACT_TOL, kmax: int = 4) -> list[Contact]:
     """Contacts of the hand at link frames ``poses (nl, 4, 4)``: per link whose samples come
     within ``contact_tol`` (m) of the object, up to ``kmax`` spread-out points of its patch
-    (farthest-point selection starting at the deepest sample)."""
+    (farthest-point selection starting at the deepest sample, points 4 mm apart or more)."""
     obj = world.obj
-    out: list[Contact] = []
     start = hand.arrays.points_start
+    n = int(start[-1])
+    P = np.empty((n, 3))
     for li, lk in enumerate(hand.links):
-        s, e = start[li], start[li + 1]
-        if e == s:
-            continue
-        P = lk.points @ poses[li, :3, :3].T + poses[li, :3, 3]
-        dist, grad = obj.query(P)
-        touch = np.flatnonzero(dist < contact_tol)
-        if touch.size == 0:
-            continue
-        mu = friction(lk.material, obj.material)
-        chosen = [touch[np.argmin(dist[touch])]]
-        while len(chosen) < kmax:
-            dd = np.min(np.linalg.norm(P[touch][:, None, :] - P[chosen][None, :, :], axis=2),
-                        axis=1)
-            k = int(np.argmax(dd))
-            if dd[k] < 0.004:
-                break
-            chosen.append(touch[k])
-        for i in chosen:
-            n_out = grad[i]
-            point = P[i] - dist[i] * n_out
-            out.append(Contact(point=point, normal=-n_out, link=lk.name, mu=mu))
+        if start[li + 1] > start[li]:
+            P[start[li]:start[li + 1]] = lk.points @ poses[li, :3, :3].T + poses[li, :3, 3]
+    dist, grad = np.empty(n), np.empty((n, 3))
+    poses = np.ascontiguousarray(poses, dtype=float)
+    sample_distances(poses, hand.arrays.samples, P, obj.distance_grid.arrays,
+                     float(contact_tol), obj.distance_grid.slope_bound, dist, grad)
+    idx = np.empty(len(hand.links) * max(int(kmax), 1), dtype=np.int64)
+    m = spread_contacts(P, dist, start, float(contact_tol), int(kmax), 0.004, idx)
+    links = np.searchsorted(start, idx[:m], side="right") - 1
+    out: list[Contact] = []
+    for i, li in zip(idx[:m], links, strict=True):
+        lk = hand.links[li]
+        n_out = grad[i]
+        out.append(Contact(point=P[i] - dist[i] * n_out, normal=-n_out, link=lk.name,
+                           mu=friction(lk.material, obj.material)))
     return out

@@ -10,6 +10,7 @@ point), so far-away points still get a sensible distance and direction.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import NamedTuple
 
 import numba as nb
@@ -46,6 +47,16 @@ class DistanceGrid:
     @property
     def shape(self) -> np.ndarray:
         return np.array(self.values.shape, dtype=np.int64)
+
+    @cached_property
+    def slope_bound(self) -> float:
+        """A bound on how fast the interpolated distance changes inside the lattice (m per
+        m): ``sqrt(3)`` times the largest difference of neighbouring nodes over the pitch
+        (1 for an exact distance field), so ``|d(p) - d(c)| <= slope_bound * |p - c|``."""
+        v = self.values
+        step = max((float(np.abs(np.diff(v, axis=a)).max()) if v.shape[a] > 1 else 0.0)
+                   for a in range(3))
+        return float(np.sqrt(3.0) * step / self.pitch)
 
     @property
     def hi(self) -> np.ndarray:
@@ -184,7 +195,7 @@ def grid_distance_gradient(x, y, z, lo, pitch, vals, grad):
     return d, gx, gy, gz
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, nogil=True)
 def grid_query(points, grid, out_d, out_g):
     """Distances ``out_d (N,)`` and unit gradients ``out_g (N, 3)`` at ``points (N, 3)``
     of the :class:`GridArrays` ``grid``."""

@@ -168,7 +168,7 @@ def _setup(P):
     return tol, F, N, vis, edges, 4, cx, cy, cz, (i0, i1, i2, i3)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, nogil=True)
 def hull_epsilon_3d_full(P):
     """:func:`hull_epsilon_3d` by building the whole hull (every point inserted)."""
     tol, F, N, vis, edges, nf, cx, cy, cz, start = _setup(P)
@@ -193,7 +193,7 @@ def hull_epsilon_3d_full(P):
     return eps if eps > tol else -1.0
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, nogil=True)
 def hull_epsilon_3d(P):
     """Distance from the origin to the boundary of the convex hull of ``P (m, 3)``.
 
@@ -224,7 +224,7 @@ def hull_epsilon_3d(P):
     return hull_epsilon_3d_full(P)  # degenerate faces stalled the expansion
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, nogil=True)
 def origin_in_hull(P):
     """False only when the origin is certified outside conv(``P (m, d)``).
 

@@ -6,17 +6,19 @@ yet the contacts left on the object can still be in force closure in the quality
 in physics such a grasp pushes the object away from the blocked finger. Here a link is
 *obstructed* when it moves with the hand's DOFs and one of its collision samples lies
 within ``tol`` (m) of an obstacle at the final posture. Obstacles are measured as the
-legality test sees them (:func:`~reachgrasp.geometry.packing.primitive_distance`: a mesh
-obstacle by its oriented bounding box).
+legality test sees them (the packed primitives of :class:`~reachgrasp.grasping.world.
+CollisionWorld`: a mesh obstacle by its oriented bounding box), in one compiled pass that
+skips an obstacle when the link's bounding sphere is farther than ``tol`` from it.
 
 Object frame, metres and radians, as :mod:`reachgrasp.grasping.world`.
 """
 
 from __future__ import annotations
 
+import numba as nb
 import numpy as np
 
-from reachgrasp.geometry.packing import primitive_distance
+from reachgrasp.geometry.kernels import posed_sdf
 from reachgrasp.grasping.contacts import CONTACT_TOL
 from reachgrasp.grasping.world import CollisionWorld, hand_link_poses
 
@@ -40,11 +42,37 @@ def obstructed_links(hand, world: CollisionWorld, T_hand: np.ndarray, q: np.ndar
         return ()
     mask = moving_links(hand) if moving is None else moving
     poses = hand_link_poses(hand, T_hand, q)
-    out = []
-    for lk, T, m in zip(hand.links, poses, mask, strict=True):
-        if not m or not len(lk.points):
+    near = np.zeros(len(hand.links), dtype=np.bool_)
+    _near_obstacles(poses, np.ascontiguousarray(mask, dtype=np.bool_), hand.arrays.samples,
+                    hand.arrays.points_start, world.arrays.obstacles, float(tol), near)
+    return tuple(lk.name for lk, n in zip(hand.links, near, strict=True) if n)
+
+
+@nb.njit(cache=True, nogil=True)
+def _near_obstacles(poses, mask, samples, start, obstacles, tol, out):
+    """``out[l]`` = True when link ``l`` (``mask[l]`` set) has a sample within ``tol`` (m) of
+    a packed obstacle; an obstacle farther than ``tol`` from the link's bounding sphere is
+    skipped (the primitives' distances are exact, so the skip changes no answer)."""
+    pts = samples.points
+    kind, inv, prm = obstacles
+    for li in range(poses.shape[0]):
+        if not mask[li] or start[li + 1] == start[li]:
             continue
-        P = lk.points @ T[:3, :3].T + T[:3, 3]
-        if min(float(np.min(primitive_distance(s, P))) for s in world.obstacles) < tol:
-            out.append(lk.name)
-    return tuple(out)
+        T = poses[li]
+        c = samples.sphere_center[li]
+        cx = T[0, 0] * c[0] + T[0, 1] * c[1] + T[0, 2] * c[2] + T[0, 3]
+        cy = T[1, 0] * c[0] + T[1, 1] * c[1] + T[1, 2] * c[2] + T[1, 3]
+        cz = T[2, 0] * c[0] + T[2, 1] * c[1] + T[2, 2] * c[2] + T[2, 3]
+        r = samples.sphere_radius[li]
+        for k in range(kind.shape[0]):
+            if posed_sdf(kind[k], inv[k], prm[k], cx, cy, cz) - r >= tol:
+                continue
+            for i in range(start[li], start[li + 1]):
+                x = T[0, 0] * pts[i, 0] + T[0, 1] * pts[i, 1] + T[0, 2] * pts[i, 2] + T[0, 3]
+                y = T[1, 0] * pts[i, 0] + T[1, 1] * pts[i, 1] + T[1, 2] * pts[i, 2] + T[1, 3]
+                z = T[2, 0] * pts[i, 0] + T[2, 1] * pts[i, 1] + T[2, 2] * pts[i, 2] + T[2, 3]
+                if posed_sdf(kind[k], inv[k], prm[k], x, y, z) < tol:
+                    out[li] = True
+                    break
+            if out[li]:
+                break

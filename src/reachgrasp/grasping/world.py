@@ -66,7 +66,7 @@ def table_plane(obj: GraspObject, height: float | None = None, size: float = 2.0
 
 # --------------------------------------------------------------------------- numba kernels
 
-@nb.njit(cache=True, fastmath=True)
+@nb.njit(cache=True, fastmath=True, nogil=True)
 def fk_links(T_root, q, joints, out):
     """Link frames ``out (nl, 4, 4)`` from the root pose and joint values ``q`` (topological
     joints; ``joints`` a :class:`~reachgrasp.grasping.hand_arrays.HandJoints`).
@@ -159,7 +159,7 @@ def link_collides(poses, li, samples, world):
     return False
 
 
-@nb.njit(cache=True, fastmath=True)
+@nb.njit(cache=True, fastmath=True, nogil=True)
 def hand_collides(poses, samples, world):
     """True if any link sample lies more than ``world.tol`` inside the object or an
     obstacle."""
