@@ -12,8 +12,10 @@ matter), epsilon/volume unitless.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
+import numba as nb
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
@@ -74,12 +76,59 @@ def friction_edges(normals: np.ndarray, mu: np.ndarray | float, n_edges: int = 8
 def contact_wrenches(points: np.ndarray, normals: np.ndarray, mu: np.ndarray | float,
                      center_of_mass: np.ndarray, max_radius: float, n_edges: int = 8,
                      tangents: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
-    """All edge wrenches ``(n * n_edges, 6)``: force, torque / max_radius."""
-    p = np.asarray(points, dtype=float).reshape(-1, 3)
-    f = friction_edges(normals, mu, n_edges, tangents)
-    r = p - np.asarray(center_of_mass, dtype=float)
-    tau = np.cross(r[:, None, :], f) / float(max_radius)
-    return np.concatenate([f, tau], axis=2).reshape(-1, 6)
+    """All edge wrenches ``(n * n_edges, 6)``: force, torque / max_radius (compiled; the same
+    numbers as :func:`friction_edges` and the cross product in NumPy)."""
+    p = np.ascontiguousarray(np.asarray(points, dtype=float).reshape(-1, 3))
+    n = np.ascontiguousarray(np.asarray(normals, dtype=float).reshape(-1, 3))
+    mu = np.ascontiguousarray(np.broadcast_to(np.asarray(mu, dtype=float), (n.shape[0],)))
+    if tangents is None:
+        tx = ty = np.empty((0, 3))
+    else:
+        tx = np.ascontiguousarray(np.asarray(tangents[0], float).reshape(-1, 3))
+        ty = np.ascontiguousarray(np.asarray(tangents[1], float).reshape(-1, 3))
+    c, s = _edge_angles(int(n_edges))
+    out = np.empty((n.shape[0] * int(n_edges), 6))
+    _wrenches(p, n, mu, np.asarray(center_of_mass, dtype=float), float(max_radius), c, s,
+              tx, ty, out)
+    return out
+
+
+@functools.lru_cache(maxsize=8)
+def _edge_angles(n_edges: int) -> tuple[np.ndarray, np.ndarray]:
+    """Cosines and sines of the cone edges' angles (read-only, shared)."""
+    ang = 2.0 * np.pi * np.arange(n_edges) / n_edges
+    c, s = np.cos(ang), np.sin(ang)
+    c.flags.writeable = s.flags.writeable = False
+    return c, s
+
+
+@nb.njit(cache=True, nogil=True)
+def _wrenches(p, n, mu, com, rho, c, s, tx, ty, out):
+    """:func:`contact_wrenches` into ``out``: the unit normal, its tangents (given ones when
+    ``tx`` has rows, else :func:`tangent_basis`'s), the cone edges and their torques."""
+    m = c.shape[0]
+    for i in range(n.shape[0]):
+        ln = np.sqrt(n[i, 0] * n[i, 0] + n[i, 1] * n[i, 1] + n[i, 2] * n[i, 2])
+        n0, n1, n2 = n[i, 0] / ln, n[i, 1] / ln, n[i, 2] / ln
+        if tx.shape[0]:
+            a0, a1, a2 = tx[i, 0], tx[i, 1], tx[i, 2]
+            b0, b1, b2 = ty[i, 0], ty[i, 1], ty[i, 2]
+        else:
+            r0, r1, r2 = (1.0, 0.0, 0.0) if abs(n0) < 0.9 else (0.0, 1.0, 0.0)
+            a0, a1, a2 = n1 * r2 - n2 * r1, n2 * r0 - n0 * r2, n0 * r1 - n1 * r0
+            la = np.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
+            a0, a1, a2 = a0 / la, a1 / la, a2 / la
+            b0, b1, b2 = n1 * a2 - n2 * a1, n2 * a0 - n0 * a2, n0 * a1 - n1 * a0
+        q0, q1, q2 = p[i, 0] - com[0], p[i, 1] - com[1], p[i, 2] - com[2]
+        for j in range(m):
+            f0 = n0 + mu[i] * (c[j] * a0 + s[j] * b0)
+            f1 = n1 + mu[i] * (c[j] * a1 + s[j] * b1)
+            f2 = n2 + mu[i] * (c[j] * a2 + s[j] * b2)
+            k = i * m + j
+            out[k, 0], out[k, 1], out[k, 2] = f0, f1, f2
+            out[k, 3] = (q1 * f2 - q2 * f1) / rho
+            out[k, 4] = (q2 * f0 - q0 * f2) / rho
+            out[k, 5] = (q0 * f1 - q1 * f0) / rho
 
 
 def hull_epsilon_volume(points: np.ndarray, check_rank: bool = True) -> GraspQuality:
