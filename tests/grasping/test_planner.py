@@ -22,6 +22,21 @@ def test_fetch_box_plan_finds_force_closure():
     assert energies == sorted(energies)
 
 
+def test_volume_only_when_asked_and_epsilon_the_same_either_way():
+    """The same plan with and without the hull volume: identical grasps and epsilons (the
+    nearest-facet epsilon equals qhull's), volume NaN (null in JSON) unless asked for."""
+    kw = {"steps": 1500, "seed": 3, "candidates": 20}
+    fast = plan_grasps("fetch_gripper", "box:0.06:0.05:0.12", **kw)
+    full = plan_grasps("fetch_gripper", "box:0.06:0.05:0.12", volume=True, **kw)
+    assert [g.force_closure for g in fast.grasps] == [g.force_closure for g in full.grasps]
+    assert np.allclose([g.epsilon for g in fast.grasps], [g.epsilon for g in full.grasps],
+                       rtol=1e-9, atol=1e-9)
+    fc = [g for g in full.grasps if g.force_closure]
+    assert fc and all(g.volume > 0 for g in fc)
+    assert all(np.isnan(g.volume) and g.to_dict()["volume"] is None
+               for g in fast.grasps if g.force_closure)
+
+
 def test_world_pose_and_table():
     Tw = np.eye(4)
     Tw[:3, 3] = [0.8, 0.1, 0.7]

@@ -115,6 +115,9 @@ def add_planner_arguments(p: argparse.ArgumentParser) -> None:
                         "it in along the approach direction, posture held and then with the "
                         "hand open (default: on with --select useful, else off: GraspIt's "
                         "rule)")
+    p.add_argument("--volume", action="store_true",
+                   help="also compute each grasp's wrench-hull volume (the whole 6-D hull, "
+                        "qhull; costs far more than epsilon); otherwise volume is null")
 
 
 def planner_config(args: argparse.Namespace, defaults: dict | None = None) -> PlannerConfig:
@@ -129,4 +132,4 @@ def planner_config(args: argparse.Namespace, defaults: dict | None = None) -> Pl
                          chains=args.chains, processes=args.processes, best_size=args.best,
                          candidates=max(args.candidates, args.best), restarts=restarts,
                          approach_retry=retry, clear_fingers=base.clear_fingers,
-                         min_epsilon=base.min_epsilon)
+                         min_epsilon=base.min_epsilon, volume=bool(getattr(args, "volume", False)))

@@ -90,6 +90,10 @@ class PlannerConfig:
     #: largest wrench ball, torques scaled by the object's largest radius, inside the hull
     #: of unit contact forces.
     min_epsilon: float | None = 0.0
+    #: also compute each grasp's wrench-hull volume (GraspIt's second quality; the whole 6-D
+    #: hull with qhull, many times the cost of epsilon alone). Off: ``Grasp.volume`` is NaN
+    #: (null in JSON).
+    volume: bool = False
 
     def __post_init__(self) -> None:
         for name in LIMITS:
@@ -337,7 +341,7 @@ class GraspPlanner:
         q = epsilon_6d(np.array([c.point for c in contacts]),
                        np.array([c.normal for c in contacts]),
                        np.array([c.mu for c in contacts]), self.obj.center_of_mass,
-                       self.obj.max_radius, self.config.n_edges)
+                       self.obj.max_radius, self.config.n_edges, volume=self.config.volume)
         return q.epsilon, q.volume
 
 

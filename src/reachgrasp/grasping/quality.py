@@ -20,6 +20,7 @@ import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
 from reachgrasp.grasping.hull3d import hull_epsilon_3d, origin_in_hull
+from reachgrasp.grasping.hull_nd import hull_epsilon_nd
 
 __all__ = [
     "GraspQuality",
@@ -39,7 +40,8 @@ NOT_FORCE_CLOSURE = -1.0
 
 @dataclass(frozen=True)
 class GraspQuality:
-    """Epsilon (> 0 means force closure, -1 otherwise) and hull volume (0 if degenerate)."""
+    """Epsilon (> 0 means force closure, -1 otherwise) and hull volume (0 if degenerate,
+    NaN when not computed)."""
 
     epsilon: float
     volume: float
@@ -160,11 +162,15 @@ def hull_epsilon_volume(points: np.ndarray, check_rank: bool = True) -> GraspQua
 def epsilon_6d(points: np.ndarray, normals: np.ndarray, mu: np.ndarray | float,
                center_of_mass: np.ndarray, max_radius: float, n_edges: int = 8,
                tangents: tuple[np.ndarray, np.ndarray] | None = None,
-               volume_always: bool = False) -> GraspQuality:
+               volume_always: bool = False, volume: bool = True) -> GraspQuality:
     """6-D L1 epsilon/volume of frictional point contacts (points/normals in one frame).
 
-    Grasps that are not in force closure report volume 0 unless ``volume_always`` (the
-    6-D hull is then skipped when a 3-D projection already excludes the origin)."""
+    With ``volume`` the whole hull is built (qhull) for both numbers; without it, epsilon
+    comes from the nearest-facet expansion of :func:`~reachgrasp.grasping.hull_nd.
+    hull_epsilon_nd` (the same value within 1e-9, a small fraction of the cost; qhull when
+    it cannot decide) and the volume is NaN. Grasps that are not in force closure report
+    volume 0 unless ``volume_always`` (the 6-D hull is then skipped when a 3-D projection
+    already excludes the origin)."""
     p = np.asarray(points, dtype=float).reshape(-1, 3)
     if p.shape[0] < 2:
         return GraspQuality(NOT_FORCE_CLOSURE, 0.0)
@@ -176,6 +182,10 @@ def epsilon_6d(points: np.ndarray, normals: np.ndarray, mu: np.ndarray | float,
             or not origin_in_hull(np.ascontiguousarray(w))):
         vol = hull_epsilon_volume(w).volume if volume_always else 0.0
         return GraspQuality(NOT_FORCE_CLOSURE, vol)
+    if not volume:
+        eps = float(hull_epsilon_nd(w))
+        if not np.isnan(eps):
+            return GraspQuality(eps if eps > 1e-12 else NOT_FORCE_CLOSURE, float("nan"))
     return hull_epsilon_volume(w)
 
 

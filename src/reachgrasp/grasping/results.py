@@ -25,7 +25,8 @@ class Grasp:
     ``pose_object``/``pose_world``: hand root pose (4x4, m) in the object/world frame;
     ``pregrasp_dofs``: DOFs of the annealed state; ``dofs``/``joints``: after autograsp;
     ``energy``: annealing energy of the state; ``epsilon``/``volume``: 6-D L1 quality of the
-    real contacts (epsilon -1 when not force closure); ``terms``: energy terms (e.g. contact,
+    real contacts (epsilon -1 when not force closure; volume NaN unless
+    ``PlannerConfig.volume``); ``terms``: energy terms (e.g. contact,
     potential) of the annealed state (of the closed pose after a retry, with ``approach_m``);
     ``closing``: how the hand was closed (``annealed``: where annealing left it, or a retry,
     ``approach`` / ``open-approach``, see :mod:`reachgrasp.grasping.closing`); ``surface``:
@@ -63,7 +64,7 @@ class Grasp:
             "joints": [float(x) for x in self.joints],
             "energy": float(self.energy),
             "epsilon": float(self.epsilon),
-            "volume": float(self.volume),
+            "volume": float(self.volume) if np.isfinite(self.volume) else None,
             "terms": {k: float(v) for k, v in self.terms.items()},
             "closing": self.closing,
             "surface": self.surface,

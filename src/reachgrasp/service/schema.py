@@ -5,6 +5,7 @@
     {"scene": "fetch/crowded",        # a scene id (POST /scenes), a bundled name or a path
      "steps": 10000, "seed": 0, "best": 20, "restarts": 3,      # optional planner settings
      "select": "useful",              # or "verified", "energy" (the paper's order)
+     "volume": false,                 # also the wrench-hull volume (else null)
      "energy": "reachability",        # any registered energy name or alias
      "embed": true}                   # plan on the embedded (default) or the plain field
 
@@ -49,7 +50,7 @@ __all__ = ["PlanRequest", "RankRequest", "SceneRequest", "parse_plan", "parse_ra
            "parse_scene", "parse_pose"]
 
 _PLAN_KEYS = {"scene", "steps", "seed", "best", "restarts", "select", "energy", "embed",
-              "candidates", "approach_retry"}
+              "candidates", "approach_retry", "volume"}
 _MAX_STEPS = 1_000_000
 
 
@@ -129,7 +130,8 @@ def parse_plan(body) -> PlanRequest:
                         seed=_int(b, "seed", 0, 0, 2**31 - 1), best_size=best,
                         candidates=max(best, _int(b, "candidates", 80, 1, 4000)),
                         restarts=restarts, approach_retry=retry,
-                        clear_fingers=base.clear_fingers, min_epsilon=base.min_epsilon)
+                        clear_fingers=base.clear_fingers, min_epsilon=base.min_epsilon,
+                        volume=_bool(b, "volume", False))
     energy = b.get("energy", "reachability")
     if not isinstance(energy, str):
         raise InputError("'energy' must be an energy name")
