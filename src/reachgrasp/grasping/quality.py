@@ -17,7 +17,6 @@ from dataclasses import dataclass
 
 import numba as nb
 import numpy as np
-from scipy.spatial import ConvexHull, QhullError
 
 from reachgrasp.grasping.hull3d import hull_epsilon_3d, origin_in_hull
 from reachgrasp.grasping.hull_nd import hull_epsilon_nd
@@ -146,6 +145,8 @@ def hull_epsilon_volume(points: np.ndarray, check_rank: bool = True) -> GraspQua
         sv = np.linalg.svd(pts, compute_uv=False)
         if sv[-1] <= 1e-9 * max(sv[0], 1e-300):  # wrenches span a subspace: no closure
             return GraspQuality(NOT_FORCE_CLOSURE, 0.0)
+    from scipy.spatial import ConvexHull, QhullError  # only here: a slow import
+
     try:
         hull = ConvexHull(pts, qhull_options="QJ")
     except (QhullError, ValueError):

@@ -17,6 +17,7 @@ what :meth:`Energy.evaluate` returns for the same state (the tests check the bui
 
 from __future__ import annotations
 
+import threading
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from typing import ClassVar, NamedTuple
@@ -26,7 +27,7 @@ import numpy as np
 from numba import types
 
 __all__ = ["Energy", "EnergyKernel", "EnergyData", "ENERGY_SIGNATURE", "energy_kernel",
-           "register_energy", "ENERGY_REGISTRY"]
+           "LazyKernel", "register_energy", "ENERGY_REGISTRY"]
 
 _f8v = types.float64[::1]
 _f8m = types.float64[:, ::1]
@@ -41,9 +42,31 @@ ENERGY_SIGNATURE = types.float64(_f8v, types.float32[::1], types.int64[::1], _f8
 ENERGY_FUNCTION_TYPE = types.FunctionType(ENERGY_SIGNATURE)
 
 
-def energy_kernel(fn):
-    """Decorator compiling ``fn`` (cached) with :data:`ENERGY_SIGNATURE`."""
-    return nb.njit(ENERGY_SIGNATURE, cache=True)(fn)
+class LazyKernel:
+    """An energy function compiled (cached) with :data:`ENERGY_SIGNATURE` on first use, so
+    importing an energy loads no machine code; calling it or :meth:`compiled` compiles."""
+
+    def __init__(self, fn):
+        self.py_func = fn
+        self.__doc__ = fn.__doc__
+        self._dispatcher = None
+        self._lock = threading.Lock()
+
+    def compiled(self):
+        """The numba dispatcher (compiled once, thread-safe)."""
+        if self._dispatcher is None:
+            with self._lock:
+                if self._dispatcher is None:
+                    self._dispatcher = nb.njit(ENERGY_SIGNATURE, cache=True)(self.py_func)
+        return self._dispatcher
+
+    def __call__(self, *args):
+        return self.compiled()(*args)
+
+
+def energy_kernel(fn) -> LazyKernel:
+    """Decorator: ``fn`` compiled (cached) with :data:`ENERGY_SIGNATURE` when first used."""
+    return LazyKernel(fn)
 
 
 class EnergyData(NamedTuple):
@@ -66,6 +89,8 @@ class EnergyKernel:
     ip: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
 
     def __post_init__(self):
+        if isinstance(self.fn, LazyKernel):
+            object.__setattr__(self, "fn", self.fn.compiled())
         object.__setattr__(self, "fp", np.ascontiguousarray(self.fp, dtype=np.float64))
         object.__setattr__(self, "tab", np.ascontiguousarray(self.tab, dtype=np.float32))
         object.__setattr__(self, "ip", np.ascontiguousarray(self.ip, dtype=np.int64))
