@@ -150,6 +150,71 @@ def _hits(Q, chain, arm, obs, out):
             out[k] = _config_hits(Q[k], chain, arm, obs, frames, pre)
 
 
+@nb.njit(cache=True, inline="always")
+def _stored_hits(r, k, Q0, QA, chain, arm, obs, q, frames, pre):
+    """Configuration ``k`` of row ``r`` (``Q0[r]`` for 0, ``QA[r, k - 1]`` after, float32)
+    hits an obstacle (exact test, in float64 as :func:`_hits`)."""
+    src = Q0[r] if k == 0 else QA[r, k - 1]
+    for j in range(q.shape[0]):
+        q[j] = np.float64(src[j])
+    return _config_hits(q, chain, arm, obs, frames, pre)
+
+
+@nb.njit(cache=True, parallel=True)
+def _stored_search(mode, rows, lim, cand0, Q0, QA, ok, chain, arm, obs, out):
+    """Per row ``rows[i]`` over its stored configurations (``ok[r, k - 1]``: alternative
+    ``k`` exists; ``cand0[i]`` False: configuration 0 surely hits nothing), into ``out[i]``:
+    mode 0, the first ``k >= lim[i]`` that exists and hits nothing (-1: none); mode 1, 1 if
+    one ``k < lim[i]`` exists and hits, else 0; mode 2, 1 if configuration ``lim[i]`` hits
+    (or does not exist), else 0."""
+    J = chain.origins.shape[0]
+    K = 1 + QA.shape[1]
+    n = rows.shape[0]
+    nchunks = min(n, 256)
+    for c in nb.prange(nchunks):
+        frames = np.empty((J + 1, 4, 4))
+        pre = np.empty((J, 4, 4))
+        q = np.empty(Q0.shape[1])
+        for i in range(c * n // nchunks, (c + 1) * n // nchunks):
+            r = rows[i]
+            if mode == 0:
+                res = -1
+                for k in range(lim[i], K):
+                    if k == 0:
+                        if not cand0[i] or not _stored_hits(r, 0, Q0, QA, chain, arm, obs, q,
+                                                            frames, pre):
+                            res = 0
+                            break
+                    elif ok[r, k - 1] and not _stored_hits(r, k, Q0, QA, chain, arm, obs, q,
+                                                           frames, pre):
+                        res = k
+                        break
+                out[i] = res
+            elif mode == 1:
+                res = 0
+                for k in range(min(lim[i], K)):
+                    if k == 0:
+                        if cand0[i] and _stored_hits(r, 0, Q0, QA, chain, arm, obs, q,
+                                                     frames, pre):
+                            res = 1
+                            break
+                    elif ok[r, k - 1] and _stored_hits(r, k, Q0, QA, chain, arm, obs, q,
+                                                       frames, pre):
+                        res = 1
+                        break
+                out[i] = res
+            else:
+                k = lim[i]
+                if k == 0:
+                    out[i] = 1 if cand0[i] and _stored_hits(r, 0, Q0, QA, chain, arm, obs, q,
+                                                            frames, pre) else 0
+                elif not ok[r, k - 1]:
+                    out[i] = 1
+                else:
+                    out[i] = 1 if _stored_hits(r, k, Q0, QA, chain, arm, obs, q, frames,
+                                               pre) else 0
+
+
 @nb.njit(cache=True, parallel=True)
 def _link_centres(Q, chain, arm, out):
     J = chain.origins.shape[0]
@@ -304,6 +369,32 @@ class ArmChecker:
         if len(Q) and len(obstacles.kind) and self.n_links:
             with threads_for(len(Q), 1024):
                 _hits(Q, self.chain, self.arm, obstacles, out)
+        return out
+
+    def stored_search(self, mode: int, rows: np.ndarray, lim: np.ndarray, cand0: np.ndarray,
+                      Q0: np.ndarray, QA: np.ndarray, ok: np.ndarray,
+                      obstacles: ObstacleArrays) -> np.ndarray:
+        """One pass over stored configurations (float32 ``Q0 (R, dof)``, ``QA (R, A, dof)``
+        with existence mask ``ok (R, A)``) of ``rows``; ``mode`` and ``lim`` as in
+        :func:`_stored_search` (0: first free from ``lim``, 1: any hit before ``lim``,
+        2: configuration ``lim`` hits). ``cand0``: configuration 0 may hit (a cull)."""
+        rows = np.ascontiguousarray(rows, dtype=np.int64)
+        out = np.zeros(len(rows), dtype=np.int64)
+        if not len(rows):
+            return out
+        if not (len(obstacles.kind) and self.n_links):  # nothing can hit
+            lim = np.asarray(lim, dtype=np.int64)
+            exists = np.c_[np.ones((len(rows), 1), bool), ok[rows]]
+            if mode == 0:  # the first existing configuration from lim
+                ex = exists & (np.arange(exists.shape[1])[None, :] >= lim[:, None])
+                return np.where(ex.any(axis=1), ex.argmax(axis=1), -1)
+            if mode == 1:
+                return out
+            return (~exists[np.arange(len(rows)), lim]).astype(np.int64)
+        with threads_for(len(rows), 1024):
+            _stored_search(int(mode), rows, np.ascontiguousarray(lim, dtype=np.int64),
+                           np.ascontiguousarray(cand0, dtype=np.bool_), Q0, QA, ok,
+                           self.chain, self.arm, obstacles, out)
         return out
 
     def link_centres(self, Q: np.ndarray) -> np.ndarray:

@@ -69,8 +69,11 @@ class ArmIndex:
             raise InputError(f"map joint values have {rmap.joint_values.shape[1]} columns, "
                              f"the robot has {checker.model.dof} joints")
         self.checker = checker
-        self.q0 = rmap.joint_values
-        self.alt = rmap.joint_alternatives
+        self.q0 = np.ascontiguousarray(rmap.joint_values, dtype=np.float32)
+        alt = rmap.joint_alternatives
+        if alt.ndim != 3 or alt.shape[0] != len(self.q0):  # no alternatives stored
+            alt = np.zeros((len(self.q0), 0, checker.model.dof), dtype=np.float32)
+        self.alt = np.ascontiguousarray(alt, dtype=np.float32)
         self.n_rows = len(self.q0)
         self.n_configs = 1 + self.alt.shape[1]
         self._centres = [checker.link_centres(self.q0)]
@@ -105,6 +108,43 @@ class ArmIndex:
             c[ok] = self.checker.link_centres(Q[ok].astype(np.float64))
             self._alt_centres[new] = c.reshape(len(new), A, self.checker.n_links, 3)
             self._alt_done[new] = True
+
+    def may_hit_first(self, rows: np.ndarray, obs: ObstacleArrays) -> np.ndarray:
+        """Boolean ``(len(rows),)``: configuration 0 of each row may hit an obstacle of
+        ``obs`` (False: surely not; the bounding-sphere cull of precomputed centres)."""
+        rows = np.asarray(rows, dtype=np.int64)
+        if not len(rows) or not len(obs.kind):
+            return np.zeros(len(rows), dtype=bool)
+        centres = self._centres[0]
+        if len(rows) > self.n_rows // 8:  # many rows: visit only those near
+            return self.checker.grid_candidates(centres, self._grid, obs)[rows]
+        return self.checker.candidates(centres, rows, obs)
+
+    def _search(self, mode: int, rows: np.ndarray, lim: np.ndarray,
+                obs: ObstacleArrays) -> np.ndarray:
+        rows = np.asarray(rows, dtype=np.int64)
+        lim = np.asarray(lim, dtype=np.int64)
+        cand0 = np.zeros(len(rows), dtype=bool)
+        first = lim == 0 if mode != 1 else lim > 0  # rows whose configuration 0 is asked
+        if first.any():
+            cand0[first] = self.may_hit_first(rows[first], obs)
+        return self.checker.stored_search(mode, rows, lim, cand0, self.q0, self.alt,
+                                          self.alt_ok, obs)
+
+    def first_free(self, rows: np.ndarray, start: np.ndarray,
+                   obs: ObstacleArrays) -> np.ndarray:
+        """For each row, the first configuration ``k >= start`` that exists and hits nothing
+        in ``obs`` (-1: none), in one compiled pass."""
+        return self._search(0, rows, start, obs).astype(np.int16)
+
+    def hit_before(self, rows: np.ndarray, stop: np.ndarray,
+                   obs: ObstacleArrays) -> np.ndarray:
+        """Boolean per row: one of its configurations ``k < stop`` exists and hits ``obs``."""
+        return self._search(1, rows, stop, obs).astype(bool)
+
+    def hits_at(self, rows: np.ndarray, ks: np.ndarray, obs: ObstacleArrays) -> np.ndarray:
+        """Boolean per row: its configuration ``ks[i]`` hits ``obs`` or does not exist."""
+        return self._search(2, rows, ks, obs).astype(bool)
 
     def hits(self, rows: np.ndarray, k: int, obs: ObstacleArrays) -> np.ndarray:
         """Boolean ``(len(rows),)``: configuration ``k`` of each row hits an obstacle of
@@ -244,16 +284,7 @@ class SceneEmbedding:
                     ) -> np.ndarray:
         """For each row, the first configuration ``k >= start`` that hits nothing (-1: none)."""
         assert self.arm is not None
-        out = np.full(len(rows), -1, dtype=np.int16)
-        todo = np.ones(len(rows), dtype=bool)
-        for k in range(self.arm.n_configs):
-            sel = np.flatnonzero(todo & (start <= k))
-            if not len(sel):
-                continue
-            free = ~self.arm.hits(rows[sel], k, obs)
-            out[sel[free]] = k
-            todo[sel[free]] = False
-        return out
+        return self.arm.first_free(rows, start, obs)
 
     # ------------------------------------------------------------------ updates
     def add(self, obstacle: Shape) -> EmbeddingUpdate:
@@ -341,12 +372,9 @@ class SceneEmbedding:
         blocked = self._count > 0
         redo = np.zeros(len(ch), dtype=bool)
         if gone:
-            rem = self._obstacles(gone)
-            for k in range(arm.n_configs):
-                rows = np.flatnonzero((tried > k) & ~redo)
-                if len(rows):
-                    exists = np.ones(len(rows), bool) if k == 0 else arm.alt_ok[rows, k - 1]
-                    redo[rows[arm.hits(rows, k, rem) & exists]] = True
+            rows = np.flatnonzero(tried > 0)
+            if len(rows):
+                redo[rows] = arm.hit_before(rows, tried[rows], self._obstacles(gone))
         redo[self._rows_at(np.flatnonzero(was_blocked & ~blocked))] = True
         row_blocked = blocked[self._row_pos]
         newly = np.flatnonzero(row_blocked & (self._choice != _BLOCKED))
@@ -354,11 +382,10 @@ class SceneEmbedding:
         redo &= ~row_blocked
         more = np.zeros(len(ch), dtype=bool)
         if added:
-            new = self._obstacles(added)
-            for k in range(arm.n_configs):
-                rows = np.flatnonzero((self._choice == k) & ~redo)
-                if len(rows):
-                    more[rows[arm.hits(rows, k, new)]] = True
+            rows = np.flatnonzero((self._choice >= 0) & ~redo)
+            if len(rows):
+                more[rows] = arm.hits_at(rows, self._choice[rows].astype(np.int64),
+                                         self._obstacles(added))
         obs = self._obstacles()
         rows = np.flatnonzero(redo)
         if len(rows):
