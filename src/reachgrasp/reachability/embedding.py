@@ -84,8 +84,8 @@ class ArmIndex:
                                      dtype=np.float32)
         self._alt_done = np.zeros(self.n_rows, dtype=bool)
         self._lock = threading.Lock()  # the alternatives' centres are filled in lazily
-        self.alt_ok: np.ndarray = (np.isfinite(self.alt).all(axis=2) if self.alt.size
-                                   else np.zeros((self.n_rows, 0), dtype=bool))
+        self.alt_ok = np.ascontiguousarray(np.isfinite(self.alt).all(axis=2)).reshape(
+            self.n_rows, self.alt.shape[1])
 
     def _configs(self, rows: np.ndarray, k: int) -> np.ndarray:
         return self.q0[rows] if k == 0 else self.alt[rows, k - 1]
