@@ -291,34 +291,35 @@ def _bucket(centres, lo, cell, dims, order, start):
             fill[key[r]] += 1
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, parallel=True)
 def _grid_candidates(centres, grid_lo, cell, dims, order, start, arm, obs, out):
     """``out[r]`` |= some link centre of row ``r`` within reach of an obstacle (a cull that
-    only visits the voxels near each obstacle; the same test as :func:`_candidates`)."""
+    only visits the voxels near each obstacle; the same test as :func:`_candidates`). The
+    (link, obstacle) pairs run in parallel; they only ever set entries of ``out`` to True."""
     L = arm.link_frame.shape[0]
     M = obs.kind.shape[0]
-    i0 = np.empty(3, dtype=np.int64)
-    i1 = np.empty(3, dtype=np.int64)
-    for li in range(L):
+    for p in nb.prange(L * M):
+        li, m = p // M, p % M
+        i0 = np.empty(3, dtype=np.int64)
+        i1 = np.empty(3, dtype=np.int64)
         rad = arm.link_radius[li] + _SLACK
-        for m in range(M):
-            for a in range(3):  # voxels the grown obstacle box touches (one cell of play)
-                i0[a] = min(max(int(np.floor((obs.lo[m, a] - rad - 2 * _SLACK - grid_lo[a])
-                                             / cell)) - 1, 0), dims[a] - 1)
-                i1[a] = min(max(int(np.floor((obs.hi[m, a] + rad + 2 * _SLACK - grid_lo[a])
-                                             / cell)) + 1, 0), dims[a] - 1)
-            for ix in range(i0[0], i1[0] + 1):
-                for iy in range(i0[1], i1[1] + 1):
-                    for iz in range(i0[2], i1[2] + 1):
-                        v = (ix * dims[1] + iy) * dims[2] + iz
-                        for e in range(start[li, v], start[li, v + 1]):
-                            r = order[li, e]
-                            if out[r]:
-                                continue
-                            if _link_may_hit(np.float64(centres[r, li, 0]),
-                                             np.float64(centres[r, li, 1]),
-                                             np.float64(centres[r, li, 2]), rad, obs, m):
-                                out[r] = True
+        for a in range(3):  # voxels the grown obstacle box touches (one cell of play)
+            i0[a] = min(max(int(np.floor((obs.lo[m, a] - rad - 2 * _SLACK - grid_lo[a])
+                                         / cell)) - 1, 0), dims[a] - 1)
+            i1[a] = min(max(int(np.floor((obs.hi[m, a] + rad + 2 * _SLACK - grid_lo[a])
+                                         / cell)) + 1, 0), dims[a] - 1)
+        for ix in range(i0[0], i1[0] + 1):
+            for iy in range(i0[1], i1[1] + 1):
+                for iz in range(i0[2], i1[2] + 1):
+                    v = (ix * dims[1] + iy) * dims[2] + iz
+                    for e in range(start[li, v], start[li, v + 1]):
+                        r = order[li, e]
+                        if out[r]:
+                            continue
+                        if _link_may_hit(np.float64(centres[r, li, 0]),
+                                         np.float64(centres[r, li, 1]),
+                                         np.float64(centres[r, li, 2]), rad, obs, m):
+                            out[r] = True
 
 
 class ArmChecker:
