@@ -49,37 +49,43 @@ def scene_section(robots, every: int, steps: int, peer: bool) -> None:
     from reachgrasp.workspace.scene import bundled_scenes, load_scene
 
     print("\n### New scene to 20 IK-verified grasps (warm process, 10,000 steps)\n")
-    print("| robot | scenes | prepare s (median / max) | plan + verify s | total s (median / max) "
-          "| grasps with q (min) | arm rule removes (median) | peer: previous arm rule, "
-          "prepare s (median) / removes |")
-    print("|---|---|---|---|---|---|---|---|")
-    cfg = PlannerConfig(steps=steps, seed=0)
+    print("`verified`: PlannerConfig's defaults, twice the grasps planned, IK after; `useful`: "
+          "the default selection (IK inside the planner, its retries and restarts).\n")
+    print("| robot | selection | scenes | prepare s (median / max) | plan + verify s | total s "
+          "(median / max) | grasps with q and force closure (min) | arm rule removes (median) "
+          "| peer: previous arm rule, prepare s (median) / removes |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for robot in robots:
         names = [n for n in bundled_scenes() if n.startswith(robot + "/")][::every]
-        ps = prepare(load_scene(names[0]))
-        plan_scene(ps, config=cfg, select="verified")  # warm-up: maps, indexes, kernels
-        prep, plan, tot, nq, rem, old_t, old_rem = [], [], [], [], [], [], []
-        for n in names:
-            t0 = time.perf_counter()
-            ps = prepare(load_scene(n))
-            t1 = time.perf_counter()
-            res = plan_scene(ps, config=cfg, select="verified")
-            t2 = time.perf_counter()
-            prep.append(t1 - t0)
-            plan.append(t2 - t1)
-            tot.append(t2 - t0)
-            nq.append(sum(c.q is not None for c in res.checks))
-            rem.append(ps.rmap_embedded.build["embedded_obstacles"][-1]["cells_removed_by_arm"])
-            if peer:
-                shapes = ps.scene.world_shapes()
-                t = time.perf_counter()
-                m = embed_obstacles(ps.rmap, shapes, arm=(ps.collision, [s.name for s in shapes]))
-                old_t.append(time.perf_counter() - t)
-                old_rem.append(m.build["embedded_obstacles"][-1]["cells_removed_by_arm"])
-        peer_s = f"{_med(old_t):.2f} / {int(_med(old_rem))}" if peer else "-"
-        print(f"| {robot} | {len(names)} | {_med(prep):.3f} / {max(prep):.3f} | "
-              f"{_med(plan):.3f} | {_med(tot):.3f} / {max(tot):.3f} | {min(nq)} | "
-              f"{int(_med(rem))} | {peer_s} |", flush=True)
+        for select in ("verified", "useful"):
+            cfg = PlannerConfig(steps=steps, seed=0) if select == "verified" else None
+            ps = prepare(load_scene(names[0]))
+            plan_scene(ps, config=cfg, select=select, steps=steps, seed=0)  # warm-up
+            prep, plan, tot, nq, rem, old_t, old_rem = [], [], [], [], [], [], []
+            for n in names:
+                t0 = time.perf_counter()
+                ps = prepare(load_scene(n))
+                t1 = time.perf_counter()
+                res = plan_scene(ps, config=cfg, select=select, steps=steps, seed=0)
+                t2 = time.perf_counter()
+                prep.append(t1 - t0)
+                plan.append(t2 - t1)
+                tot.append(t2 - t0)
+                nq.append(sum(c.q is not None and g.force_closure
+                              for c, g in zip(res.checks, res.plan.grasps, strict=True)))
+                rem.append(ps.rmap_embedded.build["embedded_obstacles"][-1][
+                    "cells_removed_by_arm"])
+                if peer and select == "verified":
+                    shapes = ps.scene.world_shapes()
+                    t = time.perf_counter()
+                    m = embed_obstacles(ps.rmap, shapes,
+                                        arm=(ps.collision, [s.name for s in shapes]))
+                    old_t.append(time.perf_counter() - t)
+                    old_rem.append(m.build["embedded_obstacles"][-1]["cells_removed_by_arm"])
+            peer_s = f"{_med(old_t):.2f} / {int(_med(old_rem))}" if old_t else "-"
+            print(f"| {robot} | {select} | {len(names)} | {_med(prep):.3f} / {max(prep):.3f} | "
+                  f"{_med(plan):.3f} | {_med(tot):.3f} / {max(tot):.3f} | {min(nq)} | "
+                  f"{int(_med(rem))} | {peer_s} |", flush=True)
 
 
 def move_section(moves: int) -> None:

@@ -122,10 +122,10 @@ def test_update_errors_are_one_line_input_errors(base, index):
 
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(seed=st.integers(0, 2**32 - 1))
-def test_one_pass_searches_equal_a_loop_over_configurations(base, index, seed):
-    """The compiled searches over a row's stored configurations (first free from a start,
-    any hit before a limit, a hit at one configuration) answer as a loop of
-    :meth:`ArmIndex.hits`, one configuration at a time, over random rows and obstacles."""
+def test_the_one_pass_search_equals_a_loop_over_configurations(base, index, seed):
+    """The compiled first-free search over each row's stored configurations answers as a
+    loop of :meth:`ArmIndex.hits`, one configuration at a time (random rows, starts and
+    obstacles)."""
     rng = np.random.default_rng(seed)
     obstacles = [_table()] + [
         Box(size=rng.uniform(0.05, 0.4, 3), name=f"b{i}",
@@ -135,16 +135,15 @@ def test_one_pass_searches_equal_a_loop_over_configurations(base, index, seed):
     obs = SceneEmbedding(base, [])._obstacles(obstacles)
     K = index.n_configs
     rows = rng.choice(index.n_rows, size=min(300, index.n_rows), replace=False)
-    lim = rng.integers(0, K + 1, size=len(rows))
-    # every configuration's answer, the reference: hits(rows, k) counts a missing one as a hit
+    start = rng.integers(0, K + 1, size=len(rows))
+    # the reference: hits(rows, k) counts a missing configuration as a hit
     hit = np.stack([index.hits(rows, k, obs) for k in range(K)], axis=1)
-    exists = np.c_[np.ones((len(rows), 1), bool), index.alt_ok[rows]]
-    free = ~hit & exists
-    first = np.array([next((k for k in range(s, K) if free[i, k]), -1)
-                      for i, s in enumerate(lim)])
-    assert np.array_equal(index.first_free(rows, lim, obs), first)
-    before = np.array([bool((hit[i, :s] & exists[i, :s]).any()) for i, s in enumerate(lim)])
-    assert np.array_equal(index.hit_before(rows, lim, obs), before)
-    at = np.minimum(lim, K - 1)
-    assert np.array_equal(index.hits_at(rows, at, obs), hit[np.arange(len(rows)), at])
-    assert free.any() and hit.any()  # both answers occur
+    first = np.array([next((k for k in range(s, K) if not hit[i, k]), -1)
+                      for i, s in enumerate(start)])
+    assert np.array_equal(index.first_free(rows, start, obs), first)
+    assert (first >= 0).any() and hit.any()  # both answers occur
+    # without obstacles: the first configuration from the start that exists
+    none = SceneEmbedding(base, [])._obstacles([])
+    exists = [next((k for k in range(s, K) if k == 0 or index.alt_ok[r, k - 1]), -1)
+              for r, s in zip(rows, start, strict=True)]
+    assert np.array_equal(index.first_free(rows, start, none), exists)

@@ -161,12 +161,10 @@ def _stored_hits(r, k, Q0, QA, chain, arm, obs, q, frames, pre):
 
 
 @nb.njit(cache=True, parallel=True)
-def _stored_search(mode, rows, lim, cand0, Q0, QA, ok, chain, arm, obs, out):
-    """Per row ``rows[i]`` over its stored configurations (``ok[r, k - 1]``: alternative
-    ``k`` exists; ``cand0[i]`` False: configuration 0 surely hits nothing), into ``out[i]``:
-    mode 0, the first ``k >= lim[i]`` that exists and hits nothing (-1: none); mode 1, 1 if
-    one ``k < lim[i]`` exists and hits, else 0; mode 2, 1 if configuration ``lim[i]`` hits
-    (or does not exist), else 0."""
+def _first_free(rows, start, cand0, Q0, QA, ok, chain, arm, obs, out):
+    """``out[i]``: the first configuration ``k >= start[i]`` of row ``rows[i]`` that exists
+    (``ok[r, k - 1]`` for an alternative) and hits nothing, -1 when none does; ``cand0[i]``
+    False: configuration 0 surely hits nothing (a cull)."""
     J = chain.origins.shape[0]
     K = 1 + QA.shape[1]
     n = rows.shape[0]
@@ -177,42 +175,18 @@ def _stored_search(mode, rows, lim, cand0, Q0, QA, ok, chain, arm, obs, out):
         q = np.empty(Q0.shape[1])
         for i in range(c * n // nchunks, (c + 1) * n // nchunks):
             r = rows[i]
-            if mode == 0:
-                res = -1
-                for k in range(lim[i], K):
-                    if k == 0:
-                        if not cand0[i] or not _stored_hits(r, 0, Q0, QA, chain, arm, obs, q,
-                                                            frames, pre):
-                            res = 0
-                            break
-                    elif ok[r, k - 1] and not _stored_hits(r, k, Q0, QA, chain, arm, obs, q,
-                                                           frames, pre):
-                        res = k
-                        break
-                out[i] = res
-            elif mode == 1:
-                res = 0
-                for k in range(min(lim[i], K)):
-                    if k == 0:
-                        if cand0[i] and _stored_hits(r, 0, Q0, QA, chain, arm, obs, q,
-                                                     frames, pre):
-                            res = 1
-                            break
-                    elif ok[r, k - 1] and _stored_hits(r, k, Q0, QA, chain, arm, obs, q,
-                                                       frames, pre):
-                        res = 1
-                        break
-                out[i] = res
-            else:
-                k = lim[i]
+            res = -1
+            for k in range(start[i], K):
                 if k == 0:
-                    out[i] = 1 if cand0[i] and _stored_hits(r, 0, Q0, QA, chain, arm, obs, q,
-                                                            frames, pre) else 0
-                elif not ok[r, k - 1]:
-                    out[i] = 1
-                else:
-                    out[i] = 1 if _stored_hits(r, k, Q0, QA, chain, arm, obs, q, frames,
-                                               pre) else 0
+                    if not cand0[i] or not _stored_hits(r, 0, Q0, QA, chain, arm, obs, q,
+                                                        frames, pre):
+                        res = 0
+                        break
+                elif ok[r, k - 1] and not _stored_hits(r, k, Q0, QA, chain, arm, obs, q,
+                                                       frames, pre):
+                    res = k
+                    break
+            out[i] = res
 
 
 @nb.njit(cache=True, parallel=True)
@@ -372,30 +346,24 @@ class ArmChecker:
                 _hits(Q, self.chain, self.arm, obstacles, out)
         return out
 
-    def stored_search(self, mode: int, rows: np.ndarray, lim: np.ndarray, cand0: np.ndarray,
-                      Q0: np.ndarray, QA: np.ndarray, ok: np.ndarray,
-                      obstacles: ObstacleArrays) -> np.ndarray:
-        """One pass over stored configurations (float32 ``Q0 (R, dof)``, ``QA (R, A, dof)``
-        with existence mask ``ok (R, A)``) of ``rows``; ``mode`` and ``lim`` as in
-        :func:`_stored_search` (0: first free from ``lim``, 1: any hit before ``lim``,
-        2: configuration ``lim`` hits). ``cand0``: configuration 0 may hit (a cull)."""
+    def first_free(self, rows: np.ndarray, start: np.ndarray, cand0: np.ndarray,
+                   Q0: np.ndarray, QA: np.ndarray, ok: np.ndarray,
+                   obstacles: ObstacleArrays) -> np.ndarray:
+        """For each of ``rows``, the first of its stored configurations (float32 ``Q0 (R,
+        dof)``, then ``QA (R, A, dof)`` where ``ok (R, A)``) from ``start`` that hits nothing
+        (-1: none), in one compiled pass; ``cand0``: configuration 0 may hit (a cull)."""
         rows = np.ascontiguousarray(rows, dtype=np.int64)
-        out = np.zeros(len(rows), dtype=np.int64)
+        start = np.ascontiguousarray(start, dtype=np.int64)
+        out = np.full(len(rows), -1, dtype=np.int64)
         if not len(rows):
             return out
-        if not (len(obstacles.kind) and self.n_links):  # nothing can hit
-            lim = np.asarray(lim, dtype=np.int64)
+        if not (len(obstacles.kind) and self.n_links):  # nothing hits: the first that exists
             exists = np.c_[np.ones((len(rows), 1), bool), ok[rows]]
-            if mode == 0:  # the first existing configuration from lim
-                ex = exists & (np.arange(exists.shape[1])[None, :] >= lim[:, None])
-                return np.where(ex.any(axis=1), ex.argmax(axis=1), -1)
-            if mode == 1:
-                return out
-            return (~exists[np.arange(len(rows)), lim]).astype(np.int64)
+            ex = exists & (np.arange(exists.shape[1])[None, :] >= start[:, None])
+            return np.where(ex.any(axis=1), ex.argmax(axis=1), -1)
         with threads_for(len(rows), 1024):
-            _stored_search(int(mode), rows, np.ascontiguousarray(lim, dtype=np.int64),
-                           np.ascontiguousarray(cand0, dtype=np.bool_), Q0, QA, ok,
-                           self.chain, self.arm, obstacles, out)
+            _first_free(rows, start, np.ascontiguousarray(cand0, dtype=np.bool_), Q0, QA, ok,
+                        self.chain, self.arm, obstacles, out)
         return out
 
     def link_centres(self, Q: np.ndarray) -> np.ndarray:

@@ -120,31 +120,18 @@ class ArmIndex:
             return self.checker.grid_candidates(centres, self._grid, obs)[rows]
         return self.checker.candidates(centres, rows, obs)
 
-    def _search(self, mode: int, rows: np.ndarray, lim: np.ndarray,
-                obs: ObstacleArrays) -> np.ndarray:
-        rows = np.asarray(rows, dtype=np.int64)
-        lim = np.asarray(lim, dtype=np.int64)
-        cand0 = np.zeros(len(rows), dtype=bool)
-        first = lim == 0 if mode != 1 else lim > 0  # rows whose configuration 0 is asked
-        if first.any():
-            cand0[first] = self.may_hit_first(rows[first], obs)
-        return self.checker.stored_search(mode, rows, lim, cand0, self.q0, self.alt,
-                                          self.alt_ok, obs)
-
     def first_free(self, rows: np.ndarray, start: np.ndarray,
                    obs: ObstacleArrays) -> np.ndarray:
         """For each row, the first configuration ``k >= start`` that exists and hits nothing
         in ``obs`` (-1: none), in one compiled pass."""
-        return self._search(0, rows, start, obs).astype(np.int16)
-
-    def hit_before(self, rows: np.ndarray, stop: np.ndarray,
-                   obs: ObstacleArrays) -> np.ndarray:
-        """Boolean per row: one of its configurations ``k < stop`` exists and hits ``obs``."""
-        return self._search(1, rows, stop, obs).astype(bool)
-
-    def hits_at(self, rows: np.ndarray, ks: np.ndarray, obs: ObstacleArrays) -> np.ndarray:
-        """Boolean per row: its configuration ``ks[i]`` hits ``obs`` or does not exist."""
-        return self._search(2, rows, ks, obs).astype(bool)
+        rows = np.asarray(rows, dtype=np.int64)
+        start = np.asarray(start, dtype=np.int64)
+        cand0 = np.zeros(len(rows), dtype=bool)
+        first = start == 0
+        if first.any():
+            cand0[first] = self.may_hit_first(rows[first], obs)
+        return self.checker.first_free(rows, start, cand0, self.q0, self.alt, self.alt_ok,
+                                       obs).astype(np.int16)
 
     def hits(self, rows: np.ndarray, k: int, obs: ObstacleArrays) -> np.ndarray:
         """Boolean ``(len(rows),)``: configuration ``k`` of each row hits an obstacle of
@@ -219,7 +206,7 @@ class SceneEmbedding:
                                                               np.int16))
             free = np.flatnonzero(~blocked)
             self._set_choice(free, self._first_free(free, np.zeros(len(free), np.int64),
-                                                    self._obstacles()))
+                                                    self._obstacles(), one_pass=True))
         self.reachable = self._reach()
         if sdf is not None:
             if sdf.spec != spec:
@@ -280,11 +267,28 @@ class SceneEmbedding:
         free = np.repeat(self._count == 0, self._n_rot)
         return (self.base.reachable.ravel() & free & self._arm_ok).reshape(self.base.spec.shape)
 
-    def _first_free(self, rows: np.ndarray, start: np.ndarray, obs: ObstacleArrays
-                    ) -> np.ndarray:
-        """For each row, the first configuration ``k >= start`` that hits nothing (-1: none)."""
-        assert self.arm is not None
-        return self.arm.first_free(rows, start, obs)
+    def _first_free(self, rows: np.ndarray, start: np.ndarray, obs: ObstacleArrays,
+                    one_pass: bool = False) -> np.ndarray:
+        """For each row, the first configuration ``k >= start`` that hits nothing (-1: none).
+
+        ``one_pass``: :meth:`ArmIndex.first_free` (one compiled pass, the exact test for
+        every alternative), faster for a whole scene, whose rows near the table hit with most
+        of their configurations; otherwise one culled pass per configuration index, faster
+        for an update, where the bounding-sphere cull of a small obstacle drops most rows."""
+        arm = self.arm
+        assert arm is not None
+        if one_pass:
+            return arm.first_free(rows, start, obs)
+        out = np.full(len(rows), -1, dtype=np.int16)
+        todo = np.ones(len(rows), dtype=bool)
+        for k in range(arm.n_configs):
+            sel = np.flatnonzero(todo & (start <= k))
+            if not len(sel):
+                continue
+            free = ~arm.hits(rows[sel], k, obs)
+            out[sel[free]] = k
+            todo[sel[free]] = False
+        return out
 
     # ------------------------------------------------------------------ updates
     def add(self, obstacle: Shape) -> EmbeddingUpdate:
@@ -372,9 +376,12 @@ class SceneEmbedding:
         blocked = self._count > 0
         redo = np.zeros(len(ch), dtype=bool)
         if gone:
-            rows = np.flatnonzero(tried > 0)
-            if len(rows):
-                redo[rows] = arm.hit_before(rows, tried[rows], self._obstacles(gone))
+            rem = self._obstacles(gone)
+            for k in range(arm.n_configs):
+                rows = np.flatnonzero((tried > k) & ~redo)
+                if len(rows):
+                    exists = np.ones(len(rows), bool) if k == 0 else arm.alt_ok[rows, k - 1]
+                    redo[rows[arm.hits(rows, k, rem) & exists]] = True
         redo[self._rows_at(np.flatnonzero(was_blocked & ~blocked))] = True
         row_blocked = blocked[self._row_pos]
         newly = np.flatnonzero(row_blocked & (self._choice != _BLOCKED))
@@ -382,10 +389,11 @@ class SceneEmbedding:
         redo &= ~row_blocked
         more = np.zeros(len(ch), dtype=bool)
         if added:
-            rows = np.flatnonzero((self._choice >= 0) & ~redo)
-            if len(rows):
-                more[rows] = arm.hits_at(rows, self._choice[rows].astype(np.int64),
-                                         self._obstacles(added))
+            new = self._obstacles(added)
+            for k in range(arm.n_configs):
+                rows = np.flatnonzero((self._choice == k) & ~redo)
+                if len(rows):
+                    more[rows[arm.hits(rows, k, new)]] = True
         obs = self._obstacles()
         rows = np.flatnonzero(redo)
         if len(rows):
