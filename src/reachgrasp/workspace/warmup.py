@@ -2,9 +2,9 @@
 
 :func:`warm_up` runs each compiled path on tiny data: a small map build (IK with its
 collision check, alternatives, the SDF's two code paths), scene preparation with the arm rule,
-an obstacle update, SA-Ours and SA-C&P planning with autograsp and quality, the truth IK and
-ranking. Run it once after installing (``reachgrasp warmup``); later processes then load the
-kernels instead of compiling them.
+an obstacle update, SA-Ours (the verified and the useful selection) and SA-C&P planning with
+autograsp and quality, the truth IK and ranking. Run it once after installing
+(``reachgrasp warmup``); later processes then load the kernels instead of compiling them.
 """
 
 from __future__ import annotations
@@ -54,6 +54,7 @@ def warm_up() -> None:
         ps = prepare(scene)
         ps.move_obstacle("b", pose_from_xyz_rpy(np.array([0.75, 0.3, 0.85]), np.array([0, 0, 0.3])))
         res = plan_scene(ps, steps=300, select="verified")
+        plan_scene(ps, steps=300)  # the useful selection: retries, the finger-obstruction check
         rank_grasps(ps, [{"pose_object": g.pose_object} for g in res.grasps], verify=True)
         plan_scene(ps, energy="contact_potential", steps=300, select="energy")
         GraspPlanner("barrett", "box:0.06:0.06:0.2", config=PlannerConfig(steps=300)).plan()
