@@ -41,6 +41,27 @@ def _dot(P, i, N, f):
     return acc
 
 
+@nb.njit(cache=True, inline="always")
+def _reject(v, B, k, passes):
+    """``v`` minus its projections on the orthonormal rows ``B[:k]``, ``passes`` times over
+    (two for a vector kept in the basis: Gram-Schmidt's loss of orthogonality)."""
+    for _ in range(passes):
+        for s in range(k):
+            proj = 0.0
+            for a in range(v.shape[0]):
+                proj += v[a] * B[s, a]
+            for a in range(v.shape[0]):
+                v[a] -= proj * B[s, a]
+
+
+@nb.njit(cache=True, inline="always")
+def _sq_norm(v):
+    acc = 0.0
+    for a in range(v.shape[0]):
+        acc += v[a] * v[a]
+    return acc
+
+
 @nb.njit(cache=True)
 def _facet(P, verts, c, tol, n_out):
     """Unit normal of the hyperplane through ``P[verts]`` (``d`` points) into ``n_out``,
@@ -51,17 +72,8 @@ def _facet(P, verts, c, tol, n_out):
     for r in range(d - 1):  # Gram-Schmidt of the edge vectors from verts[0]
         for a in range(d):
             Q[r, a] = P[verts[r + 1], a] - P[verts[0], a]
-        for _ in range(2):
-            for s in range(r):
-                proj = 0.0
-                for a in range(d):
-                    proj += Q[r, a] * Q[s, a]
-                for a in range(d):
-                    Q[r, a] -= proj * Q[s, a]
-        ln = 0.0
-        for a in range(d):
-            ln += Q[r, a] * Q[r, a]
-        ln = np.sqrt(ln)
+        _reject(Q[r], Q, r, 2)
+        ln = np.sqrt(_sq_norm(Q[r]))
         if ln <= tol:
             return np.nan
         for a in range(d):
@@ -76,17 +88,8 @@ def _facet(P, verts, c, tol, n_out):
             best, best_cover = a, cover
     for a in range(d):
         n_out[a] = 1.0 if a == best else 0.0
-    for _ in range(2):
-        for r in range(d - 1):
-            proj = 0.0
-            for a in range(d):
-                proj += n_out[a] * Q[r, a]
-            for a in range(d):
-                n_out[a] -= proj * Q[r, a]
-    ln = 0.0
-    for a in range(d):
-        ln += n_out[a] * n_out[a]
-    ln = np.sqrt(ln)
+    _reject(n_out, Q, d - 1, 2)
+    ln = np.sqrt(_sq_norm(n_out))
     if ln <= 1e-6:
         return np.nan
     off = 0.0
@@ -122,15 +125,8 @@ def _start(P, tol):
         for i in range(m):
             for a in range(d):
                 r[a] = P[i, a] - P[i0, a]
-            for s in range(k):
-                proj = 0.0
-                for a in range(d):
-                    proj += r[a] * B[s, a]
-                for a in range(d):
-                    r[a] -= proj * B[s, a]
-            ln = 0.0
-            for a in range(d):
-                ln += r[a] * r[a]
+            _reject(r, B, k, 1)
+            ln = _sq_norm(r)
             if ln > best_len:
                 best, best_len = i, ln
         best_len = np.sqrt(best_len)
@@ -140,17 +136,8 @@ def _start(P, tol):
         idx[k + 1] = best
         for a in range(d):
             B[k, a] = P[best, a] - P[i0, a]
-        for _ in range(2):
-            for s in range(k):
-                proj = 0.0
-                for a in range(d):
-                    proj += B[k, a] * B[s, a]
-                for a in range(d):
-                    B[k, a] -= proj * B[s, a]
-        ln = 0.0
-        for a in range(d):
-            ln += B[k, a] * B[k, a]
-        ln = np.sqrt(ln)
+        _reject(B[k], B, k, 2)
+        ln = np.sqrt(_sq_norm(B[k]))
         for a in range(d):
             B[k, a] /= ln
     return idx
