@@ -10,11 +10,19 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-__all__ = ["compose", "invert_composed", "axis_rotation", "compose_joint", "JOINT_ROTATION",
-           "JOINT_TRANSLATION"]
+__all__ = ["compose", "invert_composed", "axis_rotation", "compose_joint", "transform_point",
+           "JOINT_ROTATION", "JOINT_TRANSLATION"]
 
 #: ``kind`` of :func:`compose_joint`: rotation about, or translation along, the joint axis.
 JOINT_ROTATION, JOINT_TRANSLATION = 0, 1
+
+
+@nb.njit(cache=True, inline="always")
+def transform_point(T, p):
+    """``T @ [p, 1]`` for a point ``p`` (3,) as three scalars (the caller's float flags)."""
+    return (T[0, 0] * p[0] + T[0, 1] * p[1] + T[0, 2] * p[2] + T[0, 3],
+            T[1, 0] * p[0] + T[1, 1] * p[1] + T[1, 2] * p[2] + T[1, 3],
+            T[2, 0] * p[0] + T[2, 1] * p[1] + T[2, 2] * p[2] + T[2, 3])
 
 
 @nb.njit(cache=True, inline="always")

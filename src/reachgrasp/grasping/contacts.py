@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numba as nb
 import numpy as np
 
+from reachgrasp.geometry.rigid import transform_point
 from reachgrasp.grasping.distance_grid import grid_distance_gradient
 from reachgrasp.grasping.objects import GraspObject, friction
 from reachgrasp.grasping.world import CollisionWorld, hand_link_poses
@@ -116,10 +117,7 @@ def sample_distances(poses, samples, points, grid, tol, slope, out_d, out_g):
     for li in range(poses.shape[0]):
         T = poses[li]
         for c in range(link_cl[li], link_cl[li + 1]):
-            x = T[0, 0] * cl_center[c, 0] + T[0, 1] * cl_center[c, 1] + T[0, 2] * cl_center[c, 2]
-            y = T[1, 0] * cl_center[c, 0] + T[1, 1] * cl_center[c, 1] + T[1, 2] * cl_center[c, 2]
-            z = T[2, 0] * cl_center[c, 0] + T[2, 1] * cl_center[c, 1] + T[2, 2] * cl_center[c, 2]
-            x, y, z = x + T[0, 3], y + T[1, 3], z + T[2, 3]
+            x, y, z = transform_point(T, cl_center[c])
             rc = cl_radius[c] + 1e-9
             if (lo[0] + rc <= x <= hi0 - rc and lo[1] + rc <= y <= hi1 - rc
                     and lo[2] + rc <= z <= hi2 - rc):

@@ -19,6 +19,7 @@ import numba as nb
 import numpy as np
 
 from reachgrasp.geometry.kernels import posed_sdf
+from reachgrasp.geometry.rigid import transform_point
 from reachgrasp.grasping.contacts import CONTACT_TOL
 from reachgrasp.grasping.world import CollisionWorld, hand_link_poses
 
@@ -59,18 +60,13 @@ def _near_obstacles(poses, mask, samples, start, obstacles, tol, out):
         if not mask[li] or start[li + 1] == start[li]:
             continue
         T = poses[li]
-        c = samples.sphere_center[li]
-        cx = T[0, 0] * c[0] + T[0, 1] * c[1] + T[0, 2] * c[2] + T[0, 3]
-        cy = T[1, 0] * c[0] + T[1, 1] * c[1] + T[1, 2] * c[2] + T[1, 3]
-        cz = T[2, 0] * c[0] + T[2, 1] * c[1] + T[2, 2] * c[2] + T[2, 3]
+        cx, cy, cz = transform_point(T, samples.sphere_center[li])
         r = samples.sphere_radius[li]
         for k in range(kind.shape[0]):
             if posed_sdf(kind[k], inv[k], prm[k], cx, cy, cz) - r >= tol:
                 continue
             for i in range(start[li], start[li + 1]):
-                x = T[0, 0] * pts[i, 0] + T[0, 1] * pts[i, 1] + T[0, 2] * pts[i, 2] + T[0, 3]
-                y = T[1, 0] * pts[i, 0] + T[1, 1] * pts[i, 1] + T[1, 2] * pts[i, 2] + T[1, 3]
-                z = T[2, 0] * pts[i, 0] + T[2, 1] * pts[i, 1] + T[2, 2] * pts[i, 2] + T[2, 3]
+                x, y, z = transform_point(T, pts[i])
                 if posed_sdf(kind[k], inv[k], prm[k], x, y, z) < tol:
                     out[li] = True
                     break

@@ -19,7 +19,7 @@ import numpy as np
 
 from reachgrasp.geometry.kernels import posed_sdf
 from reachgrasp.geometry.packing import PackedShapes, pack_shapes
-from reachgrasp.geometry.rigid import compose, compose_joint
+from reachgrasp.geometry.rigid import compose, compose_joint, transform_point
 from reachgrasp.geometry.shapes import Box, Mesh, Shape
 from reachgrasp.grasping.distance_grid import GridArrays, grid_distance
 from reachgrasp.grasping.objects import GraspObject
@@ -84,14 +84,6 @@ def fk_links(T_root, q, joints, out):
             compose_joint(C, 0 if joints.kind[j] == 1 else 1, joints.axis[j], q[j], C)
 
 
-@nb.njit(cache=True, fastmath=True, inline="always")
-def _tf(T, p, i):
-    x = T[0, 0] * p[i, 0] + T[0, 1] * p[i, 1] + T[0, 2] * p[i, 2] + T[0, 3]
-    y = T[1, 0] * p[i, 0] + T[1, 1] * p[i, 1] + T[1, 2] * p[i, 2] + T[1, 3]
-    z = T[2, 0] * p[i, 0] + T[2, 1] * p[i, 1] + T[2, 2] * p[i, 2] + T[2, 3]
-    return x, y, z
-
-
 @nb.njit(cache=True, inline="always")
 def _obstacle_bit(k):
     """Mask bit of obstacle ``k`` (obstacles past the 63rd share the last bit)."""
@@ -114,7 +106,7 @@ def link_collides(poses, li, samples, world):
     no = otype.shape[0]
     margin = 0.003  # slack for the approximate grid distance
     T = poses[li]
-    cx, cy, cz = _tf(T, bs_center, li)
+    cx, cy, cz = transform_point(T, bs_center[li])
     r = bs_radius[li]
     near_obj = grid_distance(cx, cy, cz, lo, pitch, vals) - r < margin
     # obstacles near the link's sphere, then per cluster only those (a table near the hand
@@ -127,7 +119,7 @@ def link_collides(poses, li, samples, world):
     if not near_obj and link_obs == 0:
         return False
     for c in range(link_cl[li], link_cl[li + 1]):
-        x, y, z = _tf(T, cl_center, c)
+        x, y, z = transform_point(T, cl_center[c])
         rc = cl_radius[c]
         c_obj = False
         if near_obj:
@@ -147,7 +139,7 @@ def link_collides(poses, li, samples, world):
         if not c_obj and cl_obs == 0:
             continue
         for i in range(cl_start[c], cl_start[c + 1]):
-            x, y, z = _tf(T, pts, i)
+            x, y, z = transform_point(T, pts[i])
             if c_obj:
                 if grid_distance(x, y, z, lo, pitch, vals) < -tol:
                     return True

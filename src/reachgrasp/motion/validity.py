@@ -29,7 +29,7 @@ import numpy as np
 
 from reachgrasp.geometry.kernels import local_sdf
 from reachgrasp.geometry.packing import pack_shapes
-from reachgrasp.geometry.rigid import invert_composed
+from reachgrasp.geometry.rigid import invert_composed, transform_point
 from reachgrasp.geometry.shapes import Shape
 from reachgrasp.grasping.distance_grid import grid_distance
 from reachgrasp.robots.collision import CollisionModel
@@ -83,13 +83,6 @@ def bounding_groups(centres: np.ndarray, radii: np.ndarray, starts: np.ndarray
 
 
 @nb.njit(cache=True, inline="always")
-def _apply(F, c):
-    return (F[0, 0] * c[0] + F[0, 1] * c[1] + F[0, 2] * c[2] + F[0, 3],
-            F[1, 0] * c[0] + F[1, 1] * c[1] + F[1, 2] * c[2] + F[1, 3],
-            F[2, 0] * c[0] + F[2, 1] * c[1] + F[2, 2] * c[2] + F[2, 3])
-
-
-@nb.njit(cache=True, inline="always")
 def _in_frame(M, x, y, z):
     return (M[0, 0] * x + M[0, 1] * y + M[0, 2] * z + M[0, 3],
             M[1, 0] * x + M[1, 1] * y + M[1, 2] * z + M[1, 3],
@@ -107,13 +100,13 @@ def _robot_collides(frames, s_frame, s_centre, s_radius, e_frame, e_kind, e_para
         F = frames[g_frame[g]]
         e = g_elem[g]
         M = inv_e[e]
-        wx, wy, wz = _apply(F, g_centre[g])
+        wx, wy, wz = transform_point(F, g_centre[g])
         x, y, z = _in_frame(M, wx, wy, wz)
         if local_sdf(e_kind[e], e_params[e], x, y, z) >= g_radius[g]:
             continue
         for k in range(g_start[g], g_start[g + 1]):
             i = ent_s[k]
-            wx, wy, wz = _apply(F, s_centre[i])
+            wx, wy, wz = transform_point(F, s_centre[i])
             x, y, z = _in_frame(M, wx, wy, wz)
             if local_sdf(e_kind[e], e_params[e], x, y, z) < s_radius[i]:
                 return True
@@ -134,24 +127,24 @@ def _hand_clear(F, pts, h_start, h_centre, h_radius, obj_inv, lo, pitch, vals, m
                 s += obj_inv[a, k] * F[k, b]
             M[a, b] = s
     for g in range(h_centre.shape[0]):
-        x, y, z = _apply(M, h_centre[g])
+        x, y, z = transform_point(M, h_centre[g])
         if grid_distance(x, y, z, lo, pitch, vals) >= h_radius[g] + min_clear:
             continue
         for i in range(h_start[g], h_start[g + 1]):
-            x, y, z = _apply(M, pts[i])
+            x, y, z = transform_point(M, pts[i])
             if grid_distance(x, y, z, lo, pitch, vals) < min_clear:
                 return False
     if obs.kind.shape[0] == 0:
         return True
     for g in range(h_centre.shape[0]):
-        cx, cy, cz = _apply(F, h_centre[g])  # the group's bounding centre, base frame
+        cx, cy, cz = transform_point(F, h_centre[g])  # the group's bounding centre, base frame
         for k in range(obs.kind.shape[0]):
             W = obs.inv_pose[k]
             x, y, z = _in_frame(W, cx, cy, cz)
             if local_sdf(obs.kind[k], obs.params[k], x, y, z) >= h_radius[g] + obs.clearance:
                 continue
             for i in range(h_start[g], h_start[g + 1]):
-                wx, wy, wz = _apply(F, pts[i])
+                wx, wy, wz = transform_point(F, pts[i])
                 x, y, z = _in_frame(W, wx, wy, wz)
                 if local_sdf(obs.kind[k], obs.params[k], x, y, z) < obs.clearance:
                     return False
