@@ -132,4 +132,4 @@ def planner_config(args: argparse.Namespace, defaults: dict | None = None) -> Pl
                          chains=args.chains, processes=args.processes, best_size=args.best,
                          candidates=max(args.candidates, args.best), restarts=restarts,
                          approach_retry=retry, clear_fingers=base.clear_fingers,
-                         min_epsilon=base.min_epsilon, volume=bool(getattr(args, "volume", False)))
+                         min_epsilon=base.min_epsilon, volume=args.volume)
