@@ -120,12 +120,10 @@ def test_update_errors_are_one_line_input_errors(base, index):
     assert [o.name for o in emb.obstacles] == ["table", "t2"]
 
 
-@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(seed=st.integers(0, 2**32 - 1))
-def test_the_one_pass_search_equals_a_loop_over_configurations(base, index, seed):
-    """The compiled first-free search over each row's stored configurations answers as a
-    loop of :meth:`ArmIndex.hits`, one configuration at a time (random rows, starts and
-    obstacles)."""
+def _one_pass_case(base, index, seed):
+    """The compiled first-free search over each row's stored configurations against a loop
+    of :meth:`ArmIndex.hits`, one configuration at a time (random rows, starts and obstacles
+    from ``seed``); returns whether the case had a free and a hitting configuration."""
     rng = np.random.default_rng(seed)
     obstacles = [_table()] + [
         Box(size=rng.uniform(0.05, 0.4, 3), name=f"b{i}",
@@ -141,9 +139,23 @@ def test_the_one_pass_search_equals_a_loop_over_configurations(base, index, seed
     first = np.array([next((k for k in range(s, K) if not hit[i, k]), -1)
                       for i, s in enumerate(start)])
     assert np.array_equal(index.first_free(rows, start, obs), first)
-    assert (first >= 0).any() and hit.any()  # both answers occur
     # without obstacles: the first configuration from the start that exists
     none = SceneEmbedding(base, [])._obstacles([])
     exists = [next((k for k in range(s, K) if k == 0 or index.alt_ok[r, k - 1]), -1)
               for r, s in zip(rows, start, strict=True)]
     assert np.array_equal(index.first_free(rows, start, none), exists)
+    return bool((first >= 0).any() and hit.any())
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 2**32 - 1))
+def test_the_one_pass_search_equals_a_loop_over_configurations(base, index, seed):
+    """Random cases (some have no free configuration at all, e.g. a large box over the
+    workspace: the answers must still agree)."""
+    _one_pass_case(base, index, seed)
+
+
+def test_the_one_pass_cases_have_free_and_hitting_configurations(base, index):
+    """Fixed seeds where both answers occur, so the comparison is not between two lists
+    of -1."""
+    assert all(_one_pass_case(base, index, seed) for seed in (0, 1, 2))
