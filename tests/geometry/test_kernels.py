@@ -90,3 +90,24 @@ def test_mesh_primitive_is_a_tight_oriented_box():
     # every vertex lies on the box (distance ~0), the centre deep inside
     np.testing.assert_allclose(primitive_distance(m, world.vertices), 0.0, atol=1e-6)
     assert primitive_distance(m, pose[:3, 3][None])[0] == pytest.approx(-0.01, abs=1e-6)
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.sampled_from(["box", "sphere", "cylinder", "capsule"]), dims, dims, dims,
+       st.tuples(*[st.floats(-3.0, 3.0)] * 6))
+def test_bounding_sphere_holds_the_triangulated_shape(kind, a, b, c, xyzrpy):
+    """The legality kernel skips an obstacle whose bounding sphere misses a link's: every
+    vertex of the posed triangulated shape (an independent reference) lies inside it, and
+    no point outside the sphere is closer to the shape than its distance to the sphere."""
+    from reachgrasp.geometry.packing import bounding_spheres
+
+    pose = pose_from_xyz_rpy(np.array(xyzrpy[:3]) * 0.1, np.array(xyzrpy[3:]))
+    shape, mesh = _shape(kind, a, b, c, pose)
+    mesh.apply_transform(pose)
+    (cx, cy, cz, r), = bounding_spheres(pack_shapes([shape]))
+    centre = np.array([cx, cy, cz])
+    assert np.all(np.linalg.norm(mesh.vertices - centre, axis=1) <= r)
+    rng = np.random.default_rng(0)
+    u = rng.normal(size=(200, 3))
+    P = centre + u / np.linalg.norm(u, axis=1)[:, None] * (r + rng.uniform(0, 0.3, (200, 1)))
+    assert np.all(shape.signed_distance(P) >= np.linalg.norm(P - centre, axis=1) - r)

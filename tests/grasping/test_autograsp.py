@@ -159,3 +159,39 @@ def test_autograsp_ends_touching_without_penetration(barrett, obj_spec):
         assert np.all(ag.dofs >= d0[:] - 1e-12)  # closing only
         closed += bool(ag.contacts)
     assert closed >= 5
+
+
+@pytest.mark.parametrize("hand_name", ["barrett", "fetch_gripper"])
+def test_penetrating_memo_equals_a_fresh_check_of_every_link(hand_name):
+    """The autograsp's collision test remembers each link's answer while its pose stays
+    the same: along random closing sequences (some joints held, as stopped joints are),
+    the flags equal ``link_collides`` of every link, and the early exit answers the same."""
+    from reachgrasp.grasping.autograsp import _penetrating
+    from reachgrasp.grasping.world import link_collides
+
+    hand = load_hand(hand_name)
+    world = CollisionWorld(load_object("cylinder:0.04:0.2"))
+    rng = np.random.default_rng(3)
+    nl = len(hand.links)
+    poses, bad = np.empty((nl, 4, 4)), np.empty(nl, dtype=np.bool_)
+    hits = 0
+    for _ in range(30):
+        T = np.eye(4)
+        T[:3, :3] = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+        T[:3, 3] = rng.normal(0, 0.06, 3)
+        memo = (np.zeros(nl, dtype=np.bool_), np.empty((nl, 4, 4)), np.zeros(nl, dtype=np.bool_))
+        d = rng.uniform(hand.dof_limits[:, 0], hand.dof_limits[:, 1])
+        for _ in range(8):
+            held = rng.random(hand.n_dofs) < 0.5
+            d = np.where(held, d, rng.uniform(hand.dof_limits[:, 0], hand.dof_limits[:, 1]))
+            q = hand.joint_values(d)
+            every = bool(rng.random() < 0.5)
+            got = _penetrating(T, q, hand.arrays, world.arrays, poses, bad, memo, every)
+            ref = hand_link_poses(hand, T, q)
+            flags = [link_collides(ref, li, hand.arrays.samples, world.arrays)
+                     for li in range(nl)]
+            assert got == any(flags)
+            if every:
+                assert list(bad) == flags
+            hits += got
+    assert hits > 10

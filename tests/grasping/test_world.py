@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from reachgrasp.geometry.kernels import posed_sdf
-from reachgrasp.geometry.shapes import Box, Mesh, Sphere
+from reachgrasp.geometry.shapes import Box, Capsule, Cylinder, Mesh, Sphere
 from reachgrasp.grasping.distance_grid import grid_distance
 from reachgrasp.grasping.hands import load_hand
 from reachgrasp.grasping.objects import load_object
@@ -95,6 +95,37 @@ def test_link_collides_matches_brute_force(barrett):
         hits += true
         misses += not true
     assert hits > 10 and misses > 10
+
+
+def _random_obstacles(rng, n):
+    out = []
+    for i in range(n):
+        P = pose_from_xyz_rpy(rng.uniform(-0.15, 0.15, 3), rng.uniform(-np.pi, np.pi, 3))
+        a, b, c = rng.uniform(0.01, 0.12, 3)
+        out.append([Box(pose=P, size=np.array([a, b, c]) * 2, name=f"o{i}"),
+                    Sphere(pose=P, radius=a, name=f"o{i}"),
+                    Cylinder(pose=P, radius=a, length=2 * b, name=f"o{i}"),
+                    Capsule(pose=P, radius=a, length=2 * b, name=f"o{i}")][i % 4])
+    return out
+
+
+@pytest.mark.parametrize("seed", [11, 12])
+def test_link_collides_with_many_obstacles_matches_brute_force(barrett, seed):
+    """Obstacles of every kind around the hand (the bounding-sphere and cluster culls
+    decide which are evaluated): the flag equals "some sample deeper than tol inside an
+    obstacle", over every link of random hand states."""
+    obj = load_object("cylinder:0.04:0.2")
+    rng = np.random.default_rng(seed)
+    world = CollisionWorld(obj, _random_obstacles(rng, 8))
+    tol = world.collision_tol
+    far_object = np.full_like(obj.distance_grid.values, 1.0)  # only the obstacles can be hit
+    hits = misses = 0
+    for got, P in link_collision_cases(barrett, world, far_object, seed=seed, n=60):
+        true = min(float(s.signed_distance(P).min()) for s in world.obstacles) < -tol
+        assert got == true
+        hits += true
+        misses += not true
+    assert hits > 20 and misses > 20
 
 
 def test_link_collides_past_the_obstacle_bitmask(barrett):

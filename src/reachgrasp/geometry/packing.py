@@ -11,12 +11,12 @@ from typing import NamedTuple
 
 import numpy as np
 
-from reachgrasp.geometry.kernels import local_sdf_batch
+from reachgrasp.geometry.kernels import BOX, CYLINDER, SPHERE, local_sdf_batch
 from reachgrasp.geometry.shapes import Shape
 from reachgrasp.transforms import invert
 
 __all__ = ["Primitive", "PackedShapes", "primitive_of", "pack_shapes", "primitive_distance",
-           "primitive_bounds"]
+           "primitive_bounds", "bounding_spheres"]
 
 
 class Primitive(NamedTuple):
@@ -54,6 +54,28 @@ def pack_shapes(shapes: list[Shape]) -> PackedShapes:
         np.array([p.kind for p in prims], dtype=np.int64),
         np.ascontiguousarray(np.array([invert(p.pose) for p in prims]).reshape(n, 4, 4)),
         np.ascontiguousarray(np.array([p.params for p in prims], dtype=float).reshape(n, 3)))
+
+
+def bounding_spheres(packed: PackedShapes) -> np.ndarray:
+    """Spheres ``(n, 4)`` (centre in the parent frame, radius; m) that contain the packed
+    primitives, radii rounded up by 1 nm: a point farther than ``r`` from the sphere lies
+    farther than ``r - radius`` from the primitive, as :func:`~.kernels.posed_sdf` reports."""
+    n = len(packed.kind)
+    out = np.empty((n, 4))
+    for k in range(n):
+        inv, (a, b, c), kind = packed.inv[k], packed.params[k], int(packed.kind[k])
+        # the primitive's centre: the translation of its pose (the inverse of ``inv``)
+        out[k, :3] = -inv[:3, :3].T @ inv[:3, 3]
+        if kind == SPHERE:
+            r = a
+        elif kind == BOX:
+            r = np.sqrt(a * a + b * b + c * c)
+        elif kind == CYLINDER:
+            r = np.sqrt(a * a + b * b)
+        else:  # capsule
+            r = a + b
+        out[k, 3] = r * (1 + 1e-12) + 1e-9
+    return out
 
 
 def primitive_distance(shape: Shape, points: np.ndarray) -> np.ndarray:

@@ -33,13 +33,33 @@ def _posture(d, stopped, q, coupling, out):
 
 
 @nb.njit(cache=True)
-def _penetrating(T_hand, q, hand, world, poses, bad):
-    """Per-link collision flags ``bad`` at joint values ``q``; returns whether any is set."""
+def _penetrating(T_hand, q, hand, world, poses, bad, memo, every):
+    """Whether a link collides at joint values ``q``; with ``every``, per-link flags into
+    ``bad`` (else it stops at the first colliding link).
+
+    ``memo`` remembers each link's last pose and answer (``known`` flags, ``pose``,
+    ``hit``): a link whose pose is bitwise unchanged (the palm, the links of stopped
+    joints) keeps its answer, since :func:`link_collides` depends on that pose alone."""
+    known, mpose, hit = memo
     fk_links(T_hand, q, hand.joints, poses)
     anyb = False
     for li in range(poses.shape[0]):
-        bad[li] = link_collides(poses, li, hand.samples, world)
-        anyb |= bad[li]
+        same = known[li]
+        if same:
+            for a in range(3):
+                for b in range(4):
+                    if poses[li, a, b] != mpose[li, a, b]:
+                        same = False
+        if not same:
+            hit[li] = link_collides(poses, li, hand.samples, world)
+            known[li] = True
+            for a in range(3):
+                for b in range(4):
+                    mpose[li, a, b] = poses[li, a, b]
+        bad[li] = hit[li]
+        anyb |= hit[li]
+        if anyb and not every:
+            return True
     return anyb
 
 
@@ -67,6 +87,7 @@ def autograsp_kernel(T_hand, d, closing, dstep, hand, world, q):
     qm = np.empty(nj)
     poses = np.empty((nl, 4, 4))
     bad = np.empty(nl, dtype=np.bool_)
+    memo = (np.zeros(nl, dtype=np.bool_), np.empty((nl, 4, 4)), np.zeros(nl, dtype=np.bool_))
     live = np.empty(nd, dtype=np.bool_)
     for _ in range(400):
         if stopped.all():
@@ -86,7 +107,7 @@ def autograsp_kernel(T_hand, d, closing, dstep, hand, world, q):
                 same = False
         if same:
             break
-        if not _penetrating(T_hand, qt, hand, world, poses, bad):
+        if not _penetrating(T_hand, qt, hand, world, poses, bad, memo, False):
             q[:] = qt
             d[:] = d_new
             continue
@@ -97,7 +118,7 @@ def autograsp_kernel(T_hand, d, closing, dstep, hand, world, q):
             for i in range(nd):
                 dm[i] = d[i] + mid * (d_new[i] - d[i])
             _posture(dm, stopped, q, coupling, qm)
-            if _penetrating(T_hand, qm, hand, world, poses, bad):
+            if _penetrating(T_hand, qm, hand, world, poses, bad, memo, False):
                 hi_t = mid
             else:
                 lo_t = mid
@@ -107,7 +128,7 @@ def autograsp_kernel(T_hand, d, closing, dstep, hand, world, q):
         _posture(d, stopped, q, coupling, qm)
         q[:] = qm
         _posture(dm, stopped, q, coupling, qm)
-        if _penetrating(T_hand, qm, hand, world, poses, bad):
+        if _penetrating(T_hand, qm, hand, world, poses, bad, memo, True):
             for li in range(nl):
                 if bad[li]:
                     link = li

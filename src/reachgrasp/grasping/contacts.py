@@ -19,7 +19,7 @@ from reachgrasp.grasping.objects import GraspObject, friction
 from reachgrasp.grasping.world import CollisionWorld, hand_link_poses
 
 __all__ = ["CONTACT_TOL", "Contact", "VirtualContactGeometry", "vc_geometry",
-           "virtual_contacts", "hand_mu", "real_contacts", "sample_distances",
+           "virtual_contacts", "hand_mu", "real_contacts", "near_clusters", "sample_distances",
            "spread_contacts"]
 
 CONTACT_TOL = 0.002      # m: a link sample this close to the object is touching
@@ -103,14 +103,12 @@ def virtual_contacts(hand, obj: GraspObject, T_hand: np.ndarray, dofs: np.ndarra
 
 
 @nb.njit(cache=True, nogil=True)
-def sample_distances(poses, samples, points, grid, tol, slope, out_d, out_g):
-    """Distance ``out_d (n,)`` (m) and unit outward gradient ``out_g (n, 3)`` of the object's
-    ``grid`` at every link sample ``points (n, 3)`` (object frame; the samples of
-    ``samples`` moved by their link frames ``poses``). A sample cluster whose centre lies
-    inside the lattice more than ``tol + slope * radius`` from the surface (``slope``:
-    :attr:`DistanceGrid.slope_bound`) holds no sample within ``tol``: its samples get
-    ``out_d = inf`` and are not queried."""
-    _, link_cl, cl_start, cl_center, cl_radius, _, _ = samples
+def near_clusters(poses, samples, grid, tol, slope, near):
+    """``near[c]``: whether sample cluster ``c`` (of ``samples``, moved by their link frames
+    ``poses``; object frame) may hold a sample within ``tol`` (m) of the object's ``grid``.
+    A cluster whose centre lies inside the lattice more than ``tol + slope * radius`` from
+    the surface (``slope``: :attr:`DistanceGrid.slope_bound`) holds none."""
+    _, link_cl, _, cl_center, cl_radius, _, _ = samples
     lo, pitch, vals, grad = grid
     nx, ny, nz = vals.shape
     hi0, hi1, hi2 = lo[0] + (nx - 1) * pitch, lo[1] + (ny - 1) * pitch, lo[2] + (nz - 1) * pitch
@@ -119,20 +117,33 @@ def sample_distances(poses, samples, points, grid, tol, slope, out_d, out_g):
         for c in range(link_cl[li], link_cl[li + 1]):
             x, y, z = transform_point(T, cl_center[c])
             rc = cl_radius[c] + 1e-9
+            near[c] = True
             if (lo[0] + rc <= x <= hi0 - rc and lo[1] + rc <= y <= hi1 - rc
                     and lo[2] + rc <= z <= hi2 - rc):
                 dc = grid_distance_gradient(x, y, z, lo, pitch, vals, grad)[0]
-                if dc - slope * rc > tol + 1e-9:
-                    for i in range(cl_start[c], cl_start[c + 1]):
-                        out_d[i] = np.inf
-                    continue
+                near[c] = not dc - slope * rc > tol + 1e-9
+
+
+@nb.njit(cache=True, nogil=True)
+def sample_distances(samples, near, points, grid, out_d, out_g):
+    """Distance ``out_d (n,)`` (m) and unit outward gradient ``out_g (n, 3)`` of the object's
+    ``grid`` at the link samples ``points (n, 3)`` (object frame) of the clusters flagged
+    ``near`` (:func:`near_clusters`); the samples of the other clusters get ``out_d = inf``
+    and are not read."""
+    _, _, cl_start, _, _, _, _ = samples
+    lo, pitch, vals, grad = grid
+    for c in range(near.shape[0]):
+        if not near[c]:
             for i in range(cl_start[c], cl_start[c + 1]):
-                d, gx, gy, gz = grid_distance_gradient(points[i, 0], points[i, 1], points[i, 2],
-                                                       lo, pitch, vals, grad)
-                out_d[i] = d
-                out_g[i, 0] = gx
-                out_g[i, 1] = gy
-                out_g[i, 2] = gz
+                out_d[i] = np.inf
+            continue
+        for i in range(cl_start[c], cl_start[c + 1]):
+            d, gx, gy, gz = grid_distance_gradient(points[i, 0], points[i, 1], points[i, 2],
+                                                   lo, pitch, vals, grad)
+            out_d[i] = d
+            out_g[i, 0] = gx
+            out_g[i, 1] = gy
+            out_g[i, 2] = gz
 
 
 @nb.njit(cache=True, nogil=True)
@@ -181,22 +192,31 @@ def real_contacts(hand, world: CollisionWorld, poses: np.ndarray,
     (farthest-point selection starting at the deepest sample, points 4 mm apart or more)."""
     obj = world.obj
     start = hand.arrays.points_start
+    samples = hand.arrays.samples
+    grid = obj.distance_grid
+    poses = np.ascontiguousarray(poses, dtype=float)
+    near = np.empty(len(samples.cluster_radius), dtype=np.bool_)
+    near_clusters(poses, samples, grid.arrays, float(contact_tol), grid.slope_bound, near)
     n = int(start[-1])
     P = np.empty((n, 3))
+    lc = samples.link_clusters
     for li, lk in enumerate(hand.links):
-        if start[li + 1] > start[li]:
+        # only links with a cluster near the object are read (each link in one product)
+        if start[li + 1] > start[li] and near[lc[li]:lc[li + 1]].any():
             P[start[li]:start[li + 1]] = lk.points @ poses[li, :3, :3].T + poses[li, :3, 3]
     dist, grad = np.empty(n), np.empty((n, 3))
-    poses = np.ascontiguousarray(poses, dtype=float)
-    sample_distances(poses, hand.arrays.samples, P, obj.distance_grid.arrays,
-                     float(contact_tol), obj.distance_grid.slope_bound, dist, grad)
+    sample_distances(samples, near, P, grid.arrays, dist, grad)
     idx = np.empty(len(hand.links) * max(int(kmax), 1), dtype=np.int64)
     m = spread_contacts(P, dist, start, float(contact_tol), int(kmax), 0.004, idx)
-    links = np.searchsorted(start, idx[:m], side="right") - 1
+    idx = idx[:m]
+    links = np.searchsorted(start, idx, side="right") - 1
+    n_out = grad[idx]
+    points = P[idx] - dist[idx][:, None] * n_out
+    mu = {}
     out: list[Contact] = []
-    for i, li in zip(idx[:m], links, strict=True):
+    for k, li in enumerate(links.tolist()):
         lk = hand.links[li]
-        n_out = grad[i]
-        out.append(Contact(point=P[i] - dist[i] * n_out, normal=-n_out, link=lk.name,
-                           mu=friction(lk.material, obj.material)))
+        if li not in mu:
+            mu[li] = friction(lk.material, obj.material)
+        out.append(Contact(point=points[k], normal=-n_out[k], link=lk.name, mu=mu[li]))
     return out

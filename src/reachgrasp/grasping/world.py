@@ -18,7 +18,7 @@ import numba as nb
 import numpy as np
 
 from reachgrasp.geometry.kernels import posed_sdf
-from reachgrasp.geometry.packing import PackedShapes, pack_shapes
+from reachgrasp.geometry.packing import PackedShapes, bounding_spheres, pack_shapes
 from reachgrasp.geometry.rigid import compose, compose_joint, transform_point
 from reachgrasp.geometry.shapes import Box, Mesh, Shape
 from reachgrasp.grasping.distance_grid import GridArrays, grid_distance
@@ -31,11 +31,13 @@ COLLISION_TOL = 0.0005   # m of penetration tolerated (grid interpolation noise)
 
 
 class WorldArrays(NamedTuple):
-    """The world for the kernels: the object's distance grid, the packed obstacles and the
-    penetration tolerance ``tol`` (m)."""
+    """The world for the kernels: the object's distance grid, the packed obstacles, their
+    bounding ``spheres (n, 4)`` (:func:`~reachgrasp.geometry.packing.bounding_spheres`) and
+    the penetration tolerance ``tol`` (m)."""
 
     grid: GridArrays
     obstacles: PackedShapes
+    spheres: np.ndarray
     tol: float
 
 
@@ -52,8 +54,9 @@ class CollisionWorld:
             if isinstance(s, Mesh):
                 warnings.warn(f"mesh obstacle '{s.name}' approximated by its oriented "
                               "bounding box", stacklevel=3)
-        self.arrays = WorldArrays(self.obj.distance_grid.arrays, pack_shapes(self.obstacles),
-                                  float(self.collision_tol))
+        packed = pack_shapes(self.obstacles)
+        self.arrays = WorldArrays(self.obj.distance_grid.arrays, packed,
+                                  bounding_spheres(packed), float(self.collision_tol))
 
 
 def table_plane(obj: GraspObject, height: float | None = None, size: float = 2.0) -> Box:
@@ -95,11 +98,13 @@ def link_collides(poses, li, samples, world):
     """True if a sample of link ``li`` lies more than ``world.tol`` inside the object or an
     obstacle (``samples`` a :class:`LinkSamples`, ``world`` a :class:`WorldArrays`).
 
-    Two-level broadphase: the link's bounding sphere, then its sample-cluster spheres.
+    Two-level broadphase: the link's bounding sphere, then its sample-cluster spheres; an
+    obstacle whose bounding sphere misses the link's is not evaluated at all.
     """
     pts, link_cl, cl_start, cl_center, cl_radius, bs_center, bs_radius = samples
     lo, pitch, vals = world.grid.lo, world.grid.pitch, world.grid.values
     otype, oinv, oprm = world.obstacles
+    osph = world.spheres
     tol = world.tol
     if link_cl[li + 1] == link_cl[li]:
         return False
@@ -114,6 +119,11 @@ def link_collides(poses, li, samples, world):
     # marks obstacle k, and obstacles past the 63rd are always tested (no allocation here)
     link_obs = 0
     for k in range(no):
+        if k < 63:
+            dx, dy, dz = cx - osph[k, 0], cy - osph[k, 1], cz - osph[k, 2]
+            rr = r + osph[k, 3]
+            if dx * dx + dy * dy + dz * dz > rr * rr:
+                continue  # disjoint spheres: posed_sdf(centre) - r > 0
         if k >= 63 or posed_sdf(otype[k], oinv[k], oprm[k], cx, cy, cz) - r < 0.0:
             link_obs |= _obstacle_bit(k)
     if not near_obj and link_obs == 0:
