@@ -14,7 +14,7 @@ import numba as nb
 import numpy as np
 
 from reachgrasp.geometry.rigid import transform_point
-from reachgrasp.grasping.distance_grid import grid_distance_gradient
+from reachgrasp.grasping.distance_grid import grid_distance, grid_distance_gradient
 from reachgrasp.grasping.objects import GraspObject, friction
 from reachgrasp.grasping.world import CollisionWorld, hand_link_poses
 
@@ -105,9 +105,10 @@ def virtual_contacts(hand, obj: GraspObject, T_hand: np.ndarray, dofs: np.ndarra
 @nb.njit(cache=True, nogil=True)
 def near_clusters(poses, samples, grid, tol, slope, near):
     """``near[c]``: whether sample cluster ``c`` (of ``samples``, moved by their link frames
-    ``poses``; object frame) may hold a sample within ``tol`` (m) of the object's ``grid``.
-    A cluster whose centre lies inside the lattice more than ``tol + slope * radius`` from
-    the surface (``slope``: :attr:`DistanceGrid.slope_bound`) holds none."""
+    ``poses``; object frame) may hold a sample within ``tol`` (m) of the object's ``grid``:
+    0 no, 1 yes and the cluster lies inside the lattice, 2 yes and it reaches the lattice's
+    border. A cluster whose centre lies inside the lattice more than ``tol + slope * radius``
+    from the surface (``slope``: :attr:`DistanceGrid.slope_bound`) holds none."""
     _, link_cl, _, cl_center, cl_radius, _, _ = samples
     lo, pitch, vals, grad = grid
     nx, ny, nz = vals.shape
@@ -117,27 +118,33 @@ def near_clusters(poses, samples, grid, tol, slope, near):
         for c in range(link_cl[li], link_cl[li + 1]):
             x, y, z = transform_point(T, cl_center[c])
             rc = cl_radius[c] + 1e-9
-            near[c] = True
+            near[c] = 2
             if (lo[0] + rc <= x <= hi0 - rc and lo[1] + rc <= y <= hi1 - rc
                     and lo[2] + rc <= z <= hi2 - rc):
                 dc = grid_distance_gradient(x, y, z, lo, pitch, vals, grad)[0]
-                near[c] = not dc - slope * rc > tol + 1e-9
+                near[c] = 0 if dc - slope * rc > tol + 1e-9 else 1
 
 
 @nb.njit(cache=True, nogil=True)
-def sample_distances(samples, near, points, grid, out_d, out_g):
+def sample_distances(samples, near, points, grid, tol, out_d, out_g):
     """Distance ``out_d (n,)`` (m) and unit outward gradient ``out_g (n, 3)`` of the object's
     ``grid`` at the link samples ``points (n, 3)`` (object frame) of the clusters flagged
-    ``near`` (:func:`near_clusters`); the samples of the other clusters get ``out_d = inf``
-    and are not read."""
+    ``near`` (:func:`near_clusters`) that may lie within ``tol`` (m). The other samples get
+    ``out_d = inf``; those of clusters not near are not read, and inside the lattice a
+    sample whose value-only interpolation exceeds ``tol`` by 1e-9 m (far beyond the two
+    interpolations' rounding difference) gets no gradient query."""
     _, _, cl_start, _, _, _, _ = samples
     lo, pitch, vals, grad = grid
     for c in range(near.shape[0]):
-        if not near[c]:
+        if near[c] == 0:
             for i in range(cl_start[c], cl_start[c + 1]):
                 out_d[i] = np.inf
             continue
         for i in range(cl_start[c], cl_start[c + 1]):
+            if near[c] == 1 and grid_distance(points[i, 0], points[i, 1], points[i, 2], lo,
+                                              pitch, vals) > tol + 1e-9:
+                out_d[i] = np.inf
+                continue
             d, gx, gy, gz = grid_distance_gradient(points[i, 0], points[i, 1], points[i, 2],
                                                    lo, pitch, vals, grad)
             out_d[i] = d
@@ -195,7 +202,7 @@ def real_contacts(hand, world: CollisionWorld, poses: np.ndarray,
     samples = hand.arrays.samples
     grid = obj.distance_grid
     poses = np.ascontiguousarray(poses, dtype=float)
-    near = np.empty(len(samples.cluster_radius), dtype=np.bool_)
+    near = np.empty(len(samples.cluster_radius), dtype=np.int8)
     near_clusters(poses, samples, grid.arrays, float(contact_tol), grid.slope_bound, near)
     n = int(start[-1])
     P = np.empty((n, 3))
@@ -205,7 +212,7 @@ def real_contacts(hand, world: CollisionWorld, poses: np.ndarray,
         if start[li + 1] > start[li] and near[lc[li]:lc[li + 1]].any():
             P[start[li]:start[li + 1]] = lk.points @ poses[li, :3, :3].T + poses[li, :3, 3]
     dist, grad = np.empty(n), np.empty((n, 3))
-    sample_distances(samples, near, P, grid.arrays, dist, grad)
+    sample_distances(samples, near, P, grid.arrays, float(contact_tol), dist, grad)
     idx = np.empty(len(hand.links) * max(int(kmax), 1), dtype=np.int64)
     m = spread_contacts(P, dist, start, float(contact_tol), int(kmax), 0.004, idx)
     idx = idx[:m]
