@@ -235,6 +235,30 @@ def _batch_collides(Q, chain, arrays, out):
         out[n] = collides(frames, arrays, world_c, inv_e, 0.0)
 
 
+@nb.njit(cache=True)
+def _group_spheres(start, members, frame, centre, radius, out_frame, out_centre, out_radius):
+    """Per run ``start[g]:start[g + 1]`` of ``members`` (indices of spheres or elements):
+    the frame of its lowest member, and a sphere (mean centre, m) holding every distinct
+    member's sphere (``centre``, ``radius``). An empty run keeps its zeros."""
+    for g in range(start.shape[0] - 1):
+        if start[g + 1] == start[g]:
+            continue
+        u = np.unique(members[start[g]:start[g + 1]])
+        out_frame[g] = frame[u[0]]
+        cx = cy = cz = 0.0
+        for i in u:
+            cx += centre[i, 0]
+            cy += centre[i, 1]
+            cz += centre[i, 2]
+        cx, cy, cz = cx / u.shape[0], cy / u.shape[0], cz / u.shape[0]
+        r = 0.0
+        for i in u:
+            dx, dy, dz = centre[i, 0] - cx, centre[i, 1] - cy, centre[i, 2] - cz
+            r = max(r, np.sqrt(dx * dx + dy * dy + dz * dz) + radius[i])
+        out_centre[g, 0], out_centre[g, 1], out_centre[g, 2] = cx, cy, cz
+        out_radius[g] = r
+
+
 def _element_reach(kind: np.ndarray, params: np.ndarray) -> np.ndarray:
     """Radius ``(E,)`` of a sphere about each element's frame origin containing it (m)."""
     out = np.empty(len(kind))
@@ -443,39 +467,29 @@ class CollisionModel:
         start = np.concatenate([[0], cut, [len(pl)]]).astype(np.int64) if len(pl) \
             else np.zeros(1, np.int64)
         G = len(start) - 1
+        reach = _element_reach(self.e.kind, self.e.params)
+        t = np.ascontiguousarray(self.e.pose[:, :3, 3])
+        e_frame = np.asarray(self.e.frame, np.int64)
+        s_frame = np.asarray(self.s_frame, np.int64)
         fa, fb = np.zeros(G, np.int64), np.zeros(G, np.int64)
         ca, cb = np.zeros((G, 3)), np.zeros((G, 3))
         ra, rb = np.zeros(G), np.zeros(G)
-        reach = _element_reach(self.e.kind, self.e.params)
-        for g in range(G):
-            si = np.unique(self.pair_s[start[g]:start[g + 1]])
-            ei = np.unique(self.pair_e[start[g]:start[g + 1]])
-            fa[g], fb[g] = self.s_frame[si[0]], self.e.frame[ei[0]]
-            ca[g] = self.s_centre[si].mean(axis=0)
-            ra[g] = (np.linalg.norm(self.s_centre[si] - ca[g], axis=1) + self.s_radius[si]).max()
-            t = self.e.pose[ei, :3, 3]
-            cb[g] = t.mean(axis=0)
-            rb[g] = (np.linalg.norm(t - cb[g], axis=1) + reach[ei]).max()
-        # the other direction's entries of each group's link pair
-        conf_link = getattr(self, "conf_link", np.zeros(0, np.int64))
-        c_s = getattr(self, "conf_s", np.zeros(0, np.int64))
-        c_e = getattr(self, "conf_e", np.zeros(0, np.int64))
-        c_start = np.zeros(G + 1, np.int64)
+        _group_spheres(start, self.pair_s, s_frame, self.s_centre, self.s_radius, fa, ca, ra)
+        _group_spheres(start, self.pair_e, e_frame, t, reach, fb, cb, rb)
+        # the other direction's entries of each group's link pair, in entry order
+        conf_link = np.asarray(getattr(self, "conf_link", np.zeros(0, np.int64)), np.int64)
+        c_s = np.asarray(getattr(self, "conf_s", np.zeros(0, np.int64)), np.int64)
+        c_e = np.asarray(getattr(self, "conf_e", np.zeros(0, np.int64)), np.int64)
+        order = np.argsort(conf_link, kind="stable")
+        keys = pl[start[:-1]] if G else np.zeros(0, np.int64)
+        lo = np.searchsorted(conf_link[order], keys, side="left")
+        hi = np.searchsorted(conf_link[order], keys, side="right")
+        c_start = np.concatenate([[0], np.cumsum(hi - lo)]).astype(np.int64)
+        sel = (np.concatenate([order[a:b] for a, b in zip(lo, hi, strict=True)])
+               if G else np.zeros(0, np.int64)).astype(np.int64)
+        cs, ce = c_s[sel], c_e[sel]
         c_fb, c_cb, c_rb = np.zeros(G, np.int64), np.zeros((G, 3)), np.zeros(G)
-        order_s, order_e = [], []
-        for g in range(G):
-            ks = np.flatnonzero(conf_link == pl[start[g]]) if len(pl) else np.zeros(0, int)
-            order_s.append(c_s[ks])
-            order_e.append(c_e[ks])
-            c_start[g + 1] = c_start[g] + len(ks)
-            if len(ks):
-                ei = np.unique(c_e[ks])
-                c_fb[g] = self.e.frame[ei[0]]
-                t = self.e.pose[ei, :3, 3]
-                c_cb[g] = t.mean(axis=0)
-                c_rb[g] = (np.linalg.norm(t - c_cb[g], axis=1) + reach[ei]).max()
-        cs = np.concatenate(order_s).astype(np.int64) if G else np.zeros(0, np.int64)
-        ce = np.concatenate(order_e).astype(np.int64) if G else np.zeros(0, np.int64)
+        _group_spheres(c_start, ce, e_frame, t, reach, c_fb, c_cb, c_rb)
         return start, fa, ca, ra, fb, cb, rb, cs, ce, c_start, c_fb, c_cb, c_rb
 
     def in_collision(self, q) -> np.ndarray | bool:
