@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 from scene_helpers import scene_file
 
@@ -33,3 +34,23 @@ def test_scene_errors(tmp_path, coarse_reach):
         load_scene(str(bad))
 
 
+
+
+def test_object_probes_are_computed_once_per_object_and_read_only():
+    """The clearance probes are kept on the object: a second call returns the same arrays,
+    which cannot be written, and equal those of a fresh copy of the object."""
+    import dataclasses
+
+    from reachgrasp.grasping.objects import load_object
+    from reachgrasp.workspace.scene import object_probes
+
+    obj = load_object("cylinder:0.03:0.1")
+    a = object_probes(obj)
+    b = object_probes(obj)
+    assert a[0] is b[0] and a[1] is b[1]
+    assert not a[0].flags.writeable and not a[1].flags.writeable
+    fresh = object_probes(dataclasses.replace(obj))
+    assert fresh[0] is not a[0]
+    np.testing.assert_array_equal(fresh[0], a[0])
+    np.testing.assert_array_equal(fresh[1], a[1])
+    assert len(object_probes(obj, 0.01)[1]) < len(a[1])  # a deeper tolerance: fewer nodes

@@ -164,14 +164,21 @@ def check_object_in_workspace(scene: Scene, spec, margin: float = WORKSPACE_MARG
 
 def object_probes(obj, tolerance: float = CLEAR_TOLERANCE) -> tuple[np.ndarray, np.ndarray]:
     """The points :func:`check_object_clear` tests, in the object frame (m): its vertices
-    and 2,000 surface samples, and its distance-grid nodes more than ``tolerance`` inside."""
-    import trimesh
+    and 2,000 surface samples, and its distance-grid nodes more than ``tolerance`` inside.
+    Computed once per object and tolerance (read-only arrays, kept on the object)."""
+    cache = obj.__dict__.setdefault("_probe_cache", {})
+    key = float(tolerance)
+    if key not in cache:
+        import trimesh
 
-    surface = np.vstack([np.asarray(obj.mesh.vertices, float),
-                         trimesh.sample.sample_surface(obj.mesh, 2000, seed=0)[0]])
-    g = obj.distance_grid
-    deep = g.lo + g.pitch * np.argwhere(g.values < -tolerance)
-    return surface, deep
+        surface = np.vstack([np.asarray(obj.mesh.vertices, float),
+                             trimesh.sample.sample_surface(obj.mesh, 2000, seed=0)[0]])
+        g = obj.distance_grid
+        deep = g.lo + g.pitch * np.argwhere(g.values < -tolerance)
+        for a in (surface, deep):
+            a.flags.writeable = False
+        cache[key] = (surface, deep)
+    return cache[key]
 
 
 def check_object_clear(scene: Scene, obj, fixtures: list[Shape] | None = None,
