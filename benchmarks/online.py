@@ -3,9 +3,9 @@
 Sections (each prints a table; the peer of each is named in it):
 
 * ``scene``: a new scene to 20 IK-verified grasps in a warm process (``prepare`` with the
-  arm rule, then ``plan_scene(select="verified")``), per bundled scene; peer: the same with the
-  previous arm rule (every cell whose stored configuration hits the scene solved again by
-  IK, ``embed_obstacles(arm=...)``).
+  arm rule, then ``plan_scene`` with the ``verified`` and the default ``useful`` selection),
+  per bundled scene; peer: the same with the previous arm rule (every cell whose stored
+  configuration hits the scene solved again by IK, ``embed_obstacles(arm=...)``).
 * ``move``: one obstacle of ``fetch/crowded`` moved (``PreparedScene.move_obstacle``), each
   result checked equal to a fresh embedding and to a full SDF recompute; peer: embedding the
   moved scene from scratch.
@@ -35,6 +35,25 @@ import time
 import warnings
 
 import numpy as np
+
+
+def host_probe() -> float:
+    """Milliseconds (best of 5) of a fixed workload that uses no reachgrasp code: a
+    pure-Python loop, a NumPy sort and a random gather from 64 MB. This machine's speed
+    drifts by up to 2x within an hour; the probe, printed at the start and the end, says
+    how fast it was."""
+    rng = np.random.default_rng(0)
+    a = rng.random(200_000)
+    big = rng.random(8_000_000)  # 64 MB, gathered at random: memory latency
+    idx = rng.integers(0, len(big), 1_000_000)
+    best = np.inf
+    for _ in range(5):
+        t = time.perf_counter()
+        sum(i * i for i in range(200_000))
+        np.sort(a)
+        big.take(idx)
+        best = min(best, time.perf_counter() - t)
+    return 1e3 * best
 
 
 def _med(v):
@@ -284,7 +303,8 @@ def main(argv=None) -> int:
     ap.add_argument("--cold", action="store_true", help="add the cold-start section")
     args = ap.parse_args(argv)
     warnings.simplefilter("ignore")
-    print(f"load average at start: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
+    print(f"load average at start: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; "
+          f"host probe {host_probe():.1f} ms (a fixed workload, lower is faster)")
     secs = args.sections + (["cold"] if args.cold and "cold" not in args.sections else [])
     if "scene" in secs:
         scene_section(args.robots, args.every, args.steps, not args.no_peer)
@@ -296,7 +316,7 @@ def main(argv=None) -> int:
         cli_section(args.repeats)
     if "cold" in secs:
         cold_section()
-    print(f"\nload average at end: {os.getloadavg()[0]:.1f}")
+    print(f"\nload average at end: {os.getloadavg()[0]:.1f}; host probe {host_probe():.1f} ms")
     return 0
 
 

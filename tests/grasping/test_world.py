@@ -5,7 +5,7 @@ import pytest
 
 from reachgrasp.geometry.kernels import posed_sdf
 from reachgrasp.geometry.shapes import Box, Capsule, Cylinder, Mesh, Sphere
-from reachgrasp.grasping.distance_grid import grid_distance
+from reachgrasp.grasping.distance_grid import DistanceGrid, grid_distance
 from reachgrasp.grasping.hands import load_hand
 from reachgrasp.grasping.objects import load_object
 from reachgrasp.grasping.world import (
@@ -65,7 +65,8 @@ def link_collision_cases(hand, world, values, seed, n=40):
     """``link_collides`` on ``n`` random hand states (object grid ``values``): yields the
     answer and the link's samples in the object frame, per link."""
     g = world.obj.distance_grid
-    arrays = world.arrays._replace(grid=g.arrays._replace(values=values))
+    fake = DistanceGrid(g.lo, g.pitch, values, g.grad)
+    arrays = world.arrays._replace(grid=fake.arrays, block_min=fake.block_min)
     rng = np.random.default_rng(seed)
     for _ in range(n):
         T = pose_from_xyz_rpy(rng.uniform(-0.12, 0.12, 3), rng.uniform(-np.pi, np.pi, 3))

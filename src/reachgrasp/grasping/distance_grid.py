@@ -17,7 +17,11 @@ import numba as nb
 import numpy as np
 
 __all__ = ["DistanceGrid", "GridArrays", "grid_from_function", "lattice", "unit_gradient",
-           "grid_distance", "grid_distance_gradient", "grid_query"]
+           "grid_distance", "grid_distance_gradient", "grid_query", "grid_lower_bound",
+           "BLOCK"]
+
+#: lattice cells per block edge of :attr:`DistanceGrid.block_min`
+BLOCK = 2
 
 
 class GridArrays(NamedTuple):
@@ -57,6 +61,22 @@ class DistanceGrid:
         step = max((float(np.abs(np.diff(v, axis=a)).max()) if v.shape[a] > 1 else 0.0)
                    for a in range(3))
         return float(np.sqrt(3.0) * step / self.pitch)
+
+    @cached_property
+    def block_min(self) -> np.ndarray:
+        """Per block of :data:`BLOCK` ``^3`` lattice cells (block ``I`` holds cells
+        ``BLOCK * I`` to ``BLOCK * I + BLOCK - 1`` along each axis): the smallest value of
+        the block's nodes (m). A trilinear value in one of those cells is a convex
+        combination of its nodes, so :func:`grid_distance` anywhere in the block, or
+        clamped into it from outside the lattice, is at least this (less rounding)."""
+        m = self.values
+        for a in range(3):
+            n = m.shape[a]
+            cells = max(n - 1, 1)
+            first = BLOCK * np.arange(-(-cells // BLOCK))
+            idx = np.minimum(first[:, None] + np.arange(BLOCK + 1)[None, :], n - 1)
+            m = np.take(m, idx, axis=a).min(axis=a + 1)
+        return np.ascontiguousarray(m, dtype=np.float64)
 
     @property
     def hi(self) -> np.ndarray:
@@ -167,6 +187,21 @@ def grid_distance(x, y, z, lo, pitch, vals):
     if gap > 0.0:
         return np.sqrt(d * d + gap * gap)
     return d
+
+
+@nb.njit(cache=True, fastmath=True, inline="always")
+def grid_lower_bound(x, y, z, lo, pitch, shape, bmin):
+    """A lower bound (m) of :func:`grid_distance` at one point: the :attr:`DistanceGrid.
+    block_min` of the block holding the point's lattice cell (``shape`` the lattice's
+    node counts), minus 1e-9 m for rounding. One read from a small array."""
+    nx, ny, nz = shape
+    fx = min(max((x - lo[0]) / pitch, 0.0), nx - 1.0)
+    fy = min(max((y - lo[1]) / pitch, 0.0), ny - 1.0)
+    fz = min(max((z - lo[2]) / pitch, 0.0), nz - 1.0)
+    ix = min(int(fx), nx - 2) // BLOCK
+    iy = min(int(fy), ny - 2) // BLOCK
+    iz = min(int(fz), nz - 2) // BLOCK
+    return bmin[ix, iy, iz] - 1e-9
 
 
 @nb.njit(cache=True, fastmath=True, inline="always")

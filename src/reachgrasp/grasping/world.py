@@ -21,7 +21,7 @@ from reachgrasp.geometry.kernels import posed_sdf
 from reachgrasp.geometry.packing import PackedShapes, bounding_spheres, pack_shapes
 from reachgrasp.geometry.rigid import compose, compose_joint, transform_point
 from reachgrasp.geometry.shapes import Box, Mesh, Shape
-from reachgrasp.grasping.distance_grid import GridArrays, grid_distance
+from reachgrasp.grasping.distance_grid import GridArrays, grid_distance, grid_lower_bound
 from reachgrasp.grasping.objects import GraspObject
 
 __all__ = ["COLLISION_TOL", "WorldArrays", "CollisionWorld", "table_plane", "fk_links",
@@ -31,11 +31,14 @@ COLLISION_TOL = 0.0005   # m of penetration tolerated (grid interpolation noise)
 
 
 class WorldArrays(NamedTuple):
-    """The world for the kernels: the object's distance grid, the packed obstacles, their
-    bounding ``spheres (n, 4)`` (:func:`~reachgrasp.geometry.packing.bounding_spheres`) and
-    the penetration tolerance ``tol`` (m)."""
+    """The world for the kernels: the object's distance grid and its
+    :attr:`~reachgrasp.grasping.distance_grid.DistanceGrid.block_min`, the packed obstacles,
+    their bounding ``spheres (n, 4)``
+    (:func:`~reachgrasp.geometry.packing.bounding_spheres`) and the penetration tolerance
+    ``tol`` (m)."""
 
     grid: GridArrays
+    block_min: np.ndarray
     obstacles: PackedShapes
     spheres: np.ndarray
     tol: float
@@ -55,8 +58,9 @@ class CollisionWorld:
                 warnings.warn(f"mesh obstacle '{s.name}' approximated by its oriented "
                               "bounding box", stacklevel=3)
         packed = pack_shapes(self.obstacles)
-        self.arrays = WorldArrays(self.obj.distance_grid.arrays, packed,
-                                  bounding_spheres(packed), float(self.collision_tol))
+        g = self.obj.distance_grid
+        self.arrays = WorldArrays(g.arrays, g.block_min, packed, bounding_spheres(packed),
+                                  float(self.collision_tol))
 
 
 def table_plane(obj: GraspObject, height: float | None = None, size: float = 2.0) -> Box:
@@ -99,10 +103,14 @@ def link_collides(poses, li, samples, world):
     obstacle (``samples`` a :class:`LinkSamples`, ``world`` a :class:`WorldArrays`).
 
     Two-level broadphase: the link's bounding sphere, then its sample-cluster spheres; an
-    obstacle whose bounding sphere misses the link's is not evaluated at all.
+    obstacle whose bounding sphere misses the link's is not evaluated at all, and the
+    object's block minima (:func:`grid_lower_bound`) rule a sphere or a sample out before
+    its distance is interpolated. Each cull only skips what the test after it would pass.
     """
     pts, link_cl, cl_start, cl_center, cl_radius, bs_center, bs_radius = samples
     lo, pitch, vals = world.grid.lo, world.grid.pitch, world.grid.values
+    bmin = world.block_min
+    shape = vals.shape
     otype, oinv, oprm = world.obstacles
     osph = world.spheres
     tol = world.tol
@@ -113,7 +121,8 @@ def link_collides(poses, li, samples, world):
     T = poses[li]
     cx, cy, cz = transform_point(T, bs_center[li])
     r = bs_radius[li]
-    near_obj = grid_distance(cx, cy, cz, lo, pitch, vals) - r < margin
+    near_obj = (grid_lower_bound(cx, cy, cz, lo, pitch, shape, bmin) - r < margin
+                and grid_distance(cx, cy, cz, lo, pitch, vals) - r < margin)
     # obstacles near the link's sphere, then per cluster only those (a table near the hand
     # would otherwise be tested with every other obstacle at every sample); bit k of a mask
     # marks obstacle k, and obstacles past the 63rd are always tested (no allocation here)
@@ -132,7 +141,7 @@ def link_collides(poses, li, samples, world):
         x, y, z = transform_point(T, cl_center[c])
         rc = cl_radius[c]
         c_obj = False
-        if near_obj:
+        if near_obj and grid_lower_bound(x, y, z, lo, pitch, shape, bmin) - rc < margin:
             dc = grid_distance(x, y, z, lo, pitch, vals)
             if dc + rc + margin < -tol:
                 return True  # the whole cluster lies deeper than tol inside the object
@@ -150,7 +159,7 @@ def link_collides(poses, li, samples, world):
             continue
         for i in range(cl_start[c], cl_start[c + 1]):
             x, y, z = transform_point(T, pts[i])
-            if c_obj:
+            if c_obj and grid_lower_bound(x, y, z, lo, pitch, shape, bmin) < -tol:
                 if grid_distance(x, y, z, lo, pitch, vals) < -tol:
                     return True
             if cl_obs != 0:
