@@ -14,7 +14,11 @@ import numba as nb
 import numpy as np
 
 from reachgrasp.geometry.rigid import transform_point
-from reachgrasp.grasping.distance_grid import grid_distance, grid_distance_gradient
+from reachgrasp.grasping.distance_grid import (
+    grid_distance,
+    grid_distance_gradient,
+    grid_lower_bound,
+)
 from reachgrasp.grasping.objects import GraspObject, friction
 from reachgrasp.grasping.world import CollisionWorld, hand_link_poses
 
@@ -126,23 +130,26 @@ def near_clusters(poses, samples, grid, tol, slope, near):
 
 
 @nb.njit(cache=True, nogil=True)
-def sample_distances(samples, near, points, grid, tol, out_d, out_g):
+def sample_distances(samples, near, points, grid, bmin, tol, out_d, out_g):
     """Distance ``out_d (n,)`` (m) and unit outward gradient ``out_g (n, 3)`` of the object's
     ``grid`` at the link samples ``points (n, 3)`` (object frame) of the clusters flagged
     ``near`` (:func:`near_clusters`) that may lie within ``tol`` (m). The other samples get
     ``out_d = inf``; those of clusters not near are not read, and inside the lattice a
     sample whose value-only interpolation exceeds ``tol`` by 1e-9 m (far beyond the two
-    interpolations' rounding difference) gets no gradient query."""
+    interpolations' rounding difference) gets no gradient query; neither does one whose
+    block minimum (``bmin``, :attr:`DistanceGrid.block_min`) already does."""
     _, _, cl_start, _, _, _, _ = samples
     lo, pitch, vals, grad = grid
+    shape = vals.shape
     for c in range(near.shape[0]):
         if near[c] == 0:
             for i in range(cl_start[c], cl_start[c + 1]):
                 out_d[i] = np.inf
             continue
         for i in range(cl_start[c], cl_start[c + 1]):
-            if near[c] == 1 and grid_distance(points[i, 0], points[i, 1], points[i, 2], lo,
-                                              pitch, vals) > tol + 1e-9:
+            x, y, z = points[i, 0], points[i, 1], points[i, 2]
+            if near[c] == 1 and (grid_lower_bound(x, y, z, lo, pitch, shape, bmin) > tol + 1e-9
+                                 or grid_distance(x, y, z, lo, pitch, vals) > tol + 1e-9):
                 out_d[i] = np.inf
                 continue
             d, gx, gy, gz = grid_distance_gradient(points[i, 0], points[i, 1], points[i, 2],
@@ -212,7 +219,8 @@ def real_contacts(hand, world: CollisionWorld, poses: np.ndarray,
         if start[li + 1] > start[li] and near[lc[li]:lc[li + 1]].any():
             P[start[li]:start[li + 1]] = lk.points @ poses[li, :3, :3].T + poses[li, :3, 3]
     dist, grad = np.empty(n), np.empty((n, 3))
-    sample_distances(samples, near, P, grid.arrays, float(contact_tol), dist, grad)
+    sample_distances(samples, near, P, grid.arrays, grid.block_min, float(contact_tol), dist,
+                     grad)
     idx = np.empty(len(hand.links) * max(int(kmax), 1), dtype=np.int64)
     m = spread_contacts(P, dist, start, float(contact_tol), int(kmax), 0.004, idx)
     idx = idx[:m]
