@@ -58,8 +58,9 @@ def pack_shapes(shapes: list[Shape]) -> PackedShapes:
 
 def bounding_spheres(packed: PackedShapes) -> np.ndarray:
     """Spheres ``(n, 4)`` (centre in the parent frame, radius; m) that contain the packed
-    primitives, radii rounded up by 1 nm: a point farther than ``r`` from the sphere lies
-    farther than ``r - radius`` from the primitive, as :func:`~.kernels.posed_sdf` reports."""
+    primitives, radii rounded up by 1 nm: a point at distance ``D`` from a sphere's centre
+    lies at least ``D - radius`` from its primitive, as :func:`~.kernels.posed_sdf`
+    reports it."""
     n = len(packed.kind)
     out = np.empty((n, 4))
     for k in range(n):

@@ -128,12 +128,14 @@ def link_collides(poses, li, samples, world):
     # marks obstacle k, and obstacles past the 63rd are always tested (no allocation here)
     link_obs = 0
     for k in range(no):
-        if k < 63:
-            dx, dy, dz = cx - osph[k, 0], cy - osph[k, 1], cz - osph[k, 2]
-            rr = r + osph[k, 3]
-            if dx * dx + dy * dy + dz * dz > rr * rr:
-                continue  # disjoint spheres: posed_sdf(centre) - r > 0
-        if k >= 63 or posed_sdf(otype[k], oinv[k], oprm[k], cx, cy, cz) - r < 0.0:
+        if k >= 63:
+            link_obs |= _obstacle_bit(k)
+            continue
+        dx, dy, dz = cx - osph[k, 0], cy - osph[k, 1], cz - osph[k, 2]
+        rr = r + osph[k, 3]
+        if dx * dx + dy * dy + dz * dz > rr * rr:
+            continue  # disjoint spheres: posed_sdf(centre) - r > 0
+        if posed_sdf(otype[k], oinv[k], oprm[k], cx, cy, cz) - r < 0.0:
             link_obs |= _obstacle_bit(k)
     if not near_obj and link_obs == 0:
         return False
