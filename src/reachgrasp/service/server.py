@@ -1,7 +1,8 @@
 """Running the service: load once, warm up, serve with uvicorn on 127.0.0.1 by default.
 
-:func:`make_service` loads the robot's scene resources and plans one short warm-up request,
-so that the kernels are compiled (or loaded from the cache) before the first client arrives.
+:func:`make_service` loads the robot's scene resources and plans one short warm-up request
+with the requests' default selection (``useful``), so that its kernels are compiled (or
+loaded from the cache) before the first client arrives.
 numba's parallel kernels are called from several worker threads at once, which needs a
 thread-safe threading layer (OpenMP or TBB); with numba's own ``workqueue`` layer the pool
 falls back to one worker.
@@ -65,7 +66,7 @@ def make_service(robot: str, workers: int | None = None, queue: int | None = Non
         from reachgrasp.workspace.planning import plan_scene
 
         _, ps = state.get(WARM_SCENES[robot])
-        plan_scene(ps, steps=200, select="verified")
+        plan_scene(ps, steps=200)  # the default selection of a request
     return create_app(state, pool), pool
 
 
