@@ -124,29 +124,3 @@ def test_a_key_in_use_is_not_pruned(tmp_path):
     again = subprocess.run([sys.executable, "-c", _CONFIGURE, str(pkg.parent), "0"],
                            env=env, capture_output=True, text=True, timeout=120)
     assert again.returncode == 0 and not old_dir.exists()  # unused now: pruned
-
-
-_LATE_NUMBA = """
-import sys
-import reachgrasp
-from reachgrasp._jit_cache import source_key
-from pathlib import Path
-print("numba" in sys.modules)
-from reachgrasp.grasping.distance_grid import grid_distance  # a module of kernels
-import numba
-key = source_key(Path(reachgrasp.__file__).parent)
-print(numba.config.CACHE_DIR.endswith(key), grid_distance.stats.cache_path.startswith(
-    numba.config.CACHE_DIR))
-"""
-
-
-def test_numba_is_configured_when_first_imported(tmp_path):
-    """Importing reachgrasp does not import numba (a command that compiles nothing starts
-    fast); the first module that does gets the source-keyed cache directory before any of
-    its kernels is defined."""
-    env = dict(os.environ, REACHGRASP_CACHE=str(tmp_path / "cache"))
-    env.pop("NUMBA_CACHE_DIR", None)
-    out = subprocess.run([sys.executable, "-c", _LATE_NUMBA], env=env, capture_output=True,
-                         text=True, timeout=120)
-    assert out.returncode == 0, out.stderr
-    assert out.stdout.split() == ["False", "True", "True"]

@@ -9,20 +9,15 @@ each get their own), ``key`` the path, size and modification time of every modul
 older keys of the same copy are removed, never another copy's kernels, and never a key that
 a running process still uses: each process holds a shared ``flock`` on its directory for
 its lifetime, and a directory is removed only under an exclusive one. A user-set
-``NUMBA_CACHE_DIR`` is respected. numba itself is not imported here: when it is not loaded
-yet, the directory is set the moment it is (so a command that compiles nothing, such as
-``--help`` or a client of the service, does not pay numba's import).
+``NUMBA_CACHE_DIR`` is respected.
 """
 
 from __future__ import annotations
 
 import contextlib
 import hashlib
-import importlib.abc
-import importlib.util
 import os
 import shutil
-import sys
 from pathlib import Path
 
 try:
@@ -65,47 +60,10 @@ def configure() -> str | None:
     for old in base.glob(f"{copy}-*"):
         if old.is_dir() and old != d:
             _remove_unused(old)
-    if "numba" in sys.modules:
-        _set_numba_cache(sys.modules["numba"], str(d))
-    else:
-        _AfterNumbaImport.install(str(d))
+    import numba
+
+    setattr(numba.config, "CACHE_DIR", str(d))  # noqa: B010 (untyped numba config)
     return str(d)
-
-
-def _set_numba_cache(numba_module, d: str) -> None:
-    setattr(numba_module.config, "CACHE_DIR", d)  # noqa: B010 (untyped numba config)
-
-
-class _AfterNumbaImport(importlib.abc.MetaPathFinder):
-    """Sets numba's cache directory right after numba's own ``__init__`` runs, before any
-    module that imports numba can compile a kernel; removes itself on first use."""
-
-    def __init__(self, d: str) -> None:
-        self.d = d
-
-    @classmethod
-    def install(cls, d: str) -> None:
-        for f in list(sys.meta_path):
-            if isinstance(f, cls):
-                sys.meta_path.remove(f)
-        sys.meta_path.insert(0, cls(d))
-
-    def find_spec(self, name, path=None, target=None):
-        if name != "numba":
-            return None
-        sys.meta_path.remove(self)
-        spec = importlib.util.find_spec("numba")
-        if spec is None or spec.loader is None:
-            return spec
-        loader, d = spec.loader, self.d
-        run = loader.exec_module
-
-        def exec_module(module):
-            run(module)
-            _set_numba_cache(module, d)
-
-        loader.exec_module = exec_module  # type: ignore[method-assign]
-        return spec
 
 
 def _hold(d: Path) -> None:

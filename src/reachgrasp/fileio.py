@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import contextlib
 import errno
-import json
 import os
 import tempfile
 import time
@@ -37,7 +36,7 @@ except ImportError:  # pragma: no cover - not POSIX
     fcntl = None  # type: ignore[assignment]
 
 __all__ = ["check_output", "atomic_write", "file_mode", "file_lock", "LockInfo", "jsonable",
-           "read_yaml", "write_json_atomic"]
+           "read_yaml"]
 
 
 def _reason(exc: OSError) -> str:
@@ -201,14 +200,3 @@ def read_yaml(path: str | Path, what: str, error: type[Exception] = InputError) 
         return yaml.safe_load(p.read_text())
     except (yaml.YAMLError, UnicodeDecodeError) as exc:
         raise error(f"{what} {p}: not valid YAML: {str(exc).splitlines()[0]}") from None
-
-
-def write_json_atomic(path: str | Path, data: dict, what: str = "grasp file") -> Path:
-    """Write ``data`` as JSON to ``path`` atomically (:func:`atomic_write`: temporary file,
-    fsync, ``os.replace``, umask permissions); the folder must exist. Non-finite numbers
-    are refused before any file exists."""
-    p = Path(path)
-    text = json.dumps(data, indent=1, allow_nan=False) + "\n"
-    with atomic_write(p, "w", what=what) as fh:
-        fh.write(text)
-    return p

@@ -187,7 +187,7 @@ def _execute(args: argparse.Namespace, res, picker):
 
 def _run_server(args: argparse.Namespace) -> int:
     """The scene plan of a running service (see :mod:`reachgrasp.service.schema`)."""
-    from reachgrasp.fileio import write_json_atomic
+    from reachgrasp.grasping.results import write_json_atomic
     from reachgrasp.service.client import request
 
     if args.scene is None or args.object is not None:

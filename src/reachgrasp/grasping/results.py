@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from reachgrasp.fileio import write_json_atomic
+from reachgrasp.fileio import atomic_write
 from reachgrasp.grasping.contacts import Contact
 
 __all__ = ["Grasp", "PlanResult", "PlanStats", "Contact", "write_json_atomic"]
@@ -162,3 +163,13 @@ class PlanResult:
 
     def write_json(self, path: str | Path, traces: bool = False) -> Path:
         return write_json_atomic(path, self.to_dict(traces))
+
+
+def write_json_atomic(path: str | Path, data: dict) -> Path:
+    """Write ``data`` as JSON to ``path`` atomically (:func:`reachgrasp.fileio.atomic_write`:
+    temporary file, fsync, ``os.replace``, umask permissions); the folder must exist."""
+    p = Path(path)
+    text = json.dumps(data, indent=1, allow_nan=False) + "\n"  # fails before any file exists
+    with atomic_write(p, "w", what="grasp file") as fh:
+        fh.write(text)
+    return p
