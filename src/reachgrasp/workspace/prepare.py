@@ -41,7 +41,6 @@ from reachgrasp.workspace.scene import (
     Scene,
     check_object_clear,
     check_object_in_workspace,
-    object_probes,
 )
 
 __all__ = ["PreparedScene", "prepare", "hand_to_link"]
@@ -69,7 +68,6 @@ class PreparedScene:
     embedding: SceneEmbedding | None = None
     _solver: IKSolver | None = None
     _hand: Hand | None = None
-    _probes: tuple[np.ndarray, np.ndarray] | None = field(default=None, repr=False)
     _lock: threading.RLock = field(default_factory=threading.RLock, repr=False)
 
     def loaded_hand(self) -> Hand:
@@ -141,7 +139,7 @@ class PreparedScene:
                 raise InputError("obstacle names must be unique in a scene")
             scene = dataclasses.replace(self.scene, obstacles=kept + add)
             # the rest was checked before
-            check_object_clear(scene, self.obj, only=add, probes=self._probes)
+            check_object_clear(scene, self.obj, only=add)
             if self.embedding is None:
                 raise InputError("this prepared scene has no embedding to update")
             up = self.embedding.update(remove=list(remove), add=add)
@@ -196,8 +194,7 @@ def prepare(scene: Scene, rmap: ReachabilityMap | None = None, margin: float = 0
     H = hand_to_link(robot, scene.hand_link, scene.hand_mount)
     check_object_in_workspace(scene, rmap.spec)
     obj = load_object(scene.object_spec)
-    probes = object_probes(obj)  # kept: obstacle updates test the object with them again
-    check_object_clear(scene, obj, robot.fixtures, probes=probes)
+    check_object_clear(scene, obj, robot.fixtures)
     # The hand's contact with the object, table and obstacles is the planner's legality test,
     # done with the real finger posture; the truth IK checks everything else (arm links
     # against the scene, self-collision, the robot's own fixtures).
@@ -210,4 +207,4 @@ def prepare(scene: Scene, rmap: ReachabilityMap | None = None, margin: float = 0
     emb = SceneEmbedding(rmap, scene.world_shapes(), margin=margin, arm=arm, sdf=sdf0)
     embed_s = time.perf_counter() - t
     return PreparedScene(scene, robot, rmap, emb.rmap, H, col, obj, embed_s,
-                         arm_rule=bool(arm_rule), embedding=emb, _probes=probes)
+                         arm_rule=bool(arm_rule), embedding=emb)

@@ -182,8 +182,8 @@ def object_probes(obj, tolerance: float = CLEAR_TOLERANCE) -> tuple[np.ndarray, 
 
 
 def check_object_clear(scene: Scene, obj, fixtures: list[Shape] | None = None,
-                       tolerance: float = CLEAR_TOLERANCE, only: list[Shape] | None = None,
-                       probes: tuple[np.ndarray, np.ndarray] | None = None) -> None:
+                       tolerance: float = CLEAR_TOLERANCE, only: list[Shape] | None = None
+                       ) -> None:
     """Refuse a scene whose object (a loaded :class:`GraspObject` of ``scene.object_spec``)
     overlaps the table, an obstacle or one of the robot's ``fixtures`` (base frame) by more
     than ``tolerance`` m; with ``only``, just those shapes of the scene (the ones an update
@@ -191,11 +191,11 @@ def check_object_clear(scene: Scene, obj, fixtures: list[Shape] | None = None,
 
     Both ways: the object's vertices and surface samples against each shape's signed
     distance, and the object's distance-grid nodes more than ``tolerance`` inside it against
-    each shape (a small obstacle inside a large object); ``probes`` are those points
-    (:func:`object_probes`) when already computed.
+    each shape (a small obstacle inside a large object); the points are
+    :func:`object_probes`, computed once per object.
     """
     T = scene.object_pose
-    surface, deep = object_probes(obj, tolerance) if probes is None else probes
+    surface, deep = object_probes(obj, tolerance)
     shapes = [(s, "the table" if s is scene.table else f"obstacle '{s.name}'")
               for s in (scene.world_shapes() if only is None else only)]
     if only is None:
