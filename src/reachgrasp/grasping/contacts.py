@@ -152,8 +152,7 @@ def sample_distances(samples, near, points, grid, bmin, tol, out_d, out_g):
                                  or grid_distance(x, y, z, lo, pitch, vals) > tol + 1e-9):
                 out_d[i] = np.inf
                 continue
-            d, gx, gy, gz = grid_distance_gradient(points[i, 0], points[i, 1], points[i, 2],
-                                                   lo, pitch, vals, grad)
+            d, gx, gy, gz = grid_distance_gradient(x, y, z, lo, pitch, vals, grad)
             out_d[i] = d
             out_g[i, 0] = gx
             out_g[i, 1] = gy
