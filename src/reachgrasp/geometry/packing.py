@@ -16,7 +16,7 @@ from reachgrasp.geometry.shapes import Shape
 from reachgrasp.transforms import invert
 
 __all__ = ["Primitive", "PackedShapes", "primitive_of", "pack_shapes", "primitive_distance",
-           "primitive_bounds", "bounding_spheres"]
+           "primitive_bounds", "primitive_reach", "bounding_spheres"]
 
 
 class Primitive(NamedTuple):
@@ -56,6 +56,22 @@ def pack_shapes(shapes: list[Shape]) -> PackedShapes:
         np.ascontiguousarray(np.array([p.params for p in prims], dtype=float).reshape(n, 3)))
 
 
+def primitive_reach(kind: np.ndarray, params: np.ndarray) -> np.ndarray:
+    """Radius ``(n,)`` (m) of a sphere about each primitive's frame origin that contains it
+    (codes ``kind (n,)`` and ``params (n, 3)`` as in :mod:`~.kernels`)."""
+    out = np.empty(len(kind))
+    for e, (k, p) in enumerate(zip(kind, params, strict=True)):
+        if k == SPHERE:
+            out[e] = p[0]
+        elif k == BOX:
+            out[e] = np.linalg.norm(p)
+        elif k == CYLINDER:
+            out[e] = np.hypot(p[0], p[1])
+        else:  # capsule
+            out[e] = p[0] + p[1]
+    return out
+
+
 def bounding_spheres(packed: PackedShapes) -> np.ndarray:
     """Spheres ``(n, 4)`` (centre in the parent frame, radius; m) that contain the packed
     primitives, radii rounded up by 1 nm: a point at distance ``D`` from a sphere's centre
@@ -63,19 +79,9 @@ def bounding_spheres(packed: PackedShapes) -> np.ndarray:
     reports it."""
     n = len(packed.kind)
     out = np.empty((n, 4))
-    for k in range(n):
-        inv, (a, b, c), kind = packed.inv[k], packed.params[k], int(packed.kind[k])
-        # the primitive's centre: the translation of its pose (the inverse of ``inv``)
-        out[k, :3] = -inv[:3, :3].T @ inv[:3, 3]
-        if kind == SPHERE:
-            r = a
-        elif kind == BOX:
-            r = np.sqrt(a * a + b * b + c * c)
-        elif kind == CYLINDER:
-            r = np.sqrt(a * a + b * b)
-        else:  # capsule
-            r = a + b
-        out[k, 3] = r * (1 + 1e-12) + 1e-9
+    # the primitives' centres: the translations of their poses (the inverses of ``inv``)
+    out[:, :3] = -np.einsum("kba,kb->ka", packed.inv[:, :3, :3], packed.inv[:, :3, 3])
+    out[:, 3] = primitive_reach(packed.kind, packed.params) * (1 + 1e-12) + 1e-9
     return out
 
 

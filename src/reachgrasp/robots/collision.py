@@ -31,8 +31,8 @@ import numba as nb
 import numpy as np
 
 from reachgrasp.geometry.covering import covering_spheres
-from reachgrasp.geometry.kernels import BOX, CYLINDER, SPHERE, local_sdf
-from reachgrasp.geometry.packing import primitive_of
+from reachgrasp.geometry.kernels import BOX, SPHERE, local_sdf
+from reachgrasp.geometry.packing import primitive_of, primitive_reach
 from reachgrasp.geometry.rigid import invert_composed
 from reachgrasp.geometry.shapes import Mesh, Shape
 from reachgrasp.robots.kinematics import chain_arrays, chain_frames, configurations
@@ -259,21 +259,6 @@ def _group_spheres(start, members, frame, centre, radius, out_frame, out_centre,
         out_radius[g] = r
 
 
-def _element_reach(kind: np.ndarray, params: np.ndarray) -> np.ndarray:
-    """Radius ``(E,)`` of a sphere about each element's frame origin containing it (m)."""
-    out = np.empty(len(kind))
-    for e, (k, p) in enumerate(zip(kind, params, strict=True)):
-        if k == SPHERE:
-            out[e] = p[0]
-        elif k == BOX:
-            out[e] = np.linalg.norm(p)
-        elif k == CYLINDER:
-            out[e] = np.hypot(p[0], p[1])
-        else:  # capsule
-            out[e] = p[0] + p[1]
-    return out
-
-
 class CollisionModel:
     """Self- and fixture-collision checker for a :class:`RobotModel`.
 
@@ -447,7 +432,7 @@ class CollisionModel:
                 idx = np.argsort(frame, kind="stable").astype(np.int64)
                 start = np.searchsorted(frame[idx], np.arange(F + 1)).astype(np.int64)
                 out += [idx, start]
-            out.append(_element_reach(self.e.kind, self.e.params))
+            out.append(primitive_reach(self.e.kind, self.e.params))
             self._eidx = tuple(out)
             self._eidx_for = self.e  # held: identity stays valid while cached
         return self._eidx
@@ -467,7 +452,7 @@ class CollisionModel:
         start = np.concatenate([[0], cut, [len(pl)]]).astype(np.int64) if len(pl) \
             else np.zeros(1, np.int64)
         G = len(start) - 1
-        reach = _element_reach(self.e.kind, self.e.params)
+        reach = primitive_reach(self.e.kind, self.e.params)
         t = np.ascontiguousarray(self.e.pose[:, :3, 3])
         e_frame = np.asarray(self.e.frame, np.int64)
         s_frame = np.asarray(self.s_frame, np.int64)
