@@ -1,7 +1,5 @@
 """``python -m reachgrasp`` entry point."""
 
-import sys
+from reachgrasp.cli import entry
 
-from reachgrasp.cli import main
-
-sys.exit(main())
+entry()

@@ -48,6 +48,7 @@ def configure() -> str | None:
     if os.environ.get("NUMBA_CACHE_DIR"):
         return None
     root = Path(__file__).resolve().parent
+    # fileio.cache_root's rule, spelled out: this module is imported first and alone
     base = Path(os.environ.get("REACHGRASP_CACHE", Path.home() / ".cache" / "reachgrasp"))
     base = base / "numba"
     copy = copy_key(root)

@@ -10,9 +10,11 @@
   one process at a time; the others wait. The kernel drops it when its holder exits, even
   after ``kill -9`` (the stale file is then simply locked again). Where ``fcntl`` is missing
   (Windows) it is a no-op.
-* :func:`read_yaml` reads a YAML input file with one-line errors.
+* :func:`read_yaml` reads a YAML input file with one-line errors (:func:`parse_yaml`
+  parses YAML text, with the C parser where there is one).
 * :func:`jsonable` turns metadata with numpy values into plain JSON (map headers, service
   answers).
+* :func:`cache_root` is the folder every cache of the package lives under.
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ import errno
 import os
 import tempfile
 import time
+import zipfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import IO, Any
@@ -36,7 +39,17 @@ except ImportError:  # pragma: no cover - not POSIX
     fcntl = None  # type: ignore[assignment]
 
 __all__ = ["check_output", "atomic_write", "file_mode", "file_lock", "LockInfo", "jsonable",
-           "read_yaml"]
+           "read_yaml", "parse_yaml", "cache_root", "DAMAGED"]
+
+#: What reading a damaged or partial cache file raises (``np.load`` of a truncated or
+#: foreign ``.npz``, a missing member, a bad header): the caches recompute on these.
+DAMAGED = (OSError, KeyError, ValueError, TypeError, EOFError, zipfile.BadZipFile)
+
+
+def cache_root() -> Path:
+    """The folder of reachgrasp's caches: ``$REACHGRASP_CACHE``, default
+    ``~/.cache/reachgrasp`` (not created here)."""
+    return Path(os.environ.get("REACHGRASP_CACHE", Path.home() / ".cache" / "reachgrasp"))
 
 
 def _reason(exc: OSError) -> str:
@@ -188,6 +201,14 @@ def jsonable(obj: Any) -> Any:
     return obj
 
 
+def parse_yaml(text: str) -> Any:
+    """``yaml.safe_load(text)``, with libyaml's C parser where PyYAML was built with it (the
+    same documents, an order of magnitude faster)."""
+    import yaml
+
+    return yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))  # noqa: S506
+
+
 def read_yaml(path: str | Path, what: str, error: type[Exception] = InputError) -> Any:
     """The parsed YAML file at ``path``; ``error`` with one line naming ``what`` (e.g.
     ``"grid file"``) when the file is missing, not UTF-8 text or not valid YAML."""
@@ -197,6 +218,6 @@ def read_yaml(path: str | Path, what: str, error: type[Exception] = InputError) 
     if not p.is_file():
         raise error(f"{what} not found: {p}")
     try:
-        return yaml.safe_load(p.read_text())
+        return parse_yaml(p.read_text())
     except (yaml.YAMLError, UnicodeDecodeError) as exc:
         raise error(f"{what} {p}: not valid YAML: {str(exc).splitlines()[0]}") from None

@@ -83,8 +83,10 @@ def test_cache_returns_the_computed_spheres(tmp_path, monkeypatch):
     again = cached_covering(mesh.vertices, mesh.faces, 6)
     for a, b in zip(first, again, strict=True):
         np.testing.assert_array_equal(a, b)
-    files[0].write_bytes(b"garbage")  # a damaged entry is recomputed, not trusted
-    np.testing.assert_allclose(cached_covering(mesh.vertices, mesh.faces, 6)[0], first[0])
+    whole = files[0].read_bytes()
+    for damaged in (b"garbage", whole[: len(whole) // 2]):  # recomputed, not trusted
+        files[0].write_bytes(damaged)
+        np.testing.assert_allclose(cached_covering(mesh.vertices, mesh.faces, 6)[0], first[0])
 
 
 def _naive_greedy(member, limit):

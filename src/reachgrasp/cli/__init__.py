@@ -9,7 +9,10 @@ disk, a file vanished) are printed as one line on stderr with exit code 2.
 from __future__ import annotations
 
 import argparse
+import atexit
+import contextlib
 import importlib
+import os
 import re
 import sys
 
@@ -71,9 +74,25 @@ def main(argv: list[str] | None = None) -> int:
         return 130
 
 
+def entry() -> None:
+    """The ``reachgrasp`` console script: :func:`main`, then a prompt exit.
+
+    Once a compiled kernel has run, the interpreter's own teardown of numba's and LLVM's
+    objects takes a fifth of a second of pure CPU at exit. Every output is written (and
+    fsynced) by then, so after flushing stdout and stderr and running the ``atexit``
+    handlers (logging, multiprocessing pools) the process ends with ``os._exit``.
+    """
+    code = main()
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(Exception):
+            stream.flush()
+    atexit._run_exitfuncs()  # noqa: SLF001 (CPython's own shutdown hook runner)
+    os._exit(code)
+
+
 def _one_line(text: str) -> str:
     return " ".join(text.split()) or "unknown error"
 
 
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    entry()

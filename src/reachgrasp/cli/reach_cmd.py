@@ -155,8 +155,10 @@ def _load_hand(path):
     else:
         import yaml
 
+        from reachgrasp.fileio import parse_yaml
+
         try:
-            d = yaml.safe_load(p.read_text())
+            d = parse_yaml(p.read_text())
         except (yaml.YAMLError, UnicodeDecodeError) as exc:
             raise InputError(f"cannot parse {p}: {str(exc).splitlines()[0]}") from None
         if not isinstance(d, dict) or "centers" not in d or "radii" not in d:

@@ -228,12 +228,13 @@ def cached_covering(vertices: np.ndarray, faces: np.ndarray, n_spheres: int = 16
     import hashlib
     import os
     import tempfile
-    from pathlib import Path
 
     V = np.ascontiguousarray(vertices, dtype=np.float64)
     F = np.ascontiguousarray(faces, dtype=np.int64)
     h = hashlib.sha256(V.tobytes() + F.tobytes() + f"|{n_spheres}|{MESH_COVERING_VERSION}".encode())
-    d = Path(os.environ.get("REACHGRASP_CACHE", Path.home() / ".cache" / "reachgrasp"))
+    from reachgrasp.fileio import DAMAGED, cache_root
+
+    d = cache_root()
     path = d / "coverings" / f"{h.hexdigest()[:32]}.npz"
     keys = ("centres", "radii", "box_poses", "box_halves")
     try:
@@ -241,7 +242,7 @@ def cached_covering(vertices: np.ndarray, faces: np.ndarray, n_spheres: int = 16
             if int(z["version"]) == MESH_COVERING_VERSION:
                 c, r, bp, bh = (np.array(z[k]) for k in keys)
                 return c, r, bp, bh
-    except (OSError, KeyError, ValueError):
+    except DAMAGED:
         pass
     C, R, (BP, BH) = mesh_covering_spheres(V, F, n_spheres, with_boxes=True)
     try:

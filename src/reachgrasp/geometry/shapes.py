@@ -16,8 +16,10 @@ Shapes are also read from plain mappings (YAML/TOML), e.g.::
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -167,6 +169,9 @@ class Mesh(Shape):
     _mesh: object = field(default=None, repr=False)
     _grid: tuple | None = field(default=None, repr=False)
     _cover: dict = field(default_factory=dict, repr=False)
+    _arrays: tuple | None = field(default=None, repr=False)  # (vertices, faces, bounds)
+    _obb: tuple | None = field(default=None, repr=False)  # (half extents, 4x4 pose)
+    _make: Callable[[], Any] | None = field(default=None, repr=False)
 
     @classmethod
     def from_trimesh(cls, mesh, pose=None, name="", resolution=0.01) -> Mesh:
@@ -175,8 +180,24 @@ class Mesh(Shape):
         m._mesh = mesh
         return m
 
+    @classmethod
+    def from_arrays(cls, vertices: np.ndarray, faces: np.ndarray, *, pose=None, name="",
+                    bounds: np.ndarray, obb: tuple[np.ndarray, np.ndarray],
+                    mesh: Callable[[], Any], resolution: float = 0.01) -> Mesh:
+        """A mesh known by its arrays (shape frame, m): ``bounds (2, 3)``, the oriented
+        bounding box ``obb`` (half extents, 4x4 pose) and ``mesh()``, which gives the
+        trimesh when something needs it (the collision kernels do not)."""
+        m = cls(pose=_identity() if pose is None else np.asarray(pose, float), name=name,
+                resolution=resolution)
+        m._arrays = (vertices, faces, np.asarray(bounds, dtype=float))
+        m._obb = (np.asarray(obb[0], dtype=float), np.asarray(obb[1], dtype=float))
+        m._make = mesh
+        return m
+
     @property
     def mesh(self):
+        if self._mesh is None and self._make is not None:
+            self._mesh = self._make()
         if self._mesh is None:
             mesh = read_mesh(self.path, self.scale, "mesh")
             if not mesh.is_watertight:
@@ -192,12 +213,14 @@ class Mesh(Shape):
         return self._mesh
 
     def _local_corners(self):
-        lo, hi = self.mesh.bounds
+        lo, hi = self.mesh.bounds if self._arrays is None else self._arrays[2]
         c, h = 0.5 * (lo + hi), 0.5 * (hi - lo)
         return _box_corners(h) + c
 
     def primitive(self):
         """The mesh's oriented bounding box (the one rule for meshes in the kernels)."""
+        if self._obb is not None:
+            return BOX, self._obb[0].copy(), self._obb[1].copy()
         obb = self.mesh.bounding_box_oriented
         return (BOX, 0.5 * np.asarray(obb.primitive.extents, dtype=float),
                 np.asarray(obb.primitive.transform, dtype=float))
@@ -210,8 +233,9 @@ class Mesh(Shape):
         if n_spheres not in self._cover:
             from reachgrasp.geometry.mesh_covering import cached_covering
 
-            m = self.mesh
-            self._cover[n_spheres] = cached_covering(m.vertices, m.faces, n_spheres)
+            V, F = (self.mesh.vertices, self.mesh.faces) if self._arrays is None \
+                else self._arrays[:2]
+            self._cover[n_spheres] = cached_covering(V, F, n_spheres)
         return tuple(a.copy() for a in self._cover[n_spheres])
 
     def _build_grid(self):
@@ -327,11 +351,13 @@ def load_shapes(path: str | Path) -> list[Shape]:
     """Read a YAML file holding a list of shapes (or ``{obstacles: [...]}``)."""
     import yaml
 
+    from reachgrasp.fileio import parse_yaml
+
     p = Path(path)
     if not p.is_file():
         raise InputError(f"obstacle file not found: {p}")
     try:
-        data = yaml.safe_load(p.read_text())
+        data = parse_yaml(p.read_text())
     except (yaml.YAMLError, UnicodeDecodeError) as exc:
         raise InputError(f"cannot parse {p}: {str(exc).splitlines()[0]}") from None
     if isinstance(data, dict):

@@ -202,6 +202,8 @@ def load_hand(name_or_path: str | Path) -> Hand:
     """Load a hand by shipped name (``barrett``, ``fetch_gripper``, ...) or YAML path."""
     import yaml
 
+    from reachgrasp.fileio import parse_yaml
+
     p = Path(name_or_path)
     if not p.suffix:
         p = HANDS_DIR / f"{name_or_path}.yaml"
@@ -209,7 +211,7 @@ def load_hand(name_or_path: str | Path) -> Hand:
         raise ModelError(f"unknown hand '{name_or_path}' "
                          f"(available: {', '.join(available_hands())})")
     try:
-        data = yaml.safe_load(p.read_text())
+        data = parse_yaml(p.read_text())
     except (yaml.YAMLError, UnicodeDecodeError) as exc:
         raise ModelError(f"cannot parse hand file {p}: {str(exc).splitlines()[0]}") from None
     try:

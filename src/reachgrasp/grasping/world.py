@@ -65,7 +65,7 @@ class CollisionWorld:
 
 def table_plane(obj: GraspObject, height: float | None = None, size: float = 2.0) -> Box:
     """A table top (thick box) whose upper face is at ``height`` (default: object's lowest z)."""
-    z = float(obj.mesh.bounds[0, 2]) if height is None else float(height)
+    z = float(obj.bounds[0, 2]) if height is None else float(height)
     T = np.eye(4)
     T[:3, 3] = [obj.center_of_mass[0], obj.center_of_mass[1], z - 0.05]
     return Box(pose=T, name="table", size=np.array([size, size, 0.1]))

@@ -193,7 +193,7 @@ def _checkers(base: Checker, surf: HandSurface, cfg: MotionConfig) -> Checkers:
 
 
 def _object_shape(ps: PreparedScene) -> Mesh:
-    return Mesh.from_trimesh(ps.obj.mesh, pose=ps.scene.object_pose, name=OBJECT)
+    return ps.obj.shape(ps.scene.object_pose, OBJECT)
 
 
 def motion_scene(ps: PreparedScene, config: MotionConfig | None = None,

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from reachgrasp.errors import MeshError
-from reachgrasp.fileio import atomic_write
+from reachgrasp.fileio import DAMAGED, atomic_write
 from reachgrasp.physics.params import DecompositionParams
 
 __all__ = ["ConvexParts", "convex_parts", "mesh_key"]
@@ -129,7 +129,7 @@ def _load(path: Path, key: str) -> ConvexParts | None:
             verts = tuple(np.asarray(z[f"v{i}"], float) for i in range(n))
             faces = tuple(np.asarray(z[f"f{i}"], np.int64) for i in range(n))
             return ConvexParts(verts, faces, str(z["method"]), float(z["fill"]), key)
-    except (OSError, KeyError, ValueError):
+    except DAMAGED:
         return None  # unreadable or partial: recompute
 
 

@@ -290,11 +290,13 @@ def load_params(path: str | Path | None = None, **overrides) -> PhysicsParams:
     (top-level keys, e.g. ``timestep=0.001`` or ``protocol={"hold_s": 1.0}``)."""
     import yaml
 
+    from reachgrasp.fileio import parse_yaml
+
     def read(p: Path) -> dict:
         if not p.is_file():
             raise InputError(f"physics parameter file not found: {p}")
         try:
-            data = yaml.safe_load(p.read_text()) or {}
+            data = parse_yaml(p.read_text()) or {}
         except yaml.YAMLError as exc:
             raise InputError(f"cannot parse {p}: {str(exc).splitlines()[0]}") from None
         if not isinstance(data, dict):

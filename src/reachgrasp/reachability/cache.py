@@ -17,13 +17,12 @@ missing map at once build it once: the first holds a lock
 
 from __future__ import annotations
 
-import os
 import shutil
 import sys
 from pathlib import Path
 
 from reachgrasp.errors import FileFormatError, InputError
-from reachgrasp.fileio import file_lock
+from reachgrasp.fileio import cache_root, file_lock
 from reachgrasp.reachability.build import (
     BUILD_IK_SETTINGS,
     build_key,
@@ -40,7 +39,7 @@ __all__ = ["cache_dir", "cached_map", "cached_map_path", "map_path"]
 
 
 def cache_dir() -> Path:
-    d = Path(os.environ.get("REACHGRASP_CACHE", Path.home() / ".cache" / "reachgrasp"))
+    d = cache_root()
     try:
         d.mkdir(parents=True, exist_ok=True)
     except OSError as exc:

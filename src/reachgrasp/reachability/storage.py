@@ -1,8 +1,9 @@
 """Reachability maps in memory and on disk (the ``.reach`` file format).
 
 File format "reachgrasp-reachability", ``format_version`` 2 (version 1 files, which have no
-``joint_alternatives``, are still read): a ZIP container (readable by any zip tool; members
-stored with deflate) holding
+``joint_alternatives``, are still read): a ZIP container (readable by any zip tool; a member is
+stored with deflate where that makes it at least a quarter smaller, uncompressed otherwise:
+the joint values barely compress, and inflating them was most of a load) holding
 
 * ``header.json`` -- UTF-8 JSON object::
 
@@ -36,6 +37,7 @@ import hashlib
 import io
 import json
 import zipfile
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -193,8 +195,14 @@ def save(rmap: ReachabilityMap, path: str | Path) -> Path:
         with zipfile.ZipFile(fh, "w", compression=zipfile.ZIP_DEFLATED, compresslevel=1) as zf:
             zf.writestr(_HEADER, json.dumps(header, indent=1, allow_nan=False))
             for name, b in blobs.items():
-                zf.writestr(f"{name}.npy", b)
+                zf.writestr(f"{name}.npy", b, compress_type=_compression(b))
     return path
+
+
+def _compression(b: bytes) -> int:
+    """Deflate for a member that shrinks by a quarter or more, else stored as it is."""
+    return zipfile.ZIP_DEFLATED if len(zlib.compress(b, 1)) <= 0.75 * len(b) \
+        else zipfile.ZIP_STORED
 
 
 def read_header(path: str | Path) -> dict:

@@ -1,6 +1,6 @@
 """Robot model: a kinematic chain from a base frame to a tip frame, read from URDF.
 
-The URDF is parsed with yourdfpy. Between ``base`` and ``tip`` the movable joints
+The URDF is read by :mod:`reachgrasp.robots.urdf`. Between ``base`` and ``tip`` the movable joints
 (revolute, continuous, prismatic; mimic joints follow their master) become the chain's
 variables; every other joint is held at its default value, so every link of the robot is
 rigidly attached to one *frame* of the chain (frame 0 is the base, frame k the child of the
@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import hashlib
 import logging
-import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -25,6 +24,7 @@ import numpy as np
 from reachgrasp.errors import MeshError, ModelError
 from reachgrasp.geometry.mesh_io import check_size, read_mesh
 from reachgrasp.geometry.shapes import Box, Cylinder, Mesh, Shape, Sphere
+from reachgrasp.robots.urdf import parse_urdf
 from reachgrasp.robots.urdf_checks import check_primitive, check_tree
 
 __all__ = ["JointInfo", "LinkGeometry", "RobotModel", "JOINT_REVOLUTE", "JOINT_PRISMATIC"]
@@ -96,26 +96,12 @@ class RobotModel:
                  defaults: dict[str, float] | None = None,
                  disabled_pairs: set[frozenset[str]] | None = None,
                  srdf_text: str | None = None) -> None:
-        import yourdfpy
-        from lxml import etree
-
         self.name = name
         self.base = base
         self.tip = tip
         self.urdf_text = urdf_text
         self.urdf_dir = urdf_dir
-        try:
-            xml_root = etree.fromstring(urdf_text.encode())
-        except etree.XMLSyntaxError as exc:
-            raise ModelError(f"malformed URDF XML: {exc}") from None
-        if xml_root.tag != "robot":
-            raise ModelError(f"not a URDF: root element is <{xml_root.tag}>, expected <robot>")
-        try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")
-                robot = yourdfpy.URDF._parse_robot(xml_element=xml_root)
-        except Exception as exc:  # yourdfpy raises assorted errors on bad content
-            raise ModelError(f"invalid URDF content: {exc}") from None
+        robot = parse_urdf(urdf_text)
         self._robot = robot
         self.urdf_joint_names = [j.name for j in robot.joints]  # every joint of the URDF
         links = {lk.name: lk for lk in robot.links}
@@ -136,12 +122,12 @@ class RobotModel:
         path = []
         cur = tip
         while cur != base:
-            j = child_joint.get(cur)
-            if j is None:
+            up = child_joint.get(cur)
+            if up is None:
                 raise ModelError(f"links '{base}' and '{tip}' are not connected "
                                  f"('{tip}' is not below '{base}')")
-            path.append(j)
-            cur = j.parent
+            path.append(up)
+            cur = up.parent
         path.reverse()
 
         defaults = dict(defaults or {})
@@ -179,10 +165,12 @@ class RobotModel:
                 var.append(var_of[j.name])
                 mult.append(1.0)
                 offs.append(0.0)
-            else:  # mimic of a chain joint
-                var.append(var_of[j.mimic.joint])
-                mult.append(float(j.mimic.multiplier if j.mimic.multiplier is not None else 1))
-                offs.append(float(j.mimic.offset if j.mimic.offset is not None else 0))
+            else:  # mimic of a chain joint (not independent, so it has a mimic)
+                mimic = j.mimic
+                assert mimic is not None
+                var.append(var_of[mimic.joint])
+                mult.append(float(mimic.multiplier))
+                offs.append(float(mimic.offset))
             frame_links.append(j.child)
         self.origins = np.array(origins)
         self.axes = np.array(axes)
@@ -246,9 +234,7 @@ class RobotModel:
         """Value of a joint held fixed (not a chain variable), mimic honoured."""
         if j.mimic is not None and j.mimic.joint in joints:
             master = self._joint_value(joints[j.mimic.joint], joints)
-            m = j.mimic.multiplier if j.mimic.multiplier is not None else 1.0
-            o = j.mimic.offset if j.mimic.offset is not None else 0.0
-            return m * master + o
+            return j.mimic.multiplier * master + j.mimic.offset
         v = float(self.defaults.get(j.name, 0.0))
         if j.type in ("revolute", "prismatic") and j.limit is not None \
                 and j.limit.lower is not None and j.limit.upper is not None:
@@ -304,18 +290,18 @@ class RobotModel:
         if not np.all(np.isfinite(T)):
             raise ModelError(f"link '{link}': collision origin is not finite")
         if g.box is not None:
-            size = np.asarray(g.box.size, float)
+            size = np.asarray(g.box, float)
             if size.shape != (3,):
                 raise ModelError(f"link '{link}': box collision size needs 3 numbers")
             check_primitive(link, "box", size)
             return Box(pose=T, name=link, size=size)
         if g.cylinder is not None:
-            check_primitive(link, "cylinder", [g.cylinder.radius, g.cylinder.length])
-            return Cylinder(pose=T, name=link, radius=float(g.cylinder.radius),
-                            length=float(g.cylinder.length))
+            radius, length = g.cylinder
+            check_primitive(link, "cylinder", [radius, length])
+            return Cylinder(pose=T, name=link, radius=float(radius), length=float(length))
         if g.sphere is not None:
-            check_primitive(link, "sphere", [g.sphere.radius])
-            return Sphere(pose=T, name=link, radius=float(g.sphere.radius))
+            check_primitive(link, "sphere", [g.sphere])
+            return Sphere(pose=T, name=link, radius=float(g.sphere))
         if g.mesh is not None:
             mp = _resolve_mesh(g.mesh.filename, self.urdf_dir)
             scale = 1.0 if g.mesh.scale is None else g.mesh.scale

@@ -11,11 +11,11 @@ direction. Poses in the base frame, metres.
 from __future__ import annotations
 
 import hashlib
-import os
 from pathlib import Path
 
 import numpy as np
 
+from reachgrasp.fileio import DAMAGED, cache_root
 from reachgrasp.robots.kinematics import forward_kinematics, jacobian
 from reachgrasp.robots.model import RobotModel
 
@@ -81,7 +81,7 @@ _DISK_VERSION = 1
 
 def _disk_path(key: tuple) -> Path:
     """``$REACHGRASP_CACHE`` (default ``~/.cache/reachgrasp``) ``/prefilter/<key>.npz``."""
-    base = Path(os.environ.get("REACHGRASP_CACHE", Path.home() / ".cache" / "reachgrasp"))
+    base = cache_root()
     h = hashlib.sha1(repr((_DISK_VERSION,) + key).encode()).hexdigest()[:20]
     return base / "prefilter" / f"{h}.npz"
 
@@ -94,7 +94,7 @@ def _read_disk(key: tuple) -> tuple | None:
             dws = ((z["axis"], (z["dlo"], float(z["dv"]), z["dmask"])) if "axis" in z.files
                    else None)
             return ws, dws
-    except (OSError, KeyError, ValueError):
+    except DAMAGED:
         return None
 
 

@@ -1,4 +1,5 @@
-"""Checks of a parsed URDF (a yourdfpy robot) before a :class:`RobotModel` is built from it.
+"""Checks of a parsed URDF (a :class:`~reachgrasp.robots.urdf.UrdfRobot`) before a
+:class:`RobotModel` is built from it.
 
 URDF describes a tree: unique link and joint names, one parent joint per link, no cycles,
 joints of the six URDF types with finite origins and, where they move, a non-zero finite

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from reachgrasp.errors import FileFormatError, InputError
-from reachgrasp.geometry.shapes import Mesh, Shape
+from reachgrasp.geometry.shapes import Shape
 from reachgrasp.grasping.hands import Hand
 from reachgrasp.grasping.objects import GraspObject, load_object
 from reachgrasp.reachability.embedding import EmbeddingUpdate, SceneEmbedding
@@ -167,7 +167,7 @@ def _scene_checker(robot: Robot, scene: Scene, obj: GraspObject) -> CollisionMod
     """The full-scene checker: the robot with its fixtures, the table, obstacles and object;
     the hand's links (last chain frame) are not checked against the scene shapes."""
     shapes = scene.world_shapes()
-    obj_shape = Mesh.from_trimesh(obj.mesh, pose=scene.object_pose, name="object")
+    obj_shape = obj.shape(scene.object_pose, "object")
     last = robot.model.n_frames - 1
     names = ["object"] + [s.name for s in shapes]
     ignore = {frozenset((g.link, f"fixture:{n}")) for g in robot.model.link_geometry

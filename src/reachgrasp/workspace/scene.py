@@ -169,10 +169,7 @@ def object_probes(obj, tolerance: float = CLEAR_TOLERANCE) -> tuple[np.ndarray, 
     cache = obj.__dict__.setdefault("_probe_cache", {})
     key = float(tolerance)
     if key not in cache:
-        import trimesh
-
-        surface = np.vstack([np.asarray(obj.mesh.vertices, float),
-                             trimesh.sample.sample_surface(obj.mesh, 2000, seed=0)[0]])
+        surface = np.vstack([np.asarray(obj.vertices, float), obj.surface_samples])
         g = obj.distance_grid
         deep = g.lo + g.pitch * np.argwhere(g.values < -tolerance)
         for a in (surface, deep):
@@ -217,6 +214,8 @@ def load_scene(name_or_path: str) -> Scene:
     """Load a scene file, or a bundled scene by name (``fetch/crowded``)."""
     import yaml
 
+    from reachgrasp.fileio import parse_yaml
+
     p = Path(name_or_path)
     if not p.is_file():
         bundled = bundled_scenes()
@@ -226,7 +225,7 @@ def load_scene(name_or_path: str) -> Scene:
             raise InputError(f"scene '{name_or_path}' is neither a file nor a bundled scene "
                              "(see 'reachgrasp scenes')")
     try:
-        data = yaml.safe_load(p.read_text())
+        data = parse_yaml(p.read_text())
     except (yaml.YAMLError, UnicodeDecodeError) as exc:
         raise InputError(f"cannot parse scene {p}: {str(exc).splitlines()[0]}") from None
     default = f"{p.parent.name}/{p.stem}"
