@@ -381,9 +381,9 @@ class ArmChecker:
         R = centres.shape[0]
         flat = centres.reshape(-1, 3) if R else np.zeros((1, 3), np.float32)
         # column by column: numpy reduces an (N, 3) array over axis 0 about 20x slower
-        lo = np.array([flat[:, a].min() for a in range(3)], dtype=np.float32)
+        lo32 = np.array([flat[:, a].min() for a in range(3)], dtype=np.float32)
         hi = np.array([flat[:, a].max() for a in range(3)], dtype=np.float32)
-        lo = lo.astype(np.float64) - cell
+        lo = lo32.astype(np.float64) - cell
         dims = np.maximum(np.ceil((hi - lo) / cell).astype(np.int64) + 2, 1)
         V = int(np.prod(dims))
         order = np.empty((self.n_links, R), dtype=np.int64)
