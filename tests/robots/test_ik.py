@@ -96,6 +96,49 @@ def test_prechecks_never_reject_a_collision_free_pose(fetch, staubli):
         assert (res.attempts >= 1).all()
 
 
+def _tip_checks(model, col):
+    from reachgrasp.robots.ik_kernels import TipChecks
+    from reachgrasp.transforms import invert
+
+    ts_s, ts_e, rs_s, rs_e, e_inv = col.tip_static_pairs()
+    return TipChecks(np.ascontiguousarray(invert(model.tip_offset)), e_inv, ts_s, ts_e, rs_s,
+                     rs_e)
+
+
+def test_tip_precheck_is_never_stronger_than_the_full_check(panda, fetch):
+    """Whenever the tip-static precheck rejects a tip pose, the configuration reaching it
+    collides: on the Panda's meshes too, whose link pairs need a hit in both directions
+    (about 1 in 1,500 random Panda configurations had a one-way hit of the hand on its
+    base link). And the precheck's culled kernel finds every clear hit of a brute force over
+    its pairs."""
+    from reachgrasp.geometry.kernels import local_sdf
+    from reachgrasp.geometry.shapes import Box
+    from reachgrasp.robots.ik_kernels import _tip_static_collides
+
+    block = Box(size=np.array([0.3, 0.3, 0.3]), name="block",
+                pose=pose_from_xyz_rpy(np.array([0.45, 0.0, 0.15]), np.zeros(3)))
+    for model, col in ((panda[0], panda[1].with_fixtures([block])),
+                       (fetch.model, fetch.collision)):
+        tip, arrays = _tip_checks(model, col), col.arrays()
+        Q = model.random_configurations(30000, np.random.default_rng(0))
+        hits = col.in_collision(Q)
+        Ft = forward_kinematics(model, Q) @ tip.tip_inv  # last chain frame
+        rejected = np.array([_tip_static_collides(np.ascontiguousarray(F), arrays, tip)
+                             for F in Ft])
+        assert rejected.any()  # the test reaches the precheck
+        assert not np.any(rejected & ~hits)
+        for n in range(300):
+            brute = False
+            for ps, pe, on_last in ((tip.fwd_s, tip.fwd_e, True), (tip.rev_s, tip.rev_e, False)):
+                for i, e in zip(ps, pe, strict=True):
+                    c = np.append(col.s_centre[i], 1.0)
+                    p = (Ft[n] @ c) if on_last else (np.linalg.inv(Ft[n]) @ c)
+                    loc = tip.e_inv[e] @ p
+                    brute |= local_sdf(int(col.e.kind[e]), col.e.params[e], loc[0], loc[1],
+                                       loc[2]) < col.s_radius[i] - 1e-9
+            assert rejected[n] or not brute
+
+
 def test_collision_is_enforced(staubli):
     """A pose inside the table is kinematically reachable but never returned."""
     T = pose_from_xyz_rpy(np.array([[0.5, 0.0, -0.02]]), np.array([[0.0, np.pi, 0.0]]))

@@ -580,12 +580,14 @@ class CollisionModel:
         reject a target before solving. Returns ``(sphere idx, element idx)`` for spheres on
         the last frame against base-frame elements, the same for base-frame spheres against
         elements on the last frame, and the inverse of every element's pose in its own frame
-        ``(E, 4, 4)``.
+        ``(E, 4, 4)``. Link pairs checked both ways (a mesh link) are left out: one
+        direction's hit alone does not make them collide, so :func:`collides` decides them.
         """
         last = self.model.n_frames - 1
         sf, ef = self.s_frame[self.pair_s], self.e.frame[self.pair_e]
-        fwd = (sf == last) & (ef == 0)
-        rev = (sf == 0) & (ef == last)
+        one_way = ~np.isin(self.pair_link, self.conf_link)
+        fwd = (sf == last) & (ef == 0) & one_way
+        rev = (sf == 0) & (ef == last) & one_way
         from reachgrasp.transforms import invert
 
         inv = invert(self.e.pose) if len(self.e.pose) else np.zeros((0, 4, 4))

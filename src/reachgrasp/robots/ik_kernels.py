@@ -148,29 +148,49 @@ class IKWork(NamedTuple):
 def _tip_static_collides(Ft, col, tip):
     """Spheres carried by the last chain frame (pose ``Ft``) against base-frame elements,
     and base-frame spheres against elements carried by the last frame (``col`` the
-    :class:`CollisionArrays`, ``tip`` the :class:`TipChecks`)."""
+    :class:`CollisionArrays`, ``tip`` the :class:`TipChecks`). A sphere is placed once per
+    run of its pairs, and an element whose bounding sphere (origin, ``col.e_reach``) it
+    cannot reach is passed over before the exact distance."""
     s_centre, s_radius, e_kind, e_params = col.s_centre, col.s_radius, col.e_kind, col.e_params
-    e_inv = tip.e_inv
+    e_pose, e_reach, e_inv = col.e_pose, col.e_reach, tip.e_inv
+    last = -1
+    x = y = z = 0.0
     for k in range(tip.rev_s.shape[0]):
         i, e = tip.rev_s[k], tip.rev_e[k]
-        c = s_centre[i]
-        d0, d1, d2 = c[0] - Ft[0, 3], c[1] - Ft[1, 3], c[2] - Ft[2, 3]
-        # centre in the last frame, then in the element's frame
-        if posed_sdf(e_kind[e], e_inv[e], e_params[e],
-                     Ft[0, 0] * d0 + Ft[1, 0] * d1 + Ft[2, 0] * d2,
-                     Ft[0, 1] * d0 + Ft[1, 1] * d1 + Ft[2, 1] * d2,
-                     Ft[0, 2] * d0 + Ft[1, 2] * d1 + Ft[2, 2] * d2) < s_radius[i]:
+        if i != last:  # centre in the last frame
+            c = s_centre[i]
+            d0, d1, d2 = c[0] - Ft[0, 3], c[1] - Ft[1, 3], c[2] - Ft[2, 3]
+            x = Ft[0, 0] * d0 + Ft[1, 0] * d1 + Ft[2, 0] * d2
+            y = Ft[0, 1] * d0 + Ft[1, 1] * d1 + Ft[2, 1] * d2
+            z = Ft[0, 2] * d0 + Ft[1, 2] * d1 + Ft[2, 2] * d2
+            last = i
+        if _beyond(x, y, z, e_pose[e], s_radius[i] + e_reach[e]):
+            continue
+        if posed_sdf(e_kind[e], e_inv[e], e_params[e], x, y, z) < s_radius[i]:
             return True
+    last = -1
     for k in range(tip.fwd_s.shape[0]):
         i, e = tip.fwd_s[k], tip.fwd_e[k]
-        c = s_centre[i]
-        if posed_sdf(e_kind[e], e_inv[e], e_params[e],
-                     Ft[0, 0] * c[0] + Ft[0, 1] * c[1] + Ft[0, 2] * c[2] + Ft[0, 3],
-                     Ft[1, 0] * c[0] + Ft[1, 1] * c[1] + Ft[1, 2] * c[2] + Ft[1, 3],
-                     Ft[2, 0] * c[0] + Ft[2, 1] * c[1] + Ft[2, 2] * c[2] + Ft[2, 3]) \
-                < s_radius[i]:
+        if i != last:  # centre in the base frame
+            c = s_centre[i]
+            x = Ft[0, 0] * c[0] + Ft[0, 1] * c[1] + Ft[0, 2] * c[2] + Ft[0, 3]
+            y = Ft[1, 0] * c[0] + Ft[1, 1] * c[1] + Ft[1, 2] * c[2] + Ft[1, 3]
+            z = Ft[2, 0] * c[0] + Ft[2, 1] * c[1] + Ft[2, 2] * c[2] + Ft[2, 3]
+            last = i
+        if _beyond(x, y, z, e_pose[e], s_radius[i] + e_reach[e]):
+            continue
+        if posed_sdf(e_kind[e], e_inv[e], e_params[e], x, y, z) < s_radius[i]:
             return True
     return False
+
+
+@nb.njit(cache=True, inline="always")
+def _beyond(x, y, z, P, reach):
+    """The point is ``reach`` (m, plus 1e-9 for rounding) or more from the origin of pose
+    ``P`` (4x4): no part of a shape within ``reach`` of that origin can be closer."""
+    dx, dy, dz = x - P[0, 3], y - P[1, 3], z - P[2, 3]
+    lim = reach + 1e-9
+    return dx * dx + dy * dy + dz * dz >= lim * lim
 
 
 @nb.njit(cache=True, inline="always")
