@@ -108,9 +108,8 @@ def _tip_checks(model, col):
 def test_tip_precheck_is_never_stronger_than_the_full_check(panda, fetch):
     """Whenever the tip-static precheck rejects a tip pose, the configuration reaching it
     collides: on the Panda's meshes too, whose link pairs need a hit in both directions
-    (about 1 in 1,500 random Panda configurations had a one-way hit of the hand on its
-    base link). And the precheck's culled kernel finds every clear hit of a brute force over
-    its pairs."""
+    (random configurations include one-way hits of the hand on the base link). And the
+    precheck's culled kernel finds every clear hit of a brute force over its pairs."""
     from reachgrasp.geometry.kernels import local_sdf
     from reachgrasp.geometry.shapes import Box
     from reachgrasp.robots.ik_kernels import _tip_static_collides

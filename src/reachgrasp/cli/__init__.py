@@ -78,9 +78,10 @@ def entry() -> None:
     """The ``reachgrasp`` console script: :func:`main`, then a prompt exit.
 
     Once a compiled kernel has run, the interpreter's own teardown of numba's and LLVM's
-    objects takes a fifth of a second of pure CPU at exit. Every output is written (and
-    fsynced) by then, so after flushing stdout and stderr and running the ``atexit``
-    handlers (logging, multiprocessing pools) the process ends with ``os._exit``.
+    objects is a slow, pure-CPU part of a short command (README, measured section). Every
+    output is written (and fsynced) by then, so after flushing stdout and stderr and
+    running the ``atexit`` handlers (logging, multiprocessing pools) the process ends with
+    ``os._exit``.
     """
     code = main()
     for stream in (sys.stdout, sys.stderr):

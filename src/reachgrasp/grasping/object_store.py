@@ -1,8 +1,8 @@
 """Loaded objects kept on disk, so that a later process skips the mesh work and trimesh.
 
 A :class:`~reachgrasp.grasping.objects.GraspObject` takes a mesh (built, read or repaired
-with trimesh) and its signed-distance grid; a YCB mesh takes a second or more, and trimesh's
-import alone about half a second. The store keeps the finished object's arrays (the
+with trimesh) and its signed-distance grid, both slow next to a warm plan, and so is
+trimesh's own import. The store keeps the finished object's arrays (the
 surface planned on, the grid, centre of mass and radius, and the derived data a scene needs
 from the mesh: bounds, the clearance check's surface samples, the oriented bounding box) in
 ``$REACHGRASP_CACHE/objects/<key>.npz`` (default ``~/.cache/reachgrasp``). The key hashes:

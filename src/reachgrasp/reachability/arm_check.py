@@ -380,7 +380,7 @@ class ArmChecker:
         :meth:`grid_candidates`."""
         R = centres.shape[0]
         flat = centres.reshape(-1, 3) if R else np.zeros((1, 3), np.float32)
-        # column by column: numpy reduces an (N, 3) array over axis 0 about 20x slower
+        # column by column: numpy's reduction of an (N, 3) array over axis 0 is far slower
         lo32 = np.array([flat[:, a].min() for a in range(3)], dtype=np.float32)
         hi = np.array([flat[:, a].max() for a in range(3)], dtype=np.float32)
         lo = lo32.astype(np.float64) - cell
