@@ -53,3 +53,35 @@ def test_an_older_copys_map_is_taken_over_only_with_the_same_build_key(
     # the same model with another fixture: the old file's build key does not match
     with pytest.raises(_Built):
         cached_map(_with_fixture(fetch), "test-coarse", progress=False)
+
+
+def _deflate_all(src, dst):
+    """``src`` rewritten as the writers before the stored layout did: every member deflated."""
+    import zipfile
+
+    with zipfile.ZipFile(src) as zin, zipfile.ZipFile(dst, "w", zipfile.ZIP_DEFLATED,
+                                                      compresslevel=1) as zout:
+        for info in zin.infolist():
+            zout.writestr(info.filename, zin.read(info.filename))
+
+
+def test_a_cached_map_of_the_older_layout_is_written_again_once(fetch, coarse_reach, tmp_path,
+                                                                monkeypatch):
+    from reachgrasp.reachability.storage import packed_as_written
+
+    monkeypatch.setenv("REACHGRASP_CACHE", str(tmp_path))
+    monkeypatch.setattr(cache, "build_map", _no_build)
+    assert packed_as_written(coarse_reach)
+    path = map_path(fetch, "test-coarse")
+    _deflate_all(coarse_reach, path)
+    assert not packed_as_written(path)
+    got = cached_map(fetch, "test-coarse", progress=False)
+    assert packed_as_written(path)  # the joint values are stored as they are now
+    ref = load(coarse_reach)
+    again = load(path)
+    for name in ("reachable", "joint_indices", "joint_values", "joint_alternatives", "sdf"):
+        a, b, c = getattr(got, name), getattr(ref, name), getattr(again, name)
+        assert a.tobytes() == b.tobytes() == c.tobytes(), name
+    mtime = path.stat().st_mtime_ns
+    cached_map(fetch, "test-coarse", progress=False)
+    assert path.stat().st_mtime_ns == mtime  # once only

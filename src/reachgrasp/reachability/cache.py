@@ -32,7 +32,7 @@ from reachgrasp.reachability.build import (
 from reachgrasp.reachability.grid import GridSpec
 from reachgrasp.reachability.grid_default import robot_grid
 from reachgrasp.reachability.grid_file import grid_key
-from reachgrasp.reachability.storage import ReachabilityMap, load, save
+from reachgrasp.reachability.storage import ReachabilityMap, load, packed_as_written, save
 from reachgrasp.robots.registry import Robot
 
 __all__ = ["cache_dir", "cached_map", "cached_map_path", "map_path"]
@@ -86,9 +86,15 @@ def cached_map(robot: str | Robot, grid: str | dict | GridSpec | None = None,
 
     if path.exists():
         try:
-            return cached(path)
+            rmap = cached(path)
         except FileFormatError as exc:  # damaged: built again below, under the lock
             print(f"reachgrasp: rebuilding the damaged cached map ({exc})", file=sys.stderr)
+        else:
+            if not packed_as_written(path):  # an older layout: written again, once
+                with file_lock(path):
+                    if not packed_as_written(path):
+                        save(rmap, path)
+            return rmap
 
     def waiting() -> None:
         print(f"reachgrasp: waiting for another process building {path}", file=sys.stderr,

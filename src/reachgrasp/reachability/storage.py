@@ -205,6 +205,19 @@ def _compression(b: bytes) -> int:
         else zipfile.ZIP_STORED
 
 
+def packed_as_written(path: str | Path) -> bool:
+    """False for a file written before members were stored uncompressed where deflate
+    saves less than a quarter (such a member is still deflated): :func:`save` would lay it
+    out differently, and it loads slower. Unreadable files count as laid out (``load``
+    reports them)."""
+    try:
+        with zipfile.ZipFile(path, "r") as zf:
+            return not any(i.compress_type == zipfile.ZIP_DEFLATED
+                           and i.compress_size > 0.75 * i.file_size for i in zf.infolist())
+    except (OSError, zipfile.BadZipFile):
+        return True
+
+
 def read_header(path: str | Path) -> dict:
     """The validated JSON header of a ``.reach`` file (arrays are not read)."""
     path = Path(path)
