@@ -199,9 +199,13 @@ def save(rmap: ReachabilityMap, path: str | Path) -> Path:
     return path
 
 
+#: A member is deflated when that leaves at most this fraction of its bytes.
+_DEFLATED_AT_MOST = 0.75
+
+
 def _compression(b: bytes) -> int:
     """Deflate for a member that shrinks by a quarter or more, else stored as it is."""
-    return zipfile.ZIP_DEFLATED if len(zlib.compress(b, 1)) <= 0.75 * len(b) \
+    return zipfile.ZIP_DEFLATED if len(zlib.compress(b, 1)) <= _DEFLATED_AT_MOST * len(b) \
         else zipfile.ZIP_STORED
 
 
@@ -213,7 +217,8 @@ def packed_as_written(path: str | Path) -> bool:
     try:
         with zipfile.ZipFile(path, "r") as zf:
             return not any(i.compress_type == zipfile.ZIP_DEFLATED
-                           and i.compress_size > 0.75 * i.file_size for i in zf.infolist())
+                           and i.compress_size > _DEFLATED_AT_MOST * i.file_size
+                           for i in zf.infolist())
     except (OSError, zipfile.BadZipFile):
         return True
 
