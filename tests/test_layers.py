@@ -3,10 +3,15 @@
 The order is written once, here (and in the README's layer table)::
 
     core (errors, transforms) <- geometry <- robots <- reachability <- grasping <- workspace
-      <- {motion, physics} <- evaluation <- {service, viewers} <- cli
+      <- {motion, physics} <- picking <- evaluation <- {service, viewers} <- cli
 
 Packages on one level do not import each other. ``grasping`` is GraspIt's scope (hand,
 object, obstacles, energies): it imports neither ``robots`` nor ``reachability``.
+
+The one exception is the facade, ``reachgrasp/__init__.py``: its re-exports of the public
+entry points are loaded lazily (a module ``__getattr__`` over a name table) and imported for
+type checkers only under ``if TYPE_CHECKING:``, so those imports are not counted here;
+``tests/test_api.py`` checks that the facade imports nothing else at run time.
 """
 
 from __future__ import annotations
@@ -19,7 +24,7 @@ import reachgrasp
 ROOT = Path(reachgrasp.__file__).parent
 LAYERS: list[tuple[str, ...]] = [
     ("core",), ("geometry",), ("robots",), ("reachability",), ("grasping",), ("workspace",),
-    ("motion", "physics"), ("evaluation",), ("service", "viewers"), ("cli",)]
+    ("motion", "physics"), ("picking",), ("evaluation",), ("service", "viewers"), ("cli",)]
 FORBIDDEN = {"grasping": {"robots", "reachability"}}
 
 
@@ -37,10 +42,25 @@ def _package(module_path: Path) -> str:
     return rel.parts[0] if len(rel.parts) > 1 else "core"
 
 
-def _imports(path: Path) -> set[str]:
-    """The reachgrasp packages a module imports (anywhere in it, lazily or not)."""
+def _type_checking_only(tree: ast.Module) -> set[int]:
+    """ids of the import nodes under a module-level ``if TYPE_CHECKING:``."""
     out = set()
-    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+    for stmt in tree.body:
+        if isinstance(stmt, ast.If) and isinstance(stmt.test, ast.Name) \
+                and stmt.test.id == "TYPE_CHECKING":
+            out |= {id(n) for s in stmt.body for n in ast.walk(s)}
+    return out
+
+
+def _imports(path: Path) -> set[str]:
+    """The reachgrasp packages a module imports (anywhere in it, lazily or not; in the
+    facade ``reachgrasp/__init__.py``, its type-checking-only re-exports aside)."""
+    out = set()
+    tree = ast.parse(path.read_text(), str(path))
+    skip = _type_checking_only(tree) if path == ROOT / "__init__.py" else set()
+    for node in ast.walk(tree):
+        if id(node) in skip:
+            continue
         names = []
         if isinstance(node, ast.Import):
             names = [a.name for a in node.names]
@@ -79,3 +99,12 @@ def test_the_rule_catches_an_upward_import(tmp_path):
     f.write_text("def f():\n    from reachgrasp.workspace.scene import load_scene\n")
     assert _imports(f) == {"workspace"}
     assert _level("workspace") > _level("grasping")
+
+
+def test_only_the_facade_may_import_for_type_checking_alone(tmp_path):
+    """A ``TYPE_CHECKING`` import anywhere but in ``reachgrasp/__init__.py`` still counts."""
+    f = tmp_path / "x.py"
+    f.write_text("from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n"
+                 "    from reachgrasp.workspace.scene import Scene\n")
+    assert _imports(f) == {"workspace"}
+    assert "workspace" not in _imports(ROOT / "__init__.py")

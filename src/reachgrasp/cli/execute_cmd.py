@@ -67,10 +67,10 @@ def add_execution_arguments(p: argparse.ArgumentParser, lift_default: str = "han
 
 
 def execution_config(args: argparse.Namespace):
-    """The :class:`~reachgrasp.evaluation.execution.ExecutionConfig` of the options."""
-    from reachgrasp.evaluation.execution import ExecutionConfig
+    """The :class:`~reachgrasp.picking.execution.ExecutionConfig` of the options."""
     from reachgrasp.motion import MotionConfig
     from reachgrasp.physics.params import ContactModel, load_params
+    from reachgrasp.picking.execution import ExecutionConfig
 
     contact = None
     if args.contact is not None or args.friction is not None:
@@ -85,7 +85,7 @@ def execution_config(args: argparse.Namespace):
 
 def execute(ps, grasps, args: argparse.Namespace):
     """Run the execution of ``grasps`` in the prepared scene ``ps`` with the options."""
-    from reachgrasp.evaluation.execution import execute_grasps
+    from reachgrasp.picking.execution import execute_grasps
 
     return execute_grasps(ps, grasps, execution_config(args))
 

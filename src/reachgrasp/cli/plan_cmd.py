@@ -147,8 +147,8 @@ def _run_scene(args: argparse.Namespace) -> int:
     picker = accept = None
     if args.execute:
         from reachgrasp.cli.execute_cmd import execution_config
-        from reachgrasp.evaluation.execution import Picker
         from reachgrasp.motion.precheck import ApproachCheck
+        from reachgrasp.picking.execution import Picker
 
         picker = Picker(ps, execution_config(args))
         accept = ApproachCheck(picker.motion) if args.select == "useful" else None

@@ -5,7 +5,7 @@ planner's time limit per attempt; a :class:`PickRunner` (a
 :class:`~reachgrasp.evaluation.sweep.SweepRunner` with the same prepared-scene cache, so it
 runs on the same pools through :func:`~reachgrasp.evaluation.sweep.run_sweep`) plans the
 grasps, runs the plan attempts from the robot's ready pose
-(:class:`~reachgrasp.evaluation.execution.Picker`) and lift-tests the first valid grasp at
+(:class:`~reachgrasp.picking.execution.Picker`) and lift-tests the first valid grasp at
 both levels: the hand alone at the grasp pose (a) and the arm along the planned path (b),
 with the parameter file's default contact model.
 """
@@ -18,10 +18,10 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from reachgrasp.evaluation.execution import ExecutionConfig, Picker
 from reachgrasp.evaluation.sweep import SweepRunner, SweepTask
 from reachgrasp.motion import MotionConfig
 from reachgrasp.physics.inputs import grasp_spec
+from reachgrasp.picking.execution import ExecutionConfig, Picker
 from reachgrasp.workspace.planning import plan_scene
 
 __all__ = ["PickTask", "PickRow", "PickRunner", "mean_or_nan"]

@@ -199,7 +199,15 @@ def _vec(src: str, what: str, value, n: int) -> np.ndarray:
 
 
 def load_hand(name_or_path: str | Path) -> Hand:
-    """Load a hand by shipped name (``barrett``, ``fetch_gripper``, ...) or YAML path."""
+    """Load a hand by shipped name (``barrett``, ``fetch_gripper``, ...) or YAML path.
+
+    Example::
+
+        import reachgrasp as rg
+
+        hand = rg.load_hand("barrett")           # or a hand file, "my_hand.yaml"
+        hand.joint_names                         # topological order: the `joints` of a grasp
+    """
     import yaml
 
     from reachgrasp.fileio import parse_yaml

@@ -418,6 +418,13 @@ def load_object(spec: str, material: str = "plastic", pitch: float = 0.003,
     """Load an object from a spec (see module docstring); grid ``pitch`` and ``pad`` in m.
 
     Raises :class:`MeshError` for unreadable meshes and :class:`InputError` for bad specs.
+
+    Example::
+
+        import reachgrasp as rg
+
+        obj = rg.load_object("cylinder:0.0375:0.25")  # or a mesh path, "ycb:NAME", "mug", ...
+        obj.center_of_mass, obj.max_radius            # object frame, metres
     """
     if material not in MATERIALS:
         raise InputError(f"unknown material '{material}' (known: {', '.join(MATERIALS)})")

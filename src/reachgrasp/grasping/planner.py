@@ -49,7 +49,17 @@ Verifier = Callable[[Sequence[Grasp]], Sequence[bool]]
 class PlannerConfig:
     """Planner parameters (GraspIt's defaults). ``chains`` > 1 runs independent chains with
     seeds ``seed + i`` on up to ``processes`` cores (threads for compiled energies, worker
-    processes otherwise) and merges their best lists."""
+    processes otherwise) and merges their best lists.
+
+    Example::
+
+        import reachgrasp as rg
+
+        cfg = rg.PlannerConfig(steps=2000, seed=1, best_size=5)   # 5 grasps, 2,000 steps
+        ps = rg.prepare(rg.load_scene("fetch/crowded"), rg.load_map("fetch", grid="test-coarse"))
+        res = rg.plan_scene(ps, config=cfg, select="energy")      # the paper's SA-Ours
+        len(res.grasps), res.reachable_fraction
+    """
 
     steps: int = 10000
     seed: int = 0
@@ -361,6 +371,18 @@ def _worker_chain(steps: int, seed: int) -> ChainResult:
 def plan_grasps(hand: Hand | str, obj: GraspObject | str, steps: int = 10000, seed: int = 0,
                 energy: Energy | str = "contact_potential", obstacles: list[Shape] | None = None,
                 table: bool = False, chains: int = 1, **config) -> PlanResult:
-    """Plan grasps in one call (see :class:`GraspPlanner` and :class:`PlannerConfig`)."""
+    """Plan grasps of ``hand`` on ``obj`` alone (no robot) in one call: ``hand`` a
+    :class:`Hand` or hand name, ``obj`` a :class:`GraspObject` or object spec; the other
+    keywords are :class:`PlannerConfig` fields (see :class:`GraspPlanner`).
+
+    Example::
+
+        import reachgrasp as rg
+
+        res = rg.plan_grasps("fetch_gripper", "cylinder:0.0375:0.25", steps=2000, seed=0)
+        g = res.grasps[0]
+        g.pose_object, g.dofs, g.epsilon    # hand root in the object frame (m), DOFs, quality
+        res.write_json("grasps.json")
+    """
     cfg = PlannerConfig(steps=steps, seed=seed, chains=chains, **config)
     return GraspPlanner(hand, obj, energy, obstacles, table, config=cfg).plan()

@@ -116,6 +116,14 @@ def load_robot(name_or_path: str | RobotSpec, *, tip: str | None = None,
 
     ``tip`` defaults to the description's reachability link, ``base`` to its base, ``srdf``
     to its SRDF, ``margin`` (collision margin, m) to its margin (0.01 for a bare URDF).
+
+    Example::
+
+        import reachgrasp as rg
+
+        robot = rg.load_robot("fetch")          # or "my_robot.yaml", or a URDF with base/tip
+        robot.model.joint_names, robot.model.tip     # the arm chain; the reachability link
+        q = robot.ready_configuration()              # the start pose (rad, joint_names order)
     """
     if isinstance(name_or_path, RobotSpec) or name_or_path in BUNDLED \
             or is_robot_file(name_or_path):

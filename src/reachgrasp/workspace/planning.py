@@ -120,6 +120,16 @@ def plan_scene(ps: PreparedScene, energy: str | Energy = "reachability", embed: 
     False). ``select`` is one of :data:`SELECTIONS` (see the module docstring).
     ``accept`` (``useful`` only): a further test of IK-reached candidates (see
     :data:`Acceptance`); the useful grasps it rejects are returned after those it accepts.
+
+    Example::
+
+        import reachgrasp as rg
+
+        ps = rg.prepare(rg.load_scene("fetch/crowded"), rg.load_map("fetch", grid="test-coarse"))
+        res = rg.plan_scene(ps, steps=2000, seed=0)      # the useful selection
+        res.useful_fraction, res.first_useful_rank       # IK-reachable and force closure
+        res.grasps[0].pose_world, res.checks[0].q        # hand pose (base frame), arm q (rad)
+        res.write_json("grasps.json")
     """
     if select not in SELECTIONS:
         raise InputError(f"unknown selection '{select}' ({', '.join(SELECTIONS)})")

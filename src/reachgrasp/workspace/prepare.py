@@ -183,7 +183,16 @@ def prepare(scene: Scene, rmap: ReachabilityMap | None = None, margin: float = 0
     position lies inside them, grown by ``margin`` m). With ``arm_rule`` (on by default) a
     cell stays reachable only if one of its stored arm configurations (the first found at
     build time, then its alternatives, in that order) misses the table and the obstacles; it
-    keeps the first such one (:mod:`reachgrasp.reachability.embedding`).
+    keeps the first such one (:mod:`reachgrasp.reachability.embedding`). ``rmap`` (default:
+    the scene's own map, from the cache) replaces the scene's map.
+
+    Example::
+
+        import reachgrasp as rg
+
+        scene = rg.load_scene("fetch/crowded")
+        ps = rg.prepare(scene, rg.load_map("fetch", grid="test-coarse"))   # a small map
+        ps.embed_seconds, ps.rmap_embedded.n_reachable   # s; cells left by the obstacles
     """
     robot = resources.robot(scene.robot)
     if rmap is None:

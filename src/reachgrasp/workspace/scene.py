@@ -211,7 +211,17 @@ def check_object_clear(scene: Scene, obj, fixtures: list[Shape] | None = None,
 
 
 def load_scene(name_or_path: str) -> Scene:
-    """Load a scene file, or a bundled scene by name (``fetch/crowded``)."""
+    """Load a scene file, or a bundled scene by name (``fetch/crowded``); poses in the
+    robot base frame (metres, radians).
+
+    Example::
+
+        import reachgrasp as rg
+
+        scene = rg.load_scene("fetch/crowded")       # `reachgrasp scenes` lists the bundled
+        scene.robot, scene.hand, scene.object_spec   # 'fetch', 'fetch_gripper', 'cylinder:...'
+        [s.name for s in scene.obstacles]            # the runtime obstacles
+    """
     import yaml
 
     from reachgrasp.fileio import parse_yaml

@@ -1,4 +1,4 @@
-"""Plan attempts and the lift of the first valid grasp (evaluation.execution), on a small Fetch
+"""Plan attempts and the lift of the first valid grasp (picking.execution), on a small Fetch
 scene with hand-made grasps whose outcome is known: a centred side grasp of the cylinder
 (plans, holds), the same 5 cm back along its approach (plans, cannot hold), one below the
 table top (no arm path)."""
@@ -13,15 +13,15 @@ import pytest
 from execution_helpers import grasps_file
 
 from reachgrasp.errors import FileFormatError, InputError, ReachgraspError
-from reachgrasp.evaluation.execution import (
+from reachgrasp.motion import MotionConfig
+from reachgrasp.physics.params import ContactModel
+from reachgrasp.picking.execution import (
     FORMAT,
     FORMAT_VERSION,
     ExecutionConfig,
     Picker,
     execute_grasps,
 )
-from reachgrasp.motion import MotionConfig
-from reachgrasp.physics.params import ContactModel
 from reachgrasp.robots.kinematics import forward_kinematics
 from reachgrasp.workspace.prepare import prepare
 from reachgrasp.workspace.scene import load_scene

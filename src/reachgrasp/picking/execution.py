@@ -223,6 +223,16 @@ class Picker:
     in; ``scene``: a :class:`~reachgrasp.motion.MotionScene` of it to reuse (then
     ``config.motion`` is ignored). The motion scene is built (and the start configuration
     checked) here; the MuJoCo models on their first lift.
+
+    Example::
+
+        import reachgrasp as rg
+
+        ps = rg.prepare(rg.load_scene("fetch/crowded"), rg.load_map("fetch", grid="test-coarse"))
+        picker = rg.Picker(ps, rg.ExecutionConfig(lift="hand"))   # level (a): the hand alone
+        res = picker.run(rg.plan_scene(ps, steps=2000, seed=0))   # or a grasps.json mapping
+        res.attempts, res.first_valid, res.lift_success
+        res.write_json("run.json")
     """
 
     def __init__(self, ps: PreparedScene, config: ExecutionConfig | None = None,
