@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import json
+import os
 import threading
 import urllib.request
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -26,10 +28,13 @@ def scene_path(tmp_path_factory, coarse_reach):
 
 
 @pytest.fixture(scope="module")
-def server():
-    app, _ = make_service("fetch", workers=2, queue=4, warm=False)
+def server(tmp_path_factory):
+    app, _ = make_service("fetch", workers=2, queue=4, warm=False,
+                          data_dirs=[tmp_path_factory.getbasetemp()])
     bg = Background(app)
-    yield bg.url
+    with pytest.MonkeyPatch.context() as mp:  # the clients below (and the CLI) send it
+        mp.setenv("REACHGRASP_TOKEN", bg.token)
+        yield bg.url
     bg.stop()
 
 
@@ -80,9 +85,11 @@ def test_concurrent_clients_get_every_answer_right(server, scene_path):
         np.testing.assert_allclose(poses, want[s])
 
 
-def test_a_saturated_server_refuses_with_503(scene_path):
-    app, pool = make_service("fetch", workers=1, queue=0, warm=False)
+def test_a_saturated_server_refuses_with_503(scene_path, monkeypatch):
+    app, pool = make_service("fetch", workers=1, queue=0, warm=False,
+                             data_dirs=[str(Path(scene_path).parent.parent)])
     bg = Background(app)
+    monkeypatch.setenv("REACHGRASP_TOKEN", bg.token)
     try:
         codes: list = []
 
@@ -105,7 +112,8 @@ def test_a_saturated_server_refuses_with_503(scene_path):
 
 @pytest.mark.parametrize("body, status, msg", [
     (b"{not json", 400, "not JSON"),
-    ({"scene": "x", "steps": 0}, 400, "'steps' must be an integer"),
+    ({"scene": "x", "steps": 0}, 400, "'steps' must be at least 1"),
+    ({"scene": "x", "steps": "many"}, 400, "'steps' must be an integer"),
     ({"scene": "fetch/crowded", "colour": 1}, 400, "unknown plan field"),
     ({"steps": 10}, 400, "'scene' is required"),
     ({"scene": "nope"}, 404, "no scene with id 'nope'"),
@@ -113,7 +121,9 @@ def test_a_saturated_server_refuses_with_503(scene_path):
 ])
 def test_bad_requests_get_a_4xx_with_one_line(server, body, status, msg):
     data = body if isinstance(body, bytes) else json.dumps(body).encode()
-    req = urllib.request.Request(server + "/plan", data=data, method="POST")
+    req = urllib.request.Request(server + "/plan", data=data, method="POST", headers={
+        "Content-Type": "application/json",
+        "Authorization": f"Bearer {os.environ['REACHGRASP_TOKEN']}"})
     with pytest.raises(urllib.error.HTTPError) as e:
         urllib.request.urlopen(req, timeout=120)
     assert e.value.code == status

@@ -91,25 +91,29 @@ def non_negative_real(text: str) -> float:
 def add_planner_arguments(p: argparse.ArgumentParser) -> None:
     """The annealing planner's options (steps, seed, chains, schedule, selection sizes)."""
     p.add_argument("--steps", type=limited("steps"), default=10000,
-                   help="annealing steps per chain (default 10000; at most 10,000,000)")
+                   help="annealing steps per chain (default 10000; at most "
+                        f"{LIMITS['steps'][1]:,})")
     p.add_argument("--seed", type=limited("seed"), default=0,
-                   help="random seed, 0 .. 2^32-1 (default 0)")
+                   help=f"random seed, 0 .. {LIMITS['seed'][1]} (default 0)")
     p.add_argument("--chains", type=limited("chains"), default=1,
-                   help="independent chains, seeds seed..seed+n-1 (default 1; at most 256)")
+                   help="independent chains, seeds seed..seed+n-1 (default 1; at most "
+                        f"{LIMITS['chains'][1]})")
     p.add_argument("--processes", type=limited("processes"), default=None,
                    help="worker processes for the chains (default: min(chains, cpus))")
     p.add_argument("--schedule", choices=sorted(SCHEDULES), default="default",
                    help="GraspIt annealing parameter set (default ANNEAL_DEFAULT)")
-    p.add_argument("--best", type=int_in(1, 1000), default=20,
-                   help="grasps returned (default 20; at most 1,000)")
-    p.add_argument("--candidates", type=int_in(1, 10_000), default=80,
+    p.add_argument("--best", type=limited("best_size"), default=20,
+                   help=f"grasps returned (default 20; at most {LIMITS['best_size'][1]:,})")
+    p.add_argument("--candidates", type=limited("candidates"), default=80,
                    help="annealed states kept and autograsped (in energy order, until --best "
                         "are in force closure) before picking --best (default 80, at most "
-                        "10,000; equal to --best for GraspIt's plain rule)")
+                        f"{LIMITS['candidates'][1]:,}; equal to --best for GraspIt's plain "
+                        "rule)")
     p.add_argument("--restarts", type=limited("restarts"), default=None,
                    help="extra annealing rounds run while fewer than --best grasps are good "
                         "(in force closure and, with a scene, reachable); default 3 with "
-                        "--select useful, else 1; at most 100; 0 = one chain like GraspIt")
+                        f"--select useful, else 1; at most {LIMITS['restarts'][1]}; 0 = one "
+                        "chain like GraspIt")
     p.add_argument("--approach-retry", action=argparse.BooleanOptionalAction, default=None,
                    help="close a candidate that is not in force closure again after moving "
                         "it in along the approach direction, posture held and then with the "

@@ -63,6 +63,9 @@ def _add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--server", metavar="URL", default=None,
                    help="with --scene: ask a running 'reachgrasp serve' at URL (e.g. "
                         "http://127.0.0.1:8642) instead of planning here; same grasps.json")
+    p.add_argument("--token-file", metavar="FILE", default=None,
+                   help="with --server: the service token in FILE's first line (default: "
+                        "$REACHGRASP_TOKEN_FILE, else $REACHGRASP_TOKEN)")
     p.add_argument("--execute", action="store_true",
                    help="with --scene: then try the grasps in order with the motion planner "
                         "and lift the first valid one (as 'reachgrasp execute'); the output "
@@ -87,6 +90,8 @@ def run(args: argparse.Namespace) -> int:
     check_picture(args.plot_energy, "--plot-energy")
     if args.server is not None:
         return _run_server(args)
+    if args.token_file is not None:
+        raise InputError("--token-file only applies with --server")
     if args.scene is not None:
         if args.object is not None:
             raise InputError("give either --scene or --object, not both")
@@ -188,7 +193,9 @@ def _execute(args: argparse.Namespace, res, picker):
 def _run_server(args: argparse.Namespace) -> int:
     """The scene plan of a running service (see :mod:`reachgrasp.service.schema`)."""
     from reachgrasp.grasping.results import write_json_atomic
-    from reachgrasp.service.client import request
+    from reachgrasp.service.client import client_token, request
+    from reachgrasp.service.schema import plan_body
+    from reachgrasp.workspace.planning import selection_defaults
 
     if args.scene is None or args.object is not None:
         raise InputError("--server plans a --scene (not an --object)")
@@ -205,12 +212,9 @@ def _run_server(args: argparse.Namespace) -> int:
         from reachgrasp.fileio import parse_yaml
 
         scene = parse_yaml(Path(scene).read_text())
-    body = {"scene": scene, "steps": args.steps, "seed": args.seed, "best": args.best,
-            "candidates": args.candidates, "restarts": args.restarts, "select": args.select,
-            "embed": not args.no_embed, "approach_retry": args.approach_retry}
-    if args.energy:
-        body["energy"] = args.energy
-    res = request(args.server, "/plan", body)
+    body = plan_body(scene, planner_config(args, selection_defaults(args.select)),
+                     args.select, args.energy, embed=not args.no_embed)
+    res = request(args.server, "/plan", body, token=client_token(args.token_file))
     write_json_atomic(args.output, res)
     if not args.quiet:
         g = res.get("grasps", [])

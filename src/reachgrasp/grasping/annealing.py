@@ -98,15 +98,22 @@ class Count(IntEnum):
     BEST = 4
 
 
+#: the chains read their stop flag once per this many attempts (a power of two)
+STOP_EVERY = 1024
+
+
 class ChainTrace(NamedTuple):
     """Outputs of the compiled chain: per step the ``current`` and ``best`` energy,
-    ``counts (5,)`` (:class:`Count`), and the final state's ``final_v`` and ``final_e (1,)``."""
+    ``counts (5,)`` (:class:`Count`), and the final state's ``final_v`` and ``final_e (1,)``;
+    ``stop (1,)`` is an input another thread may set non-zero to end the chain early (read
+    every :data:`STOP_EVERY` attempts; :class:`reachgrasp.cancel.CancelToken`)."""
 
     current: np.ndarray
     best: np.ndarray
     counts: np.ndarray
     final_v: np.ndarray
     final_e: np.ndarray
+    stop: np.ndarray
 
 
 @nb.njit(cache=True)
@@ -218,6 +225,8 @@ def _chain_kernel(cur_v, steps, limit, temps, max_tries, bounds, frame, hand, wo
     failed = 0
     evals = 0
     while done < steps and attempts < limit:
+        if (attempts & (STOP_EVERY - 1)) == 0 and trace.stop[0] != 0:
+            break
         attempts += 1
         r = propose(cur, bounds, t_nbrs[done], max_tries, frame, hand, world, v, st)
         evals += abs(r)
@@ -282,10 +291,13 @@ def _state_buffers(nd: int, nj: int, nl: int, nc: int) -> StateBuffers:
 def run_chain(context: PlanningContext, energy, space: SearchSpace, steps: int,
               schedule: AnnealingSchedule = ANNEAL_DEFAULT, seed: int = 0,
               max_tries: int = 11, best_size: int = 20, start: np.ndarray | None = None,
-              max_attempts: int | None = None) -> ChainResult:
+              max_attempts: int | None = None, stop: np.ndarray | None = None
+              ) -> ChainResult:
     """Run one annealing chain of ``steps`` successful steps (k advances) from ``start``.
 
     ``max_attempts`` (default 3 x steps + 100) bounds the total steps including failed ones.
+    ``stop`` (int64 ``(1,)``, e.g. a :class:`~reachgrasp.cancel.CancelToken`'s flag) ends the
+    chain early once another thread sets it non-zero (fewer ``steps`` done).
     """
     if steps < 0:
         raise InputError("steps must be non-negative")
@@ -313,6 +325,7 @@ def run_chain(context: PlanningContext, energy, space: SearchSpace, steps: int,
     cur_v = np.array(space.default if start is None else start, dtype=float)
     temps = schedule.temperatures(steps)
     limit = 3 * steps + 100 if max_attempts is None else int(max_attempts)
+    stop = np.zeros(1, dtype=np.int64) if stop is None else stop
     kern = energy.kernel()
     t0 = time.perf_counter()
     c0 = time.thread_time()
@@ -322,7 +335,7 @@ def run_chain(context: PlanningContext, energy, space: SearchSpace, steps: int,
         arrays = BestArrays(np.empty(best_size), np.empty((best_size, nv)),
                             np.empty((best_size, 4, 4)), np.empty((best_size, nt)))
         trace = ChainTrace(np.empty(steps), np.empty(steps), np.zeros(5, dtype=np.int64),
-                           np.empty(nv), np.empty(1))
+                           np.empty(nv), np.empty(1), stop)
         work = ChainWork(np.empty(nv), np.empty(nv), _state_buffers(*sizes), np.empty(nt),
                          np.empty(best_size, dtype=np.bool_))
         args = (cur_v, int(steps), int(limit), temps, int(max_tries), bounds, frame,
@@ -344,7 +357,7 @@ def run_chain(context: PlanningContext, energy, space: SearchSpace, steps: int,
         seed_numba(int(seed) % (2**32))
         best, e_trace, b_trace, done, attempts, failed, evals, cur_e, cur_state = _python_chain(
             context, energy, steps, max_tries, best_size, cur_v, bounds, frame, sizes,
-            make_state, temps, limit)
+            make_state, temps, limit, stop)
     seconds = time.perf_counter() - t0
     cpu = time.thread_time() - c0
     return ChainResult(best, e_trace, b_trace, done, attempts, failed, evals, seconds,
@@ -366,7 +379,7 @@ def _compiled_chain(args, efn):
 
 
 def _python_chain(context, energy, steps, max_tries, best_size, cur_v, bounds, frame, sizes,
-                  make_state, temps, limit):
+                  make_state, temps, limit, stop):
     """The annealing loop in Python, for energies without a compiled kernel."""
     hand, world = context.hand.arrays, context.world.arrays
     t_nbrs, t_accs = temps.neighbour.tolist(), temps.acceptance.tolist()
@@ -385,6 +398,8 @@ def _python_chain(context, energy, steps, max_tries, best_size, cur_v, bounds, f
     rand = uniform  # numba's stream, as the compiled chain: both loops draw the same numbers
     exp = math.exp
     while done < steps and attempts < limit:
+        if (attempts & (STOP_EVERY - 1)) == 0 and stop[0] != 0:
+            break
         attempts += 1
         if kept:
             out_v, buf = np.empty(nv), _state_buffers(*sizes)

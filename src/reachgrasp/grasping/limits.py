@@ -9,12 +9,15 @@ from reachgrasp.errors import InputError
 
 __all__ = ["LIMITS", "check_int", "check_min_epsilon"]
 
-#: Accepted range of each integer :class:`PlannerConfig` field (inclusive). The upper ends
-#: keep a mistyped value from allocating without bound (the energy trace holds ``steps``
-#: floats; the best lists ``candidates`` states) or from running for days.
+#: Accepted range of each integer :class:`PlannerConfig` field (inclusive): the one
+#: validator of planner settings; the CLI options and the service's request parser take
+#: their ranges from here. The upper ends keep a mistyped value from allocating without
+#: bound (the energy trace holds ``steps`` floats; the best lists ``candidates`` states) or
+#: from running for days. The service adds its own per-request budget on top
+#: (:class:`reachgrasp.service.limits.ServiceLimits`).
 LIMITS: dict[str, tuple[int, int]] = {
     "steps": (1, 10_000_000), "seed": (0, 2**32 - 1), "max_tries": (1, 1000),
-    "best_size": (1, 10_000), "candidates": (1, 40_000), "restarts": (0, 100),
+    "best_size": (1, 1000), "candidates": (1, 10_000), "restarts": (0, 100),
     "chains": (1, 256), "processes": (1, 1024), "n_edges": (3, 64),
     "contact_points": (1, 64), "finalize_threads": (1, 1024)}
 

@@ -20,6 +20,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from reachgrasp.cancel import CancelToken, current_token
 from reachgrasp.errors import InputError
 from reachgrasp.geometry.shapes import Shape
 from reachgrasp.grasping.annealing import ChainResult, run_chain
@@ -144,12 +145,18 @@ class GraspPlanner:
         self.min_epsilon = float(self.hand.min_epsilon if me is None else me)
         self.verifier = verifier
         self._verified: dict[int, bool] = {}  # id(grasp) -> verifier's answer
+        self._token: CancelToken | None = None  # the running plan's (reachgrasp.cancel)
         self.energy.bind(self.context)
 
     # ------------------------------------------------------------------ running
     def plan(self, steps: int | None = None, seed: int | None = None) -> PlanResult:
-        """Anneal, merge chains, autograsp the best states and score them (6-D epsilon)."""
+        """Anneal, merge chains, autograsp the best states and score them (6-D epsilon).
+
+        Raises :class:`~reachgrasp.cancel.Cancelled` soon after the calling thread's
+        :func:`~reachgrasp.cancel.current_token` is cancelled (chains read it every 1024
+        attempts; it is also checked between rounds and candidate chunks)."""
         cfg = self.config
+        self._token = current_token()
         steps = cfg.steps if steps is None else check_int("steps", steps)
         seed = cfg.seed if seed is None else check_int("seed", seed)
         t0 = time.perf_counter()
@@ -180,6 +187,7 @@ class GraspPlanner:
                 new = self._run_chains(steps, rounds[r])
                 anneal_s += time.perf_counter() - t
                 ran += len(new)
+            self._check()
             chains += new
             merged = BestList(max(cfg.candidates, cfg.best_size) * (r + 1), self.obj.max_radius)
             for c in chains:
@@ -261,6 +269,7 @@ class GraspPlanner:
                     done = [self.finalize(e.energy, e.state) for e in todo]
                 for e, g in zip(todo, done, strict=True):
                     cache[id(e.state)] = g
+                self._check()
                 self._verify(done)
                 for e in chunk:
                     g = cache[id(e.state)]
@@ -273,11 +282,17 @@ class GraspPlanner:
                 pool.shutdown()
         return out
 
+    def _check(self) -> None:
+        """A cancel point: raise if the running plan's token was cancelled."""
+        if self._token is not None:
+            self._token.check()
+
     def run_chain(self, steps: int, seed: int) -> ChainResult:
-        """One annealing chain in this process."""
+        """One annealing chain in this process (stops early once the plan is cancelled)."""
         cfg = self.config
+        stop = None if self._token is None else self._token.flag
         return run_chain(self.context, self.energy, self.space, steps, cfg.schedule, seed,
-                         cfg.max_tries, max(cfg.candidates, cfg.best_size))
+                         cfg.max_tries, max(cfg.candidates, cfg.best_size), stop=stop)
 
     def _run_chains(self, steps: int, seeds: list[int]) -> list[ChainResult]:
         """Chains for ``seeds``: in threads when the energy is compiled (the chain kernel

@@ -35,7 +35,7 @@ from reachgrasp.reachability.grid_file import grid_key
 from reachgrasp.reachability.storage import ReachabilityMap, load, packed_as_written, save
 from reachgrasp.robots.registry import Robot
 
-__all__ = ["cache_dir", "cached_map", "cached_map_path", "map_path"]
+__all__ = ["is_cached", "cache_dir", "cached_map", "cached_map_path", "map_path"]
 
 
 def cache_dir() -> Path:
@@ -68,6 +68,15 @@ def map_path(robot: Robot, grid: str | dict | GridSpec | None = None) -> Path:
     """The cache path of ``robot``'s map on ``grid`` (see :func:`cached_map`)."""
     spec, key = _grid_and_key(robot, grid)
     return cached_map_path(robot.name, grid_key(spec), key)
+
+
+def is_cached(robot: Robot, grid: str | dict | GridSpec | None = None) -> bool:
+    """Whether :func:`cached_map` would find ``robot``'s map on ``grid`` in the cache (this
+    layout or an older copy's) instead of building it."""
+    spec, key = _grid_and_key(robot, grid)
+    name = grid_key(spec)
+    return any(cached_map_path(robot.name, name, k, v).exists()
+               for k, v in ((key, 2), (robot.model.model_hash, 2), (robot.model.model_hash, 1)))
 
 
 def cached_map(robot: str | Robot, grid: str | dict | GridSpec | None = None,

@@ -16,6 +16,8 @@ from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
+from reachgrasp.cancel import CancelToken, cancel_scope
+
 __all__ = ["PlanningPool", "Saturated"]
 
 
@@ -41,8 +43,12 @@ class PlanningPool:
     def in_flight(self) -> int:
         return self._in_flight
 
-    async def submit(self, fn: Callable[[], Any]) -> tuple[Any, float]:
-        """Run ``fn`` on a worker; returns ``(result, seconds waited in the queue)``."""
+    async def submit(self, fn: Callable[[], Any], token: CancelToken | None = None
+                     ) -> tuple[Any, float]:
+        """Run ``fn`` on a worker (inside ``token``'s :func:`~reachgrasp.cancel.cancel_scope`
+        if given: a cancelled token stops it at its next cancel point, and one cancelled
+        while it waits in the queue never starts it); returns ``(result, seconds waited in
+        the queue)``."""
         with self._lock:
             if self._in_flight >= self.capacity:
                 raise Saturated(f"busy: {self._in_flight} requests in flight "
@@ -53,7 +59,11 @@ class PlanningPool:
 
         def run() -> Any:
             waited[0] = time.perf_counter() - t0
-            return fn()
+            if token is None:
+                return fn()
+            token.check()
+            with cancel_scope(token):
+                return fn()
 
         try:
             res = await asyncio.get_running_loop().run_in_executor(self._ex, run)

@@ -30,9 +30,18 @@ each answers ``{"id", "cells_changed", "columns_recomputed", "seconds", "obstacl
 
 ``GET /health`` -- ``{"status": "ok", "robot", "workers", "queue", "in_flight"}``.
 
-Errors: a bad request gets 400 (404 for an unknown scene id or obstacle) with
-``{"error": "one line"}``; a saturated server 503 with ``Retry-After``; a planner failure
-500 with ``{"error": ...}``, and the server goes on serving.
+``DELETE /scenes/{id}`` forgets a kept scene.
+
+Planner settings take their ranges from :data:`reachgrasp.grasping.limits.LIMITS` (the
+CLI's); the server's own budget (:class:`~reachgrasp.service.limits.ServiceLimits`) caps
+``steps x (restarts + 1)`` and the ``/rank`` length. Every 4x4 pose is checked by
+:func:`reachgrasp.transforms.check_rigid`.
+
+Errors: a bad request gets 400 (401 without the token, 403 for a refused host, origin or
+file, 404 for an unknown scene id or obstacle, 409 for a map that is not built, 413 for a
+body too large, 415 for a body that is not JSON) with ``{"error": "one line"}``; a saturated
+server 503 with ``Retry-After``; a request past its deadline 504; a planner failure 500 with
+``{"error": ...}``, and the server goes on serving.
 """
 
 from __future__ import annotations
@@ -42,16 +51,20 @@ from dataclasses import dataclass
 import numpy as np
 
 from reachgrasp.errors import InputError
+from reachgrasp.grasping.limits import check_int
 from reachgrasp.grasping.planner import PlannerConfig
-from reachgrasp.transforms import check_finite, pose_from_xyz_rpy
+from reachgrasp.service.limits import ServiceLimits
+from reachgrasp.transforms import MAX_TRANSLATION, check_finite, check_rigid, pose_from_xyz_rpy
 from reachgrasp.workspace.planning import SELECTIONS, selection_defaults
 
 __all__ = ["PlanRequest", "RankRequest", "SceneRequest", "parse_plan", "parse_rank",
-           "parse_scene", "parse_pose"]
+           "parse_scene", "parse_pose", "plan_body", "CONFIG_FIELDS"]
 
-_PLAN_KEYS = {"scene", "steps", "seed", "best", "restarts", "select", "energy", "embed",
-              "candidates", "approach_retry", "volume"}
-_MAX_STEPS = 1_000_000
+#: request field -> :class:`PlannerConfig` field, for the planner settings a request may set
+CONFIG_FIELDS = {"steps": "steps", "seed": "seed", "best": "best_size",
+                 "candidates": "candidates", "restarts": "restarts",
+                 "approach_retry": "approach_retry", "volume": "volume"}
+_PLAN_KEYS = set(CONFIG_FIELDS) | {"scene", "select", "energy", "embed"}
 
 
 @dataclass(frozen=True)
@@ -97,53 +110,69 @@ def _scene(body: dict) -> str | dict:
     return s
 
 
-def _int(body: dict, key: str, default: int, lo: int, hi: int) -> int:
-    v = body.get(key, default)
-    if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
-        raise InputError(f"'{key}' must be an integer in [{lo}, {hi}], got {v!r}")
-    return v
-
-
 def _bool(body: dict, key: str, default: bool) -> bool:
     v = body.get(key, default)
     if not isinstance(v, bool):
-        raise InputError(f"'{key}' must be true or false, got {v!r}")
+        raise InputError(f"'{key}' must be true or false, got {v!r}"[:120])
     return v
 
 
-def parse_plan(body) -> PlanRequest:
-    """Validate a ``POST /plan`` body (see the module docstring)."""
+def parse_plan(body, limits: ServiceLimits | None = None) -> PlanRequest:
+    """Validate a ``POST /plan`` body (see the module docstring) within ``limits``."""
+    limits = limits or ServiceLimits()
     b = _mapping(body)
     unknown = set(b) - _PLAN_KEYS
     if unknown:
-        raise InputError(f"unknown plan field(s): {', '.join(sorted(unknown))}")
-    best = _int(b, "best", 20, 1, 1000)
+        raise InputError(f"unknown plan field(s): {', '.join(sorted(unknown))[:200]}")
     select = b.get("select", "useful")
     if select not in SELECTIONS:
-        raise InputError(f"'select' must be one of {', '.join(SELECTIONS)}, got {select!r}")
-    # restarts / approach_retry left out (or null) take the selection's defaults
-    base = PlannerConfig(**selection_defaults(select))
-    restarts = base.restarts if b.get("restarts") is None else _int(b, "restarts", 1, 0, 20)
-    retry = (base.approach_retry if b.get("approach_retry") is None
-             else _bool(b, "approach_retry", False))
-    cfg = PlannerConfig(steps=_int(b, "steps", 10000, 1, _MAX_STEPS),
-                        seed=_int(b, "seed", 0, 0, 2**31 - 1), best_size=best,
-                        candidates=max(best, _int(b, "candidates", 80, 1, 4000)),
-                        restarts=restarts, approach_retry=retry,
-                        clear_fingers=base.clear_fingers, min_epsilon=base.min_epsilon,
-                        volume=_bool(b, "volume", False))
+        raise InputError(f"'select' must be one of {', '.join(SELECTIONS)}")
+    kw = dict(selection_defaults(select))  # restarts / approach_retry left out take these
+    for key, name in CONFIG_FIELDS.items():
+        v = b.get(key)
+        if v is None:
+            continue
+        kw[name] = (_bool(b, key, False) if name in ("approach_retry", "volume")
+                    else check_int(name, v, f"'{key}'"))
+    if "candidates" in kw or "best_size" in kw:
+        kw["candidates"] = max(kw.get("candidates", 80), kw.get("best_size", 20))
+    cfg = PlannerConfig(**kw)
+    budget = cfg.steps * (cfg.restarts + 1) * cfg.chains
+    if budget > limits.max_step_budget:
+        raise InputError(f"'steps' x ('restarts' + 1) = {budget:,} is above this server's "
+                         f"budget of {limits.max_step_budget:,} annealing steps per request")
     energy = b.get("energy", "reachability")
     if not isinstance(energy, str):
         raise InputError("'energy' must be an energy name")
     return PlanRequest(_scene(b), cfg, select, energy, _bool(b, "embed", True))
 
 
-def parse_rank(body) -> RankRequest:
-    """Validate a ``POST /rank`` body."""
+def plan_body(scene: str | dict, config: PlannerConfig, select: str = "useful",
+              energy: str | None = None, embed: bool = True) -> dict:
+    """The ``POST /plan`` body that :func:`parse_plan` reads back as ``config`` (the fields
+    of :data:`CONFIG_FIELDS`)."""
+    body: dict = {"scene": scene, "select": select, "embed": embed}
+    for key, name in CONFIG_FIELDS.items():
+        body[key] = getattr(config, name)
+    if energy:
+        body["energy"] = energy
+    return body
+
+
+def parse_rank(body, limits: ServiceLimits | None = None) -> RankRequest:
+    """Validate a ``POST /rank`` body within ``limits`` (its length)."""
+    limits = limits or ServiceLimits()
     b = _mapping(body)
     g = b.get("grasps")
     if not isinstance(g, list):
         raise InputError("'grasps' must be a list of grasps or 4x4 hand poses")
+    if len(g) > limits.max_rank_grasps:
+        raise InputError(f"'grasps' has {len(g):,} entries, above this server's limit of "
+                         f"{limits.max_rank_grasps:,}")
+    for i, x in enumerate(g):
+        pose = x.get("pose_object") if isinstance(x, dict) else x
+        if pose is not None:
+            check_rigid(f"'grasps'[{i}] pose", pose, tol=1e-4)
     t = b.get("threshold", 0.0)
     if isinstance(t, bool) or not isinstance(t, (int, float)) or not np.isfinite(t):
         raise InputError("'threshold' must be a number")
@@ -154,21 +183,24 @@ def parse_scene(body) -> SceneRequest:
     """Validate a ``POST /scenes`` body."""
     b = _mapping(body)
     sid = b.get("id")
-    if sid is not None and (not isinstance(sid, str) or not sid or "/" in sid):
-        raise InputError("'id' must be a non-empty string without '/'")
+    if sid is not None and (not isinstance(sid, str) or not sid or "/" in sid
+                            or len(sid) > 128):
+        raise InputError("'id' must be a non-empty string of at most 128 characters "
+                         "without '/'")
     return SceneRequest(_scene(b), sid)
 
 
 def parse_pose(body) -> np.ndarray:
-    """A pose from ``{"pose": 4x4}`` or ``{"xyz": [3], "rpy": [3]}`` (robot base frame)."""
+    """A rigid pose from ``{"pose": 4x4}`` or ``{"xyz": [3], "rpy": [3]}`` (robot base
+    frame, metres and radians), checked by :func:`check_rigid`."""
     b = _mapping(body)
     if "pose" in b:
-        T = check_finite("pose", b["pose"])
-        if T.shape != (4, 4):
-            raise InputError("'pose' must be a 4x4 matrix")
-        return T
-    xyz = check_finite("xyz", b.get("xyz", [0, 0, 0]))
-    rpy = check_finite("rpy", b.get("rpy", [0, 0, 0]))
+        return check_rigid("'pose'", b["pose"])
+    xyz = check_finite("'xyz'", b.get("xyz", [0, 0, 0]))
+    rpy = check_finite("'rpy'", b.get("rpy", [0, 0, 0]))
     if xyz.shape != (3,) or rpy.shape != (3,):
         raise InputError("'xyz' and 'rpy' need 3 numbers each")
+    if np.max(np.abs(xyz)) > MAX_TRANSLATION or np.max(np.abs(rpy)) > 1e3:
+        raise InputError(f"'xyz' must be within +-{MAX_TRANSLATION:g} m and 'rpy' within "
+                         "+-1000 rad")
     return pose_from_xyz_rpy(xyz, rpy)
