@@ -31,6 +31,6 @@ def service(data_dir, coarse_reach):
     bg.stop()
 
 
-@pytest.fixture
+@pytest.fixture(scope="session")
 def client(service) -> Client:
     return service[0]
