@@ -3,9 +3,17 @@
 * :func:`check_output` tells, in the first second of a command, whether a file can be
   written at a path (its folder exists, is a folder, accepts new files; the path is not a
   folder) by creating and removing a probe file there.
+* :func:`output_target` is the rule both apply to the path itself: a name ending in ``/``
+  names a folder; devices, FIFOs and sockets are refused (the rename would replace the
+  special file); a symbolic link is refused unless :func:`follow_symlinks` is on (the
+  CLI's ``--follow-symlinks``), and then its final target is written, the link kept.
 * :func:`atomic_write` writes through a temporary file in the target folder, ``fsync`` and
   ``os.replace``: readers see the old file or the complete new one, never a part. The new
-  file gets the permissions of a plain ``open()``: ``0o666`` less the process umask.
+  file gets the permissions of a plain ``open()``: ``0o666`` less the process umask. The
+  temporary file's name carries the host and process id
+  (``.NAME.HOST-PID.RANDOM.tmp``); a later writer of ``NAME`` removes the ones whose
+  process on this host is gone (left by ``kill -9`` or a power cut), and unmarked ones
+  older than a day.
 * :func:`file_lock` is an exclusive advisory lock (``fcntl.flock``) on ``PATH.lock``, held by
   one process at a time; the others wait. The kernel drops it when its holder exits, even
   after ``kill -9`` (the stale file is then simply locked again). Where ``fcntl`` is missing
@@ -22,6 +30,9 @@ from __future__ import annotations
 import contextlib
 import errno
 import os
+import re
+import socket
+import stat
 import tempfile
 import time
 import zipfile
@@ -38,7 +49,8 @@ try:
 except ImportError:  # pragma: no cover - not POSIX
     fcntl = None  # type: ignore[assignment]
 
-__all__ = ["check_output", "atomic_write", "file_mode", "file_lock", "LockInfo", "jsonable",
+__all__ = ["check_output", "output_target", "follow_symlinks", "remove_stale_temps",
+           "atomic_write", "file_mode", "file_lock", "LockInfo", "jsonable",
            "read_yaml", "parse_yaml", "cache_root", "DAMAGED"]
 
 #: What reading a damaged or partial cache file raises (``np.load`` of a truncated or
@@ -59,24 +71,131 @@ def _reason(exc: OSError) -> str:
                                                      exc.strerror or type(exc).__name__)
 
 
+_FOLLOW = [False]
+
+
+@contextlib.contextmanager
+def follow_symlinks(on: bool = True) -> Iterator[None]:
+    """Within the block, outputs that are symbolic links are written through (their final
+    target is replaced, the link kept) instead of refused."""
+    old = _FOLLOW[0]
+    _FOLLOW[0] = bool(on)
+    try:
+        yield
+    finally:
+        _FOLLOW[0] = old
+
+
+_KINDS = ((stat.S_ISCHR, "character device"), (stat.S_ISBLK, "block device"),
+          (stat.S_ISFIFO, "FIFO"), (stat.S_ISSOCK, "socket"))
+
+
+def output_target(path: str | os.PathLike, what: str = "output",
+                  follow: bool | None = None) -> Path:
+    """The file an output ``path`` writes (see the module docstring), else
+    :class:`InputError` naming ``what``; ``follow`` (default: :func:`follow_symlinks`'
+    setting) writes through a symbolic link."""
+    raw = os.fspath(path)
+    if not isinstance(raw, str):
+        raw = os.fsdecode(raw)
+    p = Path(raw)
+    if raw == "" or p.name in ("", ".", ".."):
+        raise InputError(f"{what} '{raw}' is not a file name")
+    if raw.endswith(("/", os.sep)):
+        raise InputError(f"{what} '{raw}' ends with '/': that names a folder, not a file")
+    try:
+        st = os.lstat(p)
+    except (FileNotFoundError, NotADirectoryError):
+        return p
+    except OSError:
+        return p  # unreadable: the folder checks below give the reason
+    if stat.S_ISLNK(st.st_mode):
+        if not (_FOLLOW[0] if follow is None else follow):
+            raise InputError(f"{what} {p} is a symbolic link (give --follow-symlinks to write "
+                             "the file it points to)")
+        target = Path(os.path.realpath(p))
+        if target == p:  # a loop
+            raise InputError(f"{what} {p} is a symbolic link that loops")
+        return output_target(target, what, follow=True)
+    if stat.S_ISDIR(st.st_mode):
+        raise InputError(f"{what} {p} is a directory")
+    for test, kind in _KINDS:
+        if test(st.st_mode):
+            raise InputError(f"{what} {p} is a {kind}, not a regular file")
+    return p
+
+
+def _host_tag() -> str:
+    host = re.sub(r"[^A-Za-z0-9]", "_", socket.gethostname())[:40] or "host"
+    return f"{host}-{os.getpid()}"
+
+
+def _alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # another user's process (EPERM): alive
+        return True
+    return True
+
+
+#: an unmarked temporary file (an older version's) is stale after this many seconds
+STALE_UNMARKED_S = 86_400.0
+
+
+def remove_stale_temps(path: str | Path) -> list[Path]:
+    """Remove the temporary files :func:`atomic_write` and :func:`check_output` left beside
+    ``path`` when their process died (see the module docstring); returns those removed."""
+    p = Path(path)
+    prefix = f".{p.name}."
+    host = _host_tag().rsplit("-", 1)[0]
+    removed = []
+    try:
+        entries = list(os.scandir(p.parent))
+    except OSError:
+        return removed
+    now = time.time()
+    for e in entries:
+        n = e.name
+        if not n.startswith(prefix) or not n.endswith((".tmp", ".probe")):
+            continue
+        middle = n[len(prefix):].rsplit(".", 1)[0]  # HOST-PID.RANDOM or RANDOM
+        tag = middle.rsplit(".", 1)[0] if "." in middle else ""
+        m = re.fullmatch(r"(.+)-(\d+)", tag)
+        try:
+            if m is not None:
+                if m.group(1) != host or _alive(int(m.group(2))):
+                    continue  # another host's, or a live writer's
+            elif now - e.stat(follow_symlinks=False).st_mtime < STALE_UNMARKED_S:
+                continue
+            if not e.is_file(follow_symlinks=False):
+                continue
+            os.unlink(e.path)
+            removed.append(Path(e.path))
+        except OSError:
+            continue
+    return removed
+
+
 def check_output(path: str | Path, what: str = "output") -> Path:
-    """``path`` as a :class:`Path` if a file can be written there, else :class:`InputError`.
+    """``path`` (or, following a link, its target: :func:`output_target`) as a
+    :class:`Path` if a file can be written there, else :class:`InputError`.
 
     The folder must already exist (it is not created); an existing file at ``path`` is
-    fine (it will be replaced), an existing folder is not.
+    fine (it will be replaced), an existing folder or special file is not.
     """
-    p = Path(path)
-    if str(path) == "" or p.name in ("", ".", ".."):
-        raise InputError(f"{what} '{path}' is not a file name")
-    if p.is_dir():
-        raise InputError(f"{what} {p} is a directory")
+    p = output_target(path, what)
     folder = p.parent
     if not folder.exists():
         raise InputError(f"{what} {p}: its folder {folder} does not exist")
     if not folder.is_dir():
         raise InputError(f"{what} {p}: {folder} is not a folder")
     try:
-        fd, probe = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".probe", dir=folder)
+        fd, probe = tempfile.mkstemp(prefix=f".{p.name}.{_host_tag()}.", suffix=".probe",
+                                     dir=folder)
     except OSError as exc:
         raise InputError(f"cannot write {what} {p}: {_reason(exc)}") from None
     os.close(fd)
@@ -105,13 +224,14 @@ def file_mode() -> int:
 def atomic_write(path: str | Path, mode: str = "wb", what: str = "output") -> Iterator[IO[Any]]:
     """Write ``path`` atomically: yields an open file; on a clean exit it is flushed,
     fsynced, given :func:`file_mode` permissions and renamed over ``path``. On an error
-    the temporary file is removed and ``path`` is left as it was."""
-    p = Path(path)
+    the temporary file is removed and ``path`` is left as it was. ``path`` must pass
+    :func:`output_target` (not a special file; a link only when following links)."""
+    p = output_target(path, what)
     folder = p.parent
-    if p.is_dir():
-        raise InputError(f"{what} {p} is a directory")
+    remove_stale_temps(p)
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=folder)
+        fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.{_host_tag()}.", suffix=".tmp",
+                                   dir=folder)
     except FileNotFoundError:
         raise InputError(f"{what} {p}: its folder {folder} does not exist") from None
     except OSError as exc:

@@ -47,6 +47,10 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
     for name in COMMAND_MODULES:
         importlib.import_module(f"reachgrasp.cli.{name}").register(sub)
+    for p in sub.choices.values():  # every command writes its outputs by one rule
+        p.add_argument("--follow-symlinks", action="store_true",
+                       help="an output that is a symbolic link writes the file it points to "
+                            "(default: refused)")
     return parser
 
 
@@ -56,8 +60,11 @@ def main(argv: list[str] | None = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # --help (0) or a bad argument (2, one line already printed)
         return exc.code if isinstance(exc.code, int) else 2
+    from reachgrasp.fileio import follow_symlinks
+
     try:
-        return int(args.func(args) or 0)
+        with follow_symlinks(args.follow_symlinks):
+            return int(args.func(args) or 0)
     except ReachgraspError as exc:
         print(f"reachgrasp: error: {_one_line(str(exc))}", file=sys.stderr)
         return 2

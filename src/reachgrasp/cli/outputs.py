@@ -14,9 +14,7 @@ __all__ = ["check_outputs", "check_picture"]
 def check_outputs(*paths: str | Path | None, what: str = "output") -> None:
     """:func:`reachgrasp.fileio.check_output` for every path that is not None; two equal
     paths are refused (one would overwrite the other)."""
-    given = [Path(p) for p in paths if p is not None]
-    for p in given:
-        check_output(p, what)
+    given = [check_output(p, what) for p in paths if p is not None]
     resolved = [p.resolve() for p in given]
     if len(set(resolved)) < len(resolved):
         raise InputError("two outputs name the same file")
@@ -35,4 +33,4 @@ def check_picture(path: str | Path | None, what: str = "picture") -> None:
     if ext not in formats:
         raise InputError(f"{what} {p}: unknown picture format '{p.suffix}' (use one of "
                          f"{', '.join('.' + f for f in sorted(formats))})")
-    check_output(p, what)
+    check_output(path, what)
