@@ -152,7 +152,7 @@ def remove_stale_temps(path: str | Path) -> list[Path]:
     p = Path(path)
     prefix = f".{p.name}."
     host = _host_tag().rsplit("-", 1)[0]
-    removed = []
+    removed: list[Path] = []
     try:
         entries = list(os.scandir(p.parent))
     except OSError:

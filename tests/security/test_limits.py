@@ -86,10 +86,10 @@ def test_a_reset_during_an_update_is_never_lost(data_dir, coarse_reach):
         st.add(path, "x")
         started = threading.Event()
 
-        def slow(ps):
+        def slow(ps, started=started):
             started.set()
             time.sleep(0.3)
-            return ps.add_obstacle(Box(pose=np.eye(4) @ np.diag([1, 1, 1, 1.0]),
+            return ps.add_obstacle(Box(pose=np.eye(4),
                                        name="new", size=np.array([0.05, 0.05, 0.05])))
         up = threading.Thread(target=st.update, args=("x", slow))
         up.start()
