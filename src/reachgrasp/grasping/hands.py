@@ -325,6 +325,13 @@ def _build_hand(data, src: str, base: Path) -> Hand:
             if lim[0] > lim[1]:
                 raise ModelError(f"{src}: joint '{jn}' has lower limit above its upper limit")
         joints.append(HandJoint(jn, jtype, par, ch, origin, axis, dof, ratio, offset, lim))
+    for k, dn in enumerate(dof_names):  # a finger that slides only below zero never opens
+        slides = [j for j in joints if j.dof == k and j.type == "prismatic"]
+        if slides and all(j.limits[1] < 0 for j in slides):
+            raise ModelError(f"{src}: dof '{dn}' moves its prismatic finger joints only to "
+                             "negative positions (limits below zero, metres): the fingers "
+                             "would pass each other and hold nothing; use a range from 0 "
+                             "(closed) to the opening")
     missing = [order[i] for i in range(1, len(order)) if i not in child_seen]
     if missing:
         raise ModelError(f"{src}: link '{missing[0]}' is not attached by any joint")
