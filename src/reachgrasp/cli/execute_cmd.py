@@ -109,6 +109,23 @@ def summary_line(res) -> str:
             f"{res.lift_seconds:.2f} s ({res.seconds:.1f} s total)")
 
 
+def no_path_status(res) -> int:
+    """1, with one line on stderr saying why, when no grasp of the execution ``res`` got an
+    arm path (the most frequent reason of its attempts); else 0."""
+    if res.first_valid is not None:
+        return 0
+    from collections import Counter
+
+    reasons = Counter(t.plan.reason or str(t.plan.outcome) for t in res.tried)
+    if not reasons:
+        why = "there was no grasp to try"
+    else:
+        text, n = reasons.most_common(1)[0]
+        why = f"{text} ({n} of {len(res.tried)} attempts)"
+    print(f"reachgrasp: {res.scene}: no grasp has an arm path: {why}", file=sys.stderr)
+    return 1
+
+
 def register(subparsers) -> None:
     p = subparsers.add_parser("execute", help="try planned grasps with the motion planner and "
                                               "lift the first valid one in physics",
@@ -161,4 +178,4 @@ def run(args: argparse.Namespace) -> int:
         print()
     elif not args.quiet:
         print(f"{summary_line(res)} -> {args.output}")
-    return 0
+    return no_path_status(res)

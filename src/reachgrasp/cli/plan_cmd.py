@@ -154,6 +154,9 @@ def _run_scene(args: argparse.Namespace) -> int:
         accept = ApproachCheck(picker.motion) if args.select == "useful" else None
     res = plan_scene(ps, energy=energy, embed=not args.no_embed, config=cfg,
                      select=args.select, accept=accept)
+    # where the view finds the scene and how it tells the robot again
+    res.scene_file = str(Path(args.scene).resolve()) if Path(args.scene).is_file() else None
+    res.robot_model = ps.robot.model.model_hash
     executed = _execute(args, res, picker)
     _plot(args, f"{scene.name} ({energy})", res.plan)
     if not args.quiet:
@@ -169,6 +172,10 @@ def _run_scene(args: argparse.Namespace) -> int:
             from reachgrasp.cli.execute_cmd import summary_line
 
             print(summary_line(executed), file=sys.stdout)
+    if executed is not None:
+        from reachgrasp.cli.execute_cmd import no_path_status
+
+        return no_path_status(executed)
     return 0
 
 

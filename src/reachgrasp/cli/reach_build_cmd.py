@@ -77,6 +77,23 @@ def _written_meanwhile(out: Path, robot, spec, args):
     return rmap if same else None
 
 
+def _nothing_reachable(robot, spec):
+    """The error of a map with no reachable pose, naming the pair that blocked most of
+    2,000 random configurations (or saying that none did)."""
+    import numpy as np
+
+    from reachgrasp.errors import ModelError
+    from reachgrasp.robots.collision_matrix import blocking_pair
+
+    Q = robot.model.random_configurations(2000, np.random.default_rng(0))
+    pair, frac = blocking_pair(robot.collision, Q)
+    why = (f"{pair[0]} with {pair[1]} collides in {frac:.0%} of random configurations, the "
+           "most of any pair (check the robot file's fixtures and SRDF)" if pair is not None
+           else "no pair collides in random configurations: the grid is out of the robot's "
+           "reach (check --grid/--bounds)")
+    return ModelError(f"0 of {spec.n_cells:,} poses reachable, no map written: {why}")
+
+
 def cmd_build(args) -> int:
     from reachgrasp.errors import InputError
     from reachgrasp.fileio import check_output, file_lock
@@ -116,6 +133,9 @@ def cmd_build(args) -> int:
                              chunk_dir=chunks, executor=executor,
                              progress=not args.no_progress,
                              sdf_method=args.sdf_method, ratio=args.ratio)
+            if rmap.n_reachable == 0:
+                shutil.rmtree(chunks, ignore_errors=True)
+                raise _nothing_reachable(robot, spec)
             save(rmap, out)
             shutil.rmtree(chunks, ignore_errors=True)
     summary = {"output": str(out), "robot": rmap.robot, "grid": grid_key(spec),

@@ -34,6 +34,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--rpy", nargs=3, type=coordinate, default=[0.0, 0.0, 0.0],
                    metavar=("R", "P", "Y"), help="ZYX roll pitch yaw (rad)")
     p.add_argument("--seed", type=limited("seed"), default=0)
+    p.add_argument("--current", nargs="+", type=coordinate, default=None, metavar="Q",
+                   help="current joint values (rad or m, chain order): the solution nearest "
+                        "them is preferred (default: the robot's ready pose)")
     p.add_argument("--no-collision", action="store_true", help="skip the collision check")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_ik)
@@ -74,28 +77,82 @@ def cmd_ik(args) -> int:
     if not (np.all(np.isfinite(xyz)) and np.all(np.isfinite(rpy))):
         raise InputError("--xyz and --rpy must be finite numbers")
     T = pose_from_xyz_rpy(xyz, rpy)
-    solver = IKSolver(robot.model, None if args.no_collision else robot.collision)
+    m = robot.model
+    ref = _reference(robot, args.current)
+    solver = IKSolver(m, None if args.no_collision else robot.collision)
     if args.no_collision:
         solver.settings = replace(solver.settings, check_collision=False)
-    res = solver.solve(T[None], seed=args.seed)
+    res = solver.solve(T[None], seeds=ref[None], seed=args.seed)
     ok = bool(res.success[0])
+    q = nearest_equivalent(m, res.q[0], ref) if ok else None
     out = {"reachable": ok,
-           "q": [float(v) for v in res.q[0]] if ok else None,
-           "joint_names": robot.model.joint_names,
+           "q": [float(v) for v in q] if q is not None else None,
+           "joint_names": m.joint_names,
            "position_error_m": _num(res.position_error[0]),
            "rotation_error_rad": _num(res.rotation_error[0]),
-           "robot": robot.name, "base": robot.model.base, "link": robot.model.tip}
+           "reason": None if ok else _why_not(solver, robot, T, res, args.seed),
+           "robot": robot.name, "base": m.base, "link": m.tip}
     if args.json:
         print(json.dumps(out))
     else:
         print(f"{robot.name}: {robot.model.tip} at xyz={xyz.tolist()} rpy={rpy.tolist()} -> "
               f"{'REACHABLE' if ok else 'unreachable'}")
-        if ok:
-            for n, v in zip(robot.model.joint_names, res.q[0], strict=True):
+        if not ok:
+            print(f"  {out['reason']}")
+        if q is not None:
+            for n, v in zip(robot.model.joint_names, q, strict=True):
                 print(f"  {n:24} {float(v): .5f}")
             print(f"  position error {out['position_error_m']:.2e} m, rotation error "
                   f"{out['rotation_error_rad']:.2e} rad")
     return 0
+
+
+def _reference(robot, current) -> np.ndarray:
+    """The configuration IK stays near: ``--current`` (checked) or the ready pose."""
+    m = robot.model
+    if current is None:
+        return robot.ready_configuration()
+    q = np.asarray(current, float)
+    if q.shape != (m.dof,) or not np.all(np.isfinite(q)):
+        raise InputError(f"--current needs {m.dof} finite values ({', '.join(m.joint_names)})")
+    if not m.within_limits(q):
+        raise InputError("--current is outside the joint limits")
+    return q
+
+
+def nearest_equivalent(m, q: np.ndarray, ref: np.ndarray) -> np.ndarray:
+    """``q`` with each revolute joint moved by whole turns toward ``ref`` (same pose, same
+    collisions) while it stays within the limits."""
+    q = np.array(q, float)
+    rev = [i for i, j in enumerate(m.joints) if j.kind in ("revolute", "continuous")]
+    for i in rev:
+        k = np.round((ref[i] - q[i]) / (2 * np.pi))
+        for t in (k, k - np.sign(k) if k else 0):
+            v = q[i] + 2 * np.pi * t
+            if m.lower[i] - 1e-9 <= v <= m.upper[i] + 1e-9:
+                q[i] = v
+                break
+    return q
+
+
+def _why_not(solver, robot, T, res, seed: int) -> str:
+    """One line: why IK found no solution for ``T``."""
+    from dataclasses import replace
+
+    if int(res.attempts[0]) == 0:
+        return ("outside the tip's sampled workspace (position or tool direction): no "
+                "configuration within the joint limits reaches it")
+    if solver.collision is None or not solver.settings.check_collision:
+        return (f"IK did not converge in {int(res.attempts[0])} starts (closest: position "
+                f"error {float(res.position_error[0]):.3g} m)")
+    free = replace(solver.settings, check_collision=False)
+    r2 = solver.solve(T[None], seed=seed, settings=free)
+    if not bool(r2.success[0]):
+        return (f"IK did not converge in {int(res.attempts[0])} starts (closest: position "
+                f"error {float(res.position_error[0]):.3g} m)")
+    pairs = sorted(tuple(sorted(p)) for p in solver.collision.colliding_pairs(r2.q[0]))
+    what = f" ({pairs[0][0]} with {pairs[0][1].removeprefix('fixture:')})" if pairs else ""
+    return f"every solution found is in collision{what}"
 
 
 def _num(v: float) -> float | None:

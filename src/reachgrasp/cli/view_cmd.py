@@ -39,13 +39,23 @@ def register(sub) -> None:
     p.set_defaults(func=cmd_view)
 
 
+def _recorded_scene(grasps) -> str | None:
+    """The scene of a grasps file: its recorded scene file when that still exists, else
+    its scene name (a bundled scene)."""
+    from pathlib import Path
+
+    if grasps.scene_file and Path(grasps.scene_file).is_file():
+        return grasps.scene_file
+    return grasps.scene
+
+
 def _load(args):
     """The :class:`SceneView` the arguments describe."""
     from reachgrasp.viewers.records import read_execution, read_grasps
     from reachgrasp.viewers.scene_view import build_view
 
     grasps = read_grasps(args.grasps) if args.grasps else None
-    scene_name = args.scene or (grasps.scene if grasps is not None else None)
+    scene_name = args.scene or (_recorded_scene(grasps) if grasps is not None else None)
     if scene_name is None and grasps is None:
         raise InputError("view needs --grasps or --scene")
     scene = None

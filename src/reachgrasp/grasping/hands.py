@@ -5,7 +5,8 @@ File format (units metres and radians; see ``grasping/hands/*.yaml``)::
     name: barrett
     root: palm                      # root link; "the hand pose" is this link's frame
     approach: {xyz: [...], direction: [...]}   # approach frame in the root frame
-    mount: {xyz: [...], rpy: [...]} # arm flange / wrist link in the root frame (optional)
+    mount: {xyz: [...], rpy: [...]} # arm flange in the root frame (optional): where
+                                    # ``robots init --hand`` without --hand-link mounts it
     sample_spacing: 0.006           # collision sample spacing on link surfaces (m)
     min_epsilon: 0.0                # optional: the 6-D epsilon a grasp needs to hold
     links:   [{name, material, collision: [shape mappings as geometry.shapes],

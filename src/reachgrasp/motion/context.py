@@ -104,6 +104,33 @@ class MotionScene:
         return _checkers(self.robot_hand.free, surf, self.config)
 
 
+def start_contact(ms: MotionScene, hand_dofs: np.ndarray | None) -> str:
+    """``"LINK with SHAPE"``: a hand link (of the hand description at ``hand_dofs``, or the
+    robot's own hand links when None) that the start configuration puts inside or within
+    the obstacle clearance of a scene shape or the target object; ``""`` when none does."""
+    from reachgrasp.robots.kinematics import frame_poses
+
+    F = frame_poses(ms.model, ms.start)[-1]
+    shapes = list(ms.obstacles) + [_object_shape(ms.prepared)]
+    if hand_dofs is None:
+        parts = [(g.link, F @ g.offset, surface_points(s, ms.config.hand_spacing))
+                 for g in ms.model.link_geometry if g.frame == ms.model.n_frames - 1
+                 for s in g.shapes]
+    else:
+        hand = ms.prepared.loaded_hand()
+        poses = F @ _description_poses(hand, hand_dofs, ms.hand_offset)
+        parts = [(lk.name, T, lk.points) for lk, T in zip(hand.links, poses, strict=True)]
+    for name, T, P in parts:
+        if not len(P):
+            continue
+        W = np.asarray(P, float) @ T[:3, :3].T + T[:3, 3]
+        for s in shapes:
+            clear = 0.0 if s.name == OBJECT else ms.config.obstacle_clearance
+            if float(s.signed_distance(W).min()) < clear:
+                return f"{name} with {s.name}"
+    return ""
+
+
 def hand_links(model) -> list[str]:
     """Links rigidly carried by the chain's last frame: the hand (and the wrist link)."""
     last = model.n_frames - 1

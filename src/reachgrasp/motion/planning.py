@@ -30,7 +30,7 @@ import numpy as np
 
 from reachgrasp.motion.approach import approach_paths, line_targets
 from reachgrasp.motion.config import MotionConfig
-from reachgrasp.motion.context import Checkers, MotionScene, motion_scene
+from reachgrasp.motion.context import Checkers, MotionScene, motion_scene, start_contact
 from reachgrasp.motion.goals import joint_distance, pregrasp_goals, pregrasp_pose
 from reachgrasp.motion.inputs import GraspTarget, grasp_targets
 from reachgrasp.motion.results import MotionPlan, Outcome, PlanAttempts, path_length
@@ -199,6 +199,10 @@ def plan_grasp(ms: MotionScene, target: GraspTarget) -> MotionPlan:
     ch = g.checkers
     if ch is None:  # pragma: no cover - set whenever a clear goal was found
         return fail(Outcome.APPROACH_BLOCKED, "no checkers for the clear goals")
+    if not ch.free.valid(ms.start):  # the hand at this opening: no path can leave the start
+        what = start_contact(ms, g.hand_dofs)
+        return fail(Outcome.START_IN_COLLISION, "start configuration in collision"
+                    + (f": {what}" if what else " with the hand at this grasp's opening"))
     t = time.perf_counter()
     transit: np.ndarray | None
     k = straight(ch.free, ms.start, goals, cfg.check_step)

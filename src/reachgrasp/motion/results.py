@@ -17,6 +17,7 @@ class Outcome(StrEnum):
     NO_PREGRASP_IK = "no_pregrasp_ik"  # no collision-free arm configuration at the pre-grasp
     APPROACH_BLOCKED = "approach_blocked"  # no pre-grasp configuration with a clear approach
     TIMEOUT = "timeout"  # no path within the attempt's time limit
+    START_IN_COLLISION = "start_in_collision"  # the start collides with the hand at its opening
 
 
 def path_length(path: np.ndarray) -> float:

@@ -1,7 +1,9 @@
 """RRT-Connect (OMPL) in the arm's joint space, validity from our own checkers.
 
 The space is a real vector space with the model's joint limits as bounds (continuous joints
-have the model's [-pi, pi]: the range the IK returns, so every goal lies inside it). States
+have the model's [-pi, pi]: the range the IK returns, so every goal lies inside it). OMPL's
+own console output goes to a temporary file and from there into this module's logger
+(``reachgrasp.motion.rrt``, level DEBUG), never to the terminal. States
 are checked by a :class:`~reachgrasp.motion.validity.Checker` through a Python callback,
 segments by a custom OMPL motion validator that hands the whole segment to one compiled
 call (states at most ``check_step`` apart, the same spacing OMPL's resolution would give).
@@ -12,6 +14,7 @@ within its time limit.
 
 from __future__ import annotations
 
+import logging
 import time
 from dataclasses import dataclass
 
@@ -21,7 +24,47 @@ from reachgrasp.motion.validity import Checker
 
 __all__ = ["RRTResult", "connect", "straight"]
 
+log = logging.getLogger(__name__)
+
 _ompl = None
+_output: list = []  # [OMPL's output handler, its file, bytes already logged]
+
+
+def _capture(ou) -> None:
+    """Send OMPL's console output to a temporary file (removed at exit), read by _drain."""
+    import atexit
+    import os
+    import tempfile
+
+    fd, path = tempfile.mkstemp(prefix="reachgrasp-ompl-", suffix=".log")
+    os.close(fd)
+    handler = ou.OutputHandlerFile(path)
+    ou.useOutputHandler(handler)
+    _output[:] = [handler, path, 0]
+
+    def _remove() -> None:
+        try:
+            os.unlink(path)
+        except OSError:
+            pass
+
+    atexit.register(_remove)
+
+
+def _drain() -> None:
+    """OMPL's output since the last call, into this module's log (DEBUG)."""
+    if not _output:
+        return
+    try:
+        with open(_output[1], "rb") as fh:
+            fh.seek(_output[2])
+            text = fh.read()
+    except OSError:
+        return
+    _output[2] += len(text)
+    for line in text.decode(errors="replace").splitlines():
+        if line.strip():
+            log.debug("OMPL: %s", line.strip())
 
 
 def _lib():
@@ -44,6 +87,7 @@ def _lib():
                 return self.fn(s1, s2)
 
         ou.setLogLevel(ou.LogLevel.LOG_WARN)
+        _capture(ou)
         _ompl = (ob, og, ou, SegmentValidator)
     return _ompl
 
@@ -113,7 +157,10 @@ def connect(checker: Checker, lower: np.ndarray, upper: np.ndarray, start: np.nd
     ss.setGoal(goal)
     ss.setup()
     t = time.perf_counter()
-    ss.solve(max(1e-3, float(time_limit)))
+    try:
+        ss.solve(max(1e-3, float(time_limit)))
+    finally:
+        _drain()
     solve_s = time.perf_counter() - t
     if not ss.haveExactSolutionPath():
         return RRTResult(None, -1, solve_s, 0.0)

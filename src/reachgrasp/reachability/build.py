@@ -340,8 +340,10 @@ def build_map(robot: Robot, spec: GridSpec, *, seed: int = 0, workers: int | Non
     if progress:
         from tqdm import tqdm
 
-        bar = tqdm(total=n_chunks * m, initial=len(done) * m, unit="cell", unit_scale=True,
-                   desc=f"reach {robot.name}", smoothing=0.1)
+        # one unit more than the cells: the steps after the chunks (xy propagation,
+        # alternatives, SDF), so that the bar is full only when the map is
+        bar = tqdm(total=n_chunks * m + 1, initial=len(done) * m, unit="cell",
+                   unit_scale=True, desc=f"reach {robot.name}", smoothing=0.1)
         bar.set_postfix(reachable=sum(int(r.reachable.sum()) for r in done.values()))
     ex = executor or LocalExecutor(workers)
     n_reach = sum(int(r.reachable.sum()) for r in done.values())
@@ -354,9 +356,10 @@ def build_map(robot: Robot, spec: GridSpec, *, seed: int = 0, workers: int | Non
             if bar is not None:
                 bar.update(m)
                 bar.set_postfix(reachable=n_reach)
-    finally:
+    except BaseException:
         if bar is not None:
             bar.close()
+        raise
     reachable = np.concatenate([done[c].reachable for c in range(n_chunks)])
     q = np.concatenate([done[c].q for c in range(n_chunks)])
     import numba
@@ -367,13 +370,22 @@ def build_map(robot: Robot, spec: GridSpec, *, seed: int = 0, workers: int | Non
         n_max = getattr(numba.config, "NUMBA_NUM_THREADS")  # noqa: B009 (untyped config)
         numba.set_num_threads(max(1, min(int(workers), n_max)))
     try:
+        if bar is not None:
+            bar.set_description(f"reach {robot.name} (xy propagation)")
         added = propagate_xy(solver, spec, reachable, q, seed,
                              replace(settings, restarts=0, collision_restarts=2))
+        if bar is not None:
+            bar.set_postfix(reachable=int(reachable.sum()))
+            bar.set_description(f"reach {robot.name} (alternatives)")
         flat = np.nonzero(reachable)[0]
         t_alt = time.perf_counter()
         alt = solve_alternatives(solver, spec, flat, q[flat].astype(np.float64), seed,
                                  alternatives)
         alt_seconds = time.perf_counter() - t_alt
+    except BaseException:
+        if bar is not None:
+            bar.close()
+        raise
     finally:
         numba.set_num_threads(prev)
     xy_seconds = time.perf_counter() - t_xy
@@ -393,4 +405,14 @@ def build_map(robot: Robot, spec: GridSpec, *, seed: int = 0, workers: int | Non
                  "chunk_seconds_sum": float(sum(r.seconds for r in done.values())),
                  "xy_propagation_seconds": xy_seconds,
                  "cells_per_second": spec.n_cells / build_seconds})
-    return rmap.with_sdf(method=sdf_method, ratio=ratio)
+    if bar is None:
+        return rmap.with_sdf(method=sdf_method, ratio=ratio)
+    try:
+        bar.set_description(f"reach {robot.name} (SDF)")
+        rmap = rmap.with_sdf(method=sdf_method, ratio=ratio)
+        bar.set_description(f"reach {robot.name}")
+        bar.set_postfix(reachable=rmap.n_reachable)
+        bar.update(bar.total - bar.n)
+    finally:
+        bar.close()
+    return rmap

@@ -34,8 +34,13 @@ def reach_grid(robot: Robot, step: float = DEFAULT_STEP,
     Q = m.random_configurations(samples, rng)
     free = ~np.asarray(robot.collision.in_collision(Q), dtype=bool)
     if free.sum() < max(10, samples // 1000):
+        from reachgrasp.robots.collision_matrix import blocking_text
+
+        most = blocking_text(robot.collision, Q[:2000])
         raise ModelError(f"robot '{robot.name}': almost every random configuration is in "
-                         "collision; cannot derive a default grid (give --grid or --bounds)")
+                         f"collision{' (most often ' + most + ')' if most else ''}; cannot "
+                         "derive a default grid: give 'grid' in the robot file, or 'reach "
+                         "build --grid/--bounds'")
     p = forward_kinematics(m, Q[free])[:, :3, 3]
     lo = np.round(np.floor(p.min(axis=0) / step - 1e-9) * step - step, 9)
     hi = np.round(np.ceil(p.max(axis=0) / step + 1e-9) * step + step, 9)

@@ -20,6 +20,7 @@ poses in metres and ZYX roll/pitch/yaw radians; paths relative to the file)::
     grid: fetch-paper                 # default map grid: a preset, a grid file or a mapping
     ready: {panda_joint1: 0.0, ...}   # named start pose (rad or m), or an SRDF group_state
     margin: 0.01                      # collision margin (m)
+    limits: {panda_joint1: [-1.5, 1.5]}   # narrow a chain joint's URDF limits (rad or m)
 
 :func:`load_description` validates a file and resolves its paths; every problem is a
 one-line :class:`~reachgrasp.errors.ModelError` naming the file and the key. Links are
@@ -45,7 +46,7 @@ __all__ = ["HandMount", "RobotSpec", "load_description", "description_dict",
 FORMAT = "reachgrasp-robot"
 VERSION = 1
 _KEYS = {"format", "version", "name", "description", "urdf", "srdf", "base", "reach_link",
-         "tool", "hand", "defaults", "fixtures", "grid", "ready", "margin"}
+         "tool", "hand", "defaults", "fixtures", "grid", "ready", "margin", "limits"}
 
 
 @dataclass(frozen=True)
@@ -62,7 +63,8 @@ class HandMount:
 class RobotSpec:
     """A robot description (see module docstring); ``urdf`` / ``srdf`` are absolute paths.
 
-    ``tool_offset`` is the tool point's pose in ``tool_link`` (4x4); ``grid`` the default
+    ``tool_offset`` is the tool point's pose in ``tool_link`` (4x4); ``limits`` joint name ->
+    (lower, upper) narrowing the URDF's limits (rad or m); ``grid`` the default
     grid as written (preset name, absolute grid-file path or mapping; None: derived from
     the robot's reach); ``ready`` joint values (rad or m); ``source`` the file read.
     """
@@ -82,6 +84,7 @@ class RobotSpec:
     grid: str | dict | None = None
     margin: float = 0.01
     source: str | None = None
+    limits: dict[str, tuple[float, float]] = field(default_factory=dict)
 
     @property
     def base_dir(self) -> Path | None:
@@ -128,6 +131,20 @@ def _joint_values(src: str, key: str, v: Any) -> dict[str, float]:
         if not isinstance(x, (int, float)) or isinstance(x, bool) or not np.isfinite(x):
             raise _err(src, f"'{key}': joint '{k}' needs a finite number, got {x!r}")
         out[str(k)] = float(x)
+    return out
+
+
+def _limits(src: str, v: Any) -> dict[str, tuple[float, float]]:
+    if v is None:
+        return {}
+    if not isinstance(v, dict):
+        raise _err(src, f"'limits' must map joint names to [lower, upper], got {v!r}")
+    out = {}
+    for k, x in v.items():
+        lo, hi = _numbers(src, f"limits of joint '{k}'", x, 2)
+        if lo > hi:
+            raise _err(src, f"limits of joint '{k}': lower {lo:g} is above upper {hi:g}")
+        out[str(k)] = (float(lo), float(hi))
     return out
 
 
@@ -248,7 +265,8 @@ def description_from_dict(d: Any, source: Path) -> RobotSpec:
         defaults=_joint_values(src, "defaults", d.get("defaults") or {}),
         fixtures=tuple(fixtures), description=str(desc), ready=ready,
         hand=_hand(src, base_dir, d.get("hand")), grid=_grid(src, base_dir, d.get("grid")),
-        margin=float(margin), source=str(source.resolve()))
+        margin=float(margin), source=str(source.resolve()),
+        limits=_limits(src, d.get("limits")))
 
 
 def load_description(path: str | Path) -> RobotSpec:
@@ -305,6 +323,8 @@ def description_dict(spec: RobotSpec, folder: str | Path) -> dict:
         d["ready"] = dict(spec.ready)
     if spec.margin != 0.01:
         d["margin"] = spec.margin
+    if spec.limits:
+        d["limits"] = {k: [lo, hi] for k, (lo, hi) in spec.limits.items()}
     return d
 
 

@@ -352,6 +352,30 @@ class RobotModel:
         k, _ = self.frame_of(link)
         return [ln for ln, (f, _) in self.link_frame.items() if f >= k]
 
+    def narrow_limits(self, limits: dict[str, tuple[float, float]]) -> None:
+        """Narrow chain joints' limits to ``limits`` (joint -> (lower, upper), rad or m):
+        each must lie within the URDF's; a continuous joint becomes bounded. The model hash
+        changes with them (maps built with other limits are not reused)."""
+        if not limits:
+            return
+        names = self.joint_names
+        for jn, (lo, hi) in limits.items():
+            if jn not in names:
+                if jn in self.urdf_joint_names:
+                    raise ModelError(f"limits: joint '{jn}' is not a joint of the chain "
+                                     f"{self.base} -> {self.tip}")
+                raise ModelError(f"limits: unknown joint '{jn}'")
+            i = names.index(jn)
+            if lo < self.lower[i] - 1e-9 or hi > self.upper[i] + 1e-9 or lo > hi:
+                raise ModelError(f"limits of joint '{jn}' [{lo:g}, {hi:g}] must lie within "
+                                 f"its URDF limits [{self.lower[i]:g}, {self.upper[i]:g}]")
+            self.lower[i], self.upper[i] = float(lo), float(hi)
+            self.continuous[i] = False
+            self.joints[i] = JointInfo(jn, self.joints[i].kind, float(lo), float(hi))
+        extra = repr(sorted((k, float(a), float(b)) for k, (a, b) in limits.items()))
+        self.model_hash = hashlib.sha256(
+            f"{self.model_hash}\nlimits {extra}".encode()).hexdigest()
+
     def __repr__(self) -> str:
         return (f"RobotModel({self.name!r}, base={self.base!r}, tip={self.tip!r}, "
                 f"dof={self.dof})")

@@ -140,6 +140,8 @@ def _from_spec(spec: RobotSpec, *, tip: str | None, base: str | None, srdf: str 
         model = RobotModel.from_urdf(spec.urdf, base=base or spec.base,
                                      tip=tip or spec.reach_link, name=spec.name,
                                      srdf=srdf or spec.srdf, defaults=spec.defaults)
+        model.narrow_limits({k: v for k, v in spec.limits.items()
+                             if k in model.joint_names or k not in model.urdf_joint_names})
         _check_links(spec, model)
         fixtures = [shape_from_dict(dict(d), spec.base_dir) for d in spec.fixtures]
     except ModelError as exc:

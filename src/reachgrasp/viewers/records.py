@@ -56,6 +56,8 @@ class GraspSet:
     object_spec: str | None = None
     scene: str | None = None
     robot: str | None = None
+    scene_file: str | None = None  # the scene file the grasps were planned in
+    robot_model: str | None = None  # the hash of the robot model they were planned for
 
 
 @dataclass
@@ -171,7 +173,10 @@ def read_grasps(src) -> GraspSet:
     return GraspSet(grasps=out, hand=str(d.get("hand", "")), object_name=str(obj.get("name", "")),
                     object_spec=None if spec is None else str(spec),
                     scene=None if d.get("scene") is None else str(d["scene"]),
-                    robot=None if d.get("robot") is None else str(d["robot"]))
+                    robot=None if d.get("robot") is None else str(d["robot"]),
+                    scene_file=None if d.get("scene_file") is None else str(d["scene_file"]),
+                    robot_model=None if d.get("robot_model") is None
+                    else str(d["robot_model"]))
 
 
 def read_execution(src) -> Execution:

@@ -333,6 +333,20 @@ def _load_field(map_src, scene, model):
     return rmap.field()
 
 
+def _same_robot(grasps: GraspSet, loaded) -> None:
+    """Refuse grasps planned for another robot: by model hash when the grasps file records
+    one, else by robot name (never by the scene's robot path)."""
+    m = loaded.model
+    if grasps.robot_model:
+        if grasps.robot_model != m.model_hash:
+            raise InputError(f"the grasps were planned for another model of robot "
+                             f"'{grasps.robot or '?'}' than the scene's '{m.name}' (its "
+                             "URDF, SRDF, limits or defaults differ)")
+    elif grasps.robot and grasps.robot != m.name:
+        raise InputError(f"the grasps are for robot '{grasps.robot}', the scene's is "
+                         f"'{m.name}'")
+
+
 def build_view(scene=None, grasps: GraspSet | None = None, execution: Execution | None = None,
                reach_map=None, object_spec: str | None = None) -> SceneView:
     """Gather what the view shows.
@@ -353,9 +367,6 @@ def build_view(scene=None, grasps: GraspSet | None = None, execution: Execution 
         if grasps.scene and grasps.scene != scene.name:
             raise InputError(f"the grasps were planned in scene '{grasps.scene}', not "
                              f"'{scene.name}'")
-        if grasps.robot and grasps.robot != scene.robot:
-            raise InputError(f"the grasps are for robot '{grasps.robot}', the scene's is "
-                             f"'{scene.robot}'")
     glist = list(grasps.grasps) if grasps is not None else []
     hand_name = (grasps.hand if grasps is not None and grasps.hand else None) or \
         (scene.hand if scene is not None else None)
@@ -383,6 +394,8 @@ def build_view(scene=None, grasps: GraspSet | None = None, execution: Execution 
         from reachgrasp.robots.registry import load_robot
 
         loaded = load_robot(scene.robot)
+        if grasps is not None:
+            _same_robot(grasps, loaded)
         robot = _robot_view(scene, loaded)
         world, floor = _world_parts(scene, loaded)
         parts += world

@@ -37,13 +37,14 @@ from reachgrasp.robots.ik import IKSolver
 from reachgrasp.robots.registry import Robot
 from reachgrasp.transforms import invert
 from reachgrasp.workspace import resources
+from reachgrasp.workspace.consistency import check_base_clear
 from reachgrasp.workspace.scene import (
     Scene,
     check_object_clear,
     check_object_in_workspace,
 )
 
-__all__ = ["PreparedScene", "prepare", "hand_to_link"]
+__all__ = ["PreparedScene", "prepare", "hand_to_link", "check_scene_base"]
 
 
 @dataclass
@@ -140,6 +141,7 @@ class PreparedScene:
             scene = dataclasses.replace(self.scene, obstacles=kept + add)
             # the rest was checked before
             check_object_clear(scene, self.obj, only=add)
+            check_base_clear(self.robot, add, scene.name)
             if self.embedding is None:
                 raise InputError("this prepared scene has no embedding to update")
             up = self.embedding.update(remove=list(remove), add=add)
@@ -175,6 +177,13 @@ def _scene_checker(robot: Robot, scene: Scene, obj: GraspObject) -> CollisionMod
     return robot.collision.with_fixtures(shapes + [obj_shape], ignore=ignore)
 
 
+def check_scene_base(robot: Robot, scene: Scene) -> None:
+    """Refuse a scene whose table or obstacles overlap a link fixed to the robot's base
+    (:mod:`reachgrasp.workspace.consistency`)."""
+    what = {scene.table.name: "the table"} if scene.table is not None else {}
+    check_base_clear(robot, scene.world_shapes(), scene.name, what)
+
+
 def prepare(scene: Scene, rmap: ReachabilityMap | None = None, margin: float = 0.0,
             arm_rule: bool = True) -> PreparedScene:
     """Load robot, map and object of ``scene``; embed its table and obstacles.
@@ -193,6 +202,7 @@ def prepare(scene: Scene, rmap: ReachabilityMap | None = None, margin: float = 0
                               f"scene's '{robot.name}'")
     H = hand_to_link(robot, scene.hand_link, scene.hand_mount)
     check_object_in_workspace(scene, rmap.spec)
+    check_scene_base(robot, scene)
     obj = load_object(scene.object_spec)
     check_object_clear(scene, obj, robot.fixtures)
     # The hand's contact with the object, table and obstacles is the planner's legality test,

@@ -27,7 +27,8 @@ class ScenePlanResult:
     ``selection`` is ``"useful"`` (useful grasps first, the IK inside the planner),
     ``"energy"`` (the planner's order, the paper's) or ``"verified"`` (IK-reachable first);
     ``embedded`` whether the field had the scene embedded, ``arm_rule`` whether the embedding
-    used the arm rule.
+    used the arm rule; ``scene_file`` the scene file planned in (absolute; None for a
+    bundled scene) and ``robot_model`` the robot model's hash, both written when set.
     """
 
     plan: PlanResult
@@ -42,6 +43,8 @@ class ScenePlanResult:
     arm_rule: bool
     verify_seconds: float
     embed_seconds: float
+    scene_file: str | None = None
+    robot_model: str | None = None
 
     @property
     def grasps(self) -> list[Grasp]:
@@ -85,6 +88,10 @@ class ScenePlanResult:
                  first_useful_rank=self.first_useful_rank,
                  verify_seconds=float(self.verify_seconds),
                  embed_seconds=float(self.embed_seconds))
+        if self.scene_file is not None:
+            d["scene_file"] = self.scene_file
+        if self.robot_model is not None:
+            d["robot_model"] = self.robot_model
         return d
 
     def write_json(self, path: str | Path, traces: bool = False) -> Path:
