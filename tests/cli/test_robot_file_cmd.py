@@ -78,14 +78,18 @@ def test_reach_build_with_robot_file_and_command_line_grid(tmp_path, panda_path,
 
 
 def test_a_ready_pose_in_collision_fails_the_check(tmp_path, panda_path, capsys):
-    """A small fixture box at the elbow of the (upright) ready pose: the check reports the
-    pair and exits 1, in text and in JSON."""
+    """A small fixture box at the elbow of the ready pose: the check reports the pair and
+    exits 1, in text and in JSON."""
+    from reachgrasp.robots.kinematics import forward_kinematics
+
     out = tmp_path / "panda.yaml"
     assert main(["robots", "init", panda_path, "--base", "panda_link0", "--tip", "panda_link8",
-                 "-o", str(out)]) == 0
+                 "--samples", "500", "--no-progress", "-o", str(out)]) == 0
+    robot = load_robot(str(out))
+    elbow = forward_kinematics(robot.model, robot.ready_configuration(), link="panda_link4")
     d = yaml.safe_load(out.read_text())
     d["fixtures"] = [{"type": "box", "name": "crate", "size": [0.1, 0.1, 0.1],
-                      "xyz": [0.0, 0.0, 0.8]}]  # where the upright arm's elbow is
+                      "xyz": [float(v) for v in elbow[:3, 3]]}]  # where the arm's elbow is
     out.write_text(yaml.safe_dump(d))
     capsys.readouterr()
     assert main(["robots", "check", str(out), "--json"]) == 1
