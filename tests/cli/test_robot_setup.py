@@ -210,3 +210,81 @@ def test_an_object_inside_an_obstacle_is_refused(tmp_path):
     f.write_text(yaml.safe_dump(d))
     with pytest.raises(InputError, match="the object is inside obstacle 'crate'"):
         load_scene(str(f))
+
+
+COARSE = {"x": {"min": 0.2, "max": 0.7, "step": 0.1}, "y": {"min": -0.5, "max": 0.1, "step": 0.1},
+          "z": {"min": 0.1, "max": 0.6, "step": 0.1}, "roll": {"periodic": True, "steps": 2},
+          "pitch": {"periodic": True, "steps": 4}, "yaw": {"periodic": True, "steps": 4}}
+
+
+def test_a_pick_whose_start_hits_the_hand_exits_1_and_says_why(ur5, tmp_path, capfd):
+    """The UR5's gripper comes from its hand file; a box around the fingers at the ready
+    pose: every attempt ends 'start configuration in collision: panda_... with box0' (no
+    OMPL console output), the pick exits 1 with that one line."""
+    from reachgrasp.robots.kinematics import forward_kinematics
+
+    robot = load_robot(str(ur5))
+    T = forward_kinematics(robot.model, robot.ready_configuration()) @ robot.spec.hand.pose
+    fingers = T[:3, :3] @ np.array([0, 0.05, 0.08]) + T[:3, 3]  # the open left finger
+    (tmp_path / "coarse.yaml").write_text(yaml.safe_dump(COARSE))
+    reach = tmp_path / "ur5.reach"
+    assert main(["reach", "build", "--robot", str(ur5), "--grid", str(tmp_path / "coarse.yaml"),
+                 "-o", str(reach), "--no-progress"]) == 0
+    scene = tmp_path / "scene.yaml"
+    scene.write_text(yaml.safe_dump({
+        "name": "ur5/box", "robot": str(ur5), "reachability": str(reach),
+        "object": {"spec": "cylinder:0.03:0.15", "xyz": [0.45, -0.3, 0.0]},
+        "obstacles": [{"type": "box", "name": "box0", "size": [0.02, 0.02, 0.02],
+                       "xyz": [float(v) for v in fingers]}]}))
+    capfd.readouterr()
+    out = tmp_path / "grasps.json"
+    rc = main(["plan", "--scene", str(scene), "--steps", "2000", "--best", "5",
+               "--restarts", "1", "--seed", "0", "-o", str(out), "--quiet", "--execute",
+               "--lift", "none", "--max-attempts", "3"])
+    io = capfd.readouterr()
+    assert "OMPL" not in io.out + io.err and "start state" not in io.out + io.err
+    d = json.loads(out.read_text())
+    tried = d["execution"]["tried"]
+    assert rc == 1 and tried, io.err
+    lines = [ln for ln in io.err.splitlines() if ln.strip()]
+    assert len(lines) == 1 and "no grasp has an arm path" in lines[0]
+    assert "start configuration in collision: panda_" in lines[0] and "box0" in lines[0]
+    assert {t["outcome"] for t in tried} <= {"start_in_collision", "approach_blocked",
+                                              "no_pregrasp_ik"}
+    # the view finds the scene file from the grasps file and matches the robot by model
+    from reachgrasp.cli.view_cmd import _recorded_scene
+    from reachgrasp.viewers.records import read_grasps
+    from reachgrasp.viewers.scene_view import build_view
+    from reachgrasp.workspace.scene import load_scene
+
+    g = read_grasps(str(out))
+    assert g.scene_file == str(scene.resolve()) and _recorded_scene(g) == str(scene.resolve())
+    view = build_view(load_scene(str(scene)), g)
+    assert view.robot is not None and view.n_grasps == len(d["grasps"])
+
+
+def test_ompl_output_goes_to_the_log(capfd, caplog):
+    import logging
+
+    from reachgrasp.motion import rrt
+
+    _, _, ou, _ = rrt._lib()
+    rng = ou.RNG()
+    rng.uniform01()
+    with caplog.at_level(logging.DEBUG, logger="reachgrasp.motion.rrt"):
+        ou.RNG.setSeed(7)  # OMPL reports re-seeding after a draw as an error
+        rrt._drain()
+    io = capfd.readouterr()
+    assert "Random number generation" not in io.out + io.err
+    assert any("OMPL:" in r.message and "Random number" in r.message for r in caplog.records)
+
+
+def test_the_hand_files_mount_places_the_hand_on_the_tip(ur5):
+    """init without --hand-link mounts the hand where its file's mount: puts the flange."""
+    from reachgrasp.grasping.hands import load_hand
+    from reachgrasp.transforms import invert
+
+    robot = load_robot(str(ur5))
+    np.testing.assert_allclose(robot.spec.hand.pose, invert(load_hand("panda_gripper").mount),
+                               atol=1e-9)
+    assert robot.spec.hand.link == "tool0"

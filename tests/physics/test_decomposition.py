@@ -34,10 +34,17 @@ def test_a_convex_mesh_is_its_own_hull(cache):
     assert cp.meshes()[0].volume == pytest.approx(mesh.volume, rel=1e-6)
 
 
-def test_a_ring_is_split_and_keeps_its_hole(cache):
+def test_a_ring_is_split_and_keeps_its_hole(cache, capsys):
     ring = trimesh.creation.annulus(r_min=0.02, r_max=0.04, height=0.03)
     cp = dec.convex_parts(ring, FAST)
     assert cp.method == "vhacd" and cp.fill < 0.9 and len(cp) >= 3
+    # a decomposition that is computed says so when it starts and when it ends (issue 27)
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 2 and "decomposing the object mesh" in err[0]
+    assert f"decomposed into {len(cp)} convex parts" in err[1]
+    dec._MEMO.clear()
+    dec.convex_parts(ring, FAST)  # from the disk cache: silent
+    assert capsys.readouterr().err == ""
     centre = np.zeros((1, 3))
     assert not any(inside_hull(v, f, centre)[0] for v, f in zip(cp.vertices, cp.faces, strict=True))
     # points of the solid ring are covered by the parts

@@ -264,6 +264,9 @@ def motion_scene(ps: PreparedScene, config: MotionConfig | None = None,
     hand = ps.loaded_hand()
     d = np.asarray(hand.approach[:3, 2], float)
     _, off_h = model.frame_of(ps.scene.hand_link)
+    mount = np.asarray(ps.scene.hand_mount, float)
+    if not np.array_equal(mount, np.eye(4)):  # the hand root, as in hand_to_link
+        off_h = off_h @ mount
     parts = HandParts.from_points([lk.points for lk in hand.links])
     ms = MotionScene(ps, cfg, q0, name, col, robot_hand, goal_ik, track_ik,
                      d / np.linalg.norm(d), np.asarray(off_h, float), parts,

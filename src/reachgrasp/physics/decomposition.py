@@ -4,11 +4,15 @@
 the convex hull when the mesh is convex enough, else V-HACD (trimesh + vhacdx) or CoACD. The
 pieces are cached in ``<reachgrasp cache>/physics/decomp-<key>.npz``, the key hashing the
 mesh's vertices and faces and the decomposition parameters; files are written atomically.
+A decomposition that has to be computed (V-HACD or CoACD, which can take a minute) says so
+on stderr, once when it starts and once when it ends.
 """
 
 from __future__ import annotations
 
 import hashlib
+import sys
+import time
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -99,14 +103,22 @@ def _decompose(mesh, p: DecompositionParams, method: str) -> list:
     return [q.convex_hull for q in parts]
 
 
-def _compute(mesh, p: DecompositionParams, key: str) -> ConvexParts:
+def _compute(mesh, p: DecompositionParams, key: str, announce: bool = True) -> ConvexParts:
     fill = _fill(mesh)
     method = p.method
     if method == "auto":
         method = "hull" if fill >= p.convex_fill else "vhacd"
+    t = time.perf_counter()
+    if method != "hull" and announce:
+        print(f"reachgrasp: decomposing the object mesh ({len(mesh.faces):,} faces) into "
+              f"convex parts with {method.upper()} (once: the result is cached)...",
+              file=sys.stderr, flush=True)
     parts = [q for q in _decompose(mesh, p, method) if q.volume >= p.min_part_volume]
     if not parts:
         parts = [mesh.convex_hull]
+    if method != "hull" and announce:
+        print(f"reachgrasp: decomposed into {len(parts)} convex parts in "
+              f"{time.perf_counter() - t:.1f} s", file=sys.stderr, flush=True)
     return ConvexParts(tuple(np.asarray(q.vertices, float) for q in parts),
                        tuple(np.asarray(q.faces, np.int64) for q in parts), method, fill, key)
 
@@ -137,8 +149,9 @@ _MEMO: dict[str, ConvexParts] = {}
 
 
 def convex_parts(mesh, params: DecompositionParams | None = None,
-                 cache: bool = True) -> ConvexParts:
-    """Convex pieces of ``mesh`` (trimesh, metres), from memory, the disk cache or computed."""
+                 cache: bool = True, announce: bool = True) -> ConvexParts:
+    """Convex pieces of ``mesh`` (trimesh, metres), from memory, the disk cache or computed
+    (``announce``: a line on stderr when a decomposition starts and ends)."""
     p = params or DecompositionParams()
     key = mesh_key(mesh, p)
     if key in _MEMO:
@@ -146,7 +159,7 @@ def convex_parts(mesh, params: DecompositionParams | None = None,
     path = _cache_dir() / f"decomp-{key}.npz" if cache else None
     cp = _load(path, key) if path is not None and path.exists() else None
     if cp is None:
-        cp = _compute(mesh, p, key)
+        cp = _compute(mesh, p, key, announce)
         if path is not None:
             _save(path, cp)
     _MEMO[key] = cp
