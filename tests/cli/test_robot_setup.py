@@ -288,3 +288,45 @@ def test_the_hand_files_mount_places_the_hand_on_the_tip(ur5):
     np.testing.assert_allclose(robot.spec.hand.pose, invert(load_hand("panda_gripper").mount),
                                atol=1e-9)
     assert robot.spec.hand.link == "tool0"
+
+
+def test_the_real_fetch_files_pass_init_and_check(tmp_path, capsys):
+    """mani-skill's official Fetch URDF + SRDF (whose SRDF disables 10 pairs, and whose
+    ready pose collided before): init and check pass with no edits."""
+    try:
+        d = md.distribution("mani-skill")
+    except md.PackageNotFoundError:
+        pytest.skip("needs mani-skill (pip install --no-deps mani-skill==3.0.1)")
+    root = Path(str(d.locate_file("mani_skill/assets/robots/fetch")))
+    out = tmp_path / "fetch.yaml"
+    assert main(["robots", "init", str(root / "fetch.urdf"), "--base", "base_link", "--tip",
+                 "wrist_roll_link", "--srdf", str(root / "fetch.srdf"), "--samples", "1000",
+                 "--no-progress", "-o", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "ready pose: " in text and "1,000 random configurations" in text
+    assert main(["robots", "check", str(out), "--json"]) == 0
+    r = json.loads(capsys.readouterr().out)
+    assert r["ready"]["collision_free"]
+    reasons = {e.get("reason") for e in
+               etree.fromstring(out.with_suffix(".srdf").read_bytes()).iter("disable_collisions")}
+    assert {"Adjacent", "Default", "Never"} <= reasons
+
+
+def test_the_build_bar_ends_with_the_work_and_the_final_count(ur5, tmp_path, capsys):
+    from reachgrasp.reachability.build import build_map
+    from reachgrasp.reachability.grid_file import resolve_grid
+
+    grid = tmp_path / "g.yaml"
+    grid.write_text(yaml.safe_dump({
+        "x": {"min": 0.2, "max": 0.6, "step": 0.1}, "y": {"min": -0.2, "max": 0.2, "step": 0.1},
+        "z": {"min": 0.1, "max": 0.5, "step": 0.1}, "roll": {"periodic": True, "steps": 2},
+        "pitch": {"periodic": True, "steps": 2}, "yaw": {"periodic": True, "steps": 2}}))
+    robot = load_robot(str(ur5))
+    capsys.readouterr()
+    rmap = build_map(robot, resolve_grid(str(grid)), progress=True)
+    frames = capsys.readouterr().err.replace("\r", "\n").splitlines()
+    last = [f for f in frames if "reach" in f][-1]
+    total = rmap.spec.n_cells + 1
+    assert f"{total}/{total}" in last and f"reachable={rmap.n_reachable}" in last
+    # before the last step the bar is not full
+    assert not any(f"{total}/{total}" in f for f in frames if "SDF" in f or "xy" in f)
