@@ -36,6 +36,10 @@ def register(subparsers) -> None:
 
 
 def _serve(args: argparse.Namespace) -> int:
+    from reachgrasp.optional import require
+
+    for module in ("starlette", "uvicorn"):
+        require(module, "reachgrasp serve")
     from reachgrasp.service.server import serve
 
     print(f"reachgrasp serve: robot {args.robot} on http://{args.host}:{args.port} "

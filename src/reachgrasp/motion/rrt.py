@@ -29,9 +29,11 @@ def _lib():
     quietened to warnings."""
     global _ompl
     if _ompl is None:
-        from ompl import base as ob
-        from ompl import geometric as og
-        from ompl import util as ou
+        from reachgrasp.optional import require
+
+        ob = require("ompl.base", "motion planning (OMPL)")
+        og = require("ompl.geometric", "motion planning (OMPL)")
+        ou = require("ompl.util", "motion planning (OMPL)")
 
         class SegmentValidator(ob.MotionValidator):
             """OMPL motion validator calling ``fn(s1, s2) -> bool`` for a whole segment."""

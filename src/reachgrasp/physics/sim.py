@@ -53,8 +53,9 @@ class Rig:
 
     def __init__(self, xml: str, hand, handles: HandHandles, params: PhysicsParams,
                  contact: ContactModel, object_mass: float):
-        import mujoco
+        from reachgrasp.optional import require
 
+        mujoco = require("mujoco", "the MuJoCo lift test")
         self.mj = mujoco
         try:
             self.model = mujoco.MjModel.from_xml_string(xml)

@@ -73,8 +73,9 @@ def make_service(robot: str, workers: int | None = None, queue: int | None = Non
 def serve(robot: str, host: str = "127.0.0.1", port: int = 8642, workers: int | None = None,
           queue: int | None = None) -> None:
     """Serve until interrupted."""
-    import uvicorn
+    from reachgrasp.optional import require
 
+    uvicorn = require("uvicorn", "the planning service")
     app, pool = make_service(robot, workers, queue)
     log.info("reachgrasp serve: %s on http://%s:%d (%d workers, queue %d)", robot, host, port,
              pool.workers, pool.queue)

@@ -79,7 +79,9 @@ class ViewApp:
 
     def __init__(self, view: SceneView, host: str = "127.0.0.1", port: int = 8080,
                  select: int | None = 0):
-        import viser
+        from reachgrasp.optional import require
+
+        viser = require("viser", "the scene view")
 
         logging.getLogger("websockets").setLevel(logging.CRITICAL)
         with contextlib.redirect_stdout(io.StringIO()):  # viser prints a banner; we print the URL
