@@ -91,3 +91,12 @@ def test_the_examples_run(name, tmp_path, monkeypatch):
     """Each docstring example runs as written (in a temporary folder)."""
     monkeypatch.chdir(tmp_path)
     exec(compile(_example(getattr(rg, name)), f"<{name} example>", "exec"), {})
+
+
+def test_load_map_refuses_a_grid_with_a_file_and_a_missing_file(tmp_path):
+    from reachgrasp.errors import FileFormatError, InputError
+
+    with pytest.raises(InputError, match="a grid is given with a robot, not with a .reach"):
+        rg.load_map(tmp_path / "m.reach", grid="test-coarse")
+    with pytest.raises(FileFormatError, match="not found"):
+        rg.load_map(tmp_path / "m.reach")
