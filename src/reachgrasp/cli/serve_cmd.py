@@ -79,6 +79,10 @@ def register(subparsers) -> None:
 
 def _serve(args: argparse.Namespace) -> int:
     from reachgrasp.errors import InputError
+    from reachgrasp.optional import require
+
+    for module in ("starlette", "uvicorn"):
+        require(module, "reachgrasp serve")
     from reachgrasp.service.limits import ServiceLimits
     from reachgrasp.service.server import new_token, read_token, serve
 

@@ -154,8 +154,9 @@ def uvicorn_config(app, host: str, port: int, limits: ServiceLimits | None = Non
 def serve(robot: str, host: str = "127.0.0.1", port: int = 8642, workers: int | None = None,
           queue: int | None = None, **options) -> None:
     """Serve until interrupted (``options``: those of :func:`make_service`)."""
-    import uvicorn
+    from reachgrasp.optional import require
 
+    uvicorn = require("uvicorn", "the planning service")
     app, pool = make_service(robot, workers, queue, bind_host=host, **options)
     log.info("reachgrasp serve: %s on http://%s:%d (%d workers, queue %d)", robot, host, port,
              pool.workers, pool.queue)
