@@ -224,12 +224,21 @@ def load_hand(name_or_path: str | Path) -> Hand:
         raise ModelError(f"{p}: malformed hand description ({type(exc).__name__}: {exc})") from None
 
 
+#: the top-level keys of a hand file (module docstring)
+_HAND_KEYS = {"name", "root", "approach", "mount", "sample_spacing", "min_epsilon", "links",
+              "joints", "dofs", "eigengrasps", "virtual_contacts"}
+
+
 def _build_hand(data, src: str, base: Path) -> Hand:
     if not isinstance(data, dict):
         raise ModelError(f"{src}: expected a mapping at the top level")
     for key in ("name", "links", "joints", "dofs", "eigengrasps", "virtual_contacts"):
         if key not in data:
             raise ModelError(f"{src}: missing '{key}'")
+    unknown = set(data) - _HAND_KEYS
+    if unknown:
+        raise ModelError(f"{src}: unknown keys: {', '.join(sorted(map(str, unknown)))} "
+                         f"(known: {', '.join(sorted(_HAND_KEYS))})")
     spacing = float(data.get("sample_spacing", 0.005))
     if not spacing > 0:
         raise ModelError(f"{src}: sample_spacing must be positive")

@@ -20,6 +20,10 @@ poses in metres and ZYX roll/pitch/yaw radians; paths relative to the file)::
     grid: fetch-paper                 # default map grid: a preset, a grid file or a mapping
     ready: {panda_joint1: 0.0, ...}   # named start pose (rad or m), or an SRDF group_state
     margin: 0.01                      # collision margin (m)
+    mobile: {plane: xy, yaw: z, footprint: 0.31}   # optional: the base moves on the floor
+                                      # (base origin on the xy plane, yaw about z); the
+                                      # footprint is the radius (m) of the disc about the base
+                                      # origin that the base covers (default: from the URDF)
 
 :func:`load_description` validates a file and resolves its paths; every problem is a
 one-line :class:`~reachgrasp.errors.ModelError` naming the file and the key. Links are
@@ -39,13 +43,13 @@ from reachgrasp.errors import ModelError
 from reachgrasp.fileio import read_yaml
 from reachgrasp.transforms import pose_from_xyz_rpy, pose_to_xyz_rpy
 
-__all__ = ["HandMount", "RobotSpec", "load_description", "description_dict",
+__all__ = ["HandMount", "MobileBase", "RobotSpec", "load_description", "description_dict",
            "description_text", "parse_group_states", "FORMAT", "VERSION"]
 
 FORMAT = "reachgrasp-robot"
 VERSION = 1
 _KEYS = {"format", "version", "name", "description", "urdf", "srdf", "base", "reach_link",
-         "tool", "hand", "defaults", "fixtures", "grid", "ready", "margin"}
+         "tool", "hand", "defaults", "fixtures", "grid", "ready", "margin", "mobile"}
 
 
 @dataclass(frozen=True)
@@ -56,6 +60,17 @@ class HandMount:
     hand: str
     link: str
     pose: np.ndarray = field(default_factory=lambda: np.eye(4), compare=False)
+
+
+@dataclass(frozen=True)
+class MobileBase:
+    """A base that moves on the floor: its origin on the ``plane`` (``"xy"``, z = 0 of the
+    world), turning about ``yaw`` (``"z"``); ``footprint`` the radius (m) of the disc about
+    the base origin that it covers (None: taken from the base's collision geometry)."""
+
+    plane: str = "xy"
+    yaw: str = "z"
+    footprint: float | None = None
 
 
 @dataclass(frozen=True)
@@ -82,6 +97,7 @@ class RobotSpec:
     grid: str | dict | None = None
     margin: float = 0.01
     source: str | None = None
+    mobile: MobileBase | None = None
 
     @property
     def base_dir(self) -> Path | None:
@@ -174,6 +190,24 @@ def _hand(src: str, base: Path, v: Any) -> HandMount | None:
     return HandMount(name, link, _pose(src, "hand mount", v))
 
 
+def _mobile(src: str, v: Any) -> MobileBase | None:
+    if v is None:
+        return None
+    if not isinstance(v, dict):
+        raise _err(src, f"'mobile' must be a mapping {{plane: xy, yaw: z, footprint}}, got {v!r}")
+    unknown = set(v) - {"plane", "yaw", "footprint"}
+    if unknown:
+        raise _err(src, f"unknown 'mobile' keys: {', '.join(sorted(map(str, unknown)))}")
+    if v.get("plane", "xy") != "xy" or v.get("yaw", "z") != "z":
+        raise _err(src, "'mobile' supports only plane: xy with yaw: z (a base on the floor), "
+                        f"got plane {v.get('plane')!r}, yaw {v.get('yaw')!r}")
+    fp = v.get("footprint")
+    if fp is not None and (not isinstance(fp, (int, float)) or isinstance(fp, bool)
+                           or not (0 < fp < 5)):
+        raise _err(src, f"'mobile' footprint must be a radius in (0, 5) m, got {fp!r}")
+    return MobileBase(footprint=None if fp is None else float(fp))
+
+
 def _tool(src: str, v: Any, reach_link: str) -> tuple[str, np.ndarray]:
     if v is None:
         return reach_link, np.eye(4)
@@ -248,7 +282,8 @@ def description_from_dict(d: Any, source: Path) -> RobotSpec:
         defaults=_joint_values(src, "defaults", d.get("defaults") or {}),
         fixtures=tuple(fixtures), description=str(desc), ready=ready,
         hand=_hand(src, base_dir, d.get("hand")), grid=_grid(src, base_dir, d.get("grid")),
-        margin=float(margin), source=str(source.resolve()))
+        margin=float(margin), source=str(source.resolve()),
+        mobile=_mobile(src, d.get("mobile")))
 
 
 def load_description(path: str | Path) -> RobotSpec:
@@ -305,6 +340,10 @@ def description_dict(spec: RobotSpec, folder: str | Path) -> dict:
         d["ready"] = dict(spec.ready)
     if spec.margin != 0.01:
         d["margin"] = spec.margin
+    if spec.mobile is not None:
+        m = spec.mobile
+        d["mobile"] = {"plane": m.plane, "yaw": m.yaw,
+                       **({} if m.footprint is None else {"footprint": m.footprint})}
     return d
 
 

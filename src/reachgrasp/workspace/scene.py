@@ -13,6 +13,16 @@ A scene file is YAML (all poses in the robot's base frame, metres, ZYX rpy in ra
     obstacles:                        # runtime obstacles (not in the offline map)
       - {type: box, name: box1, size: [0.1, 0.1, 0.3], xyz: [0.6, 0.25, 0.87]}
 
+A mobile robot (its robot file has ``mobile``) may be given a free base instead: with
+``frame: world`` the object, table and obstacles are in the world frame, and ``base`` says
+where the base may stand (base origin on the floor, x and y in m; yaw in rad, ``free`` or
+``[lo, hi]``); :mod:`reachgrasp.workspace.base_placement` chooses it::
+
+    frame: world
+    base: {region: {x: [-1.5, 2.0], y: [-0.6, 3.0]}, yaw: free}
+
+Unknown keys are an error that names them.
+
 The object frame is the mesh frame of ``object.spec`` (for the primitives, the centre of the
 base, z up). Relative paths are resolved against the scene file's folder. Bundled scenes are
 named ``ROBOT/NAME`` (see :func:`bundled_scenes`). The hand and its mount (``hand_link`` and
@@ -31,12 +41,32 @@ from reachgrasp.errors import InputError
 from reachgrasp.geometry.shapes import Shape, shape_from_dict
 from reachgrasp.transforms import check_finite, pose_from_xyz_rpy
 
-__all__ = ["Scene", "load_scene", "bundled_scenes"]
+__all__ = ["Scene", "BaseRegion", "load_scene", "bundled_scenes", "SCENE_KEYS"]
+
+#: the keys of a scene file (module docstring)
+SCENE_KEYS = ("name", "robot", "reachability", "hand", "hand_link", "object", "table",
+              "obstacles", "frame", "base")
+_OBJECT_KEYS = ("spec", "xyz", "rpy")
+
+
+@dataclass(frozen=True)
+class BaseRegion:
+    """Where a mobile base may stand: its origin in ``x`` and ``y`` (m, world frame, lo and
+    hi) and its yaw in ``yaw`` (rad, lo and hi; ``None``: free)."""
+
+    x: tuple[float, float]
+    y: tuple[float, float]
+    yaw: tuple[float, float] | None = None
+
+    def to_dict(self) -> dict:
+        return {"region": {"x": list(self.x), "y": list(self.y)},
+                "yaw": "free" if self.yaw is None else list(self.yaw)}
 
 
 @dataclass
 class Scene:
-    """A grasping scene; ``object_pose`` and all shapes are in the robot base frame."""
+    """A grasping scene; ``object_pose`` and all shapes are in the robot base frame, or with
+    ``frame == "world"`` in the world frame, the base free in ``base`` (a mobile robot)."""
 
     name: str
     robot: str
@@ -49,6 +79,8 @@ class Scene:
     obstacles: list[Shape] = field(default_factory=list)
     source: Path | None = None
     hand_mount: np.ndarray = field(default_factory=lambda: np.eye(4))  # root in hand_link
+    frame: str = "robot"
+    base: BaseRegion | None = None
 
     def world_shapes(self) -> list[Shape]:
         """Table (if any) and runtime obstacles, robot base frame."""
@@ -63,6 +95,42 @@ def _pose(d: dict, what: str) -> np.ndarray:
     return pose_from_xyz_rpy(xyz, rpy)
 
 
+def _unknown(d: dict, known: tuple[str, ...], what: str) -> None:
+    extra = [str(k) for k in d if k not in known]
+    if extra:
+        raise InputError(f"{what}: unknown keys: {', '.join(sorted(extra))} (known: "
+                         f"{', '.join(known)})")
+
+
+def _interval(v, what: str, lo_max: float | None = None) -> tuple[float, float]:
+    ok = isinstance(v, (list, tuple)) and len(v) == 2 and all(
+        isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)
+    if not ok or not all(np.isfinite(v)) or not v[0] <= v[1]:
+        raise InputError(f"{what} must be [lo, hi] with finite lo <= hi, got {v!r}")
+    if lo_max is not None and v[1] - v[0] > lo_max:
+        raise InputError(f"{what} spans more than {lo_max:.4g} (use 'free'), got {v!r}")
+    return float(v[0]), float(v[1])
+
+
+def _base_region(d, rspec) -> BaseRegion:
+    """The scene's ``base`` (see module docstring) for a robot of spec ``rspec``."""
+    if rspec.mobile is None:
+        raise InputError(f"scene 'base': robot '{rspec.name}' is fixed-base (its robot file "
+                         "has no 'mobile'), so its base cannot be placed")
+    if not isinstance(d, dict):
+        raise InputError(f"scene 'base' must be a mapping {{region: {{x, y}}, yaw}}, got {d!r}")
+    _unknown(d, ("region", "yaw"), "scene 'base'")
+    reg = d.get("region")
+    if not isinstance(reg, dict) or "x" not in reg or "y" not in reg:
+        raise InputError("scene 'base' needs 'region: {x: [lo, hi], y: [lo, hi]}' (m)")
+    _unknown(reg, ("x", "y"), "scene 'base' region")
+    x = _interval(reg["x"], "scene base region 'x'")
+    y = _interval(reg["y"], "scene base region 'y'")
+    yaw_v = d.get("yaw", "free")
+    yaw = None if yaw_v == "free" else _interval(yaw_v, "scene base 'yaw'", 2 * np.pi)
+    return BaseRegion(x, y, yaw)
+
+
 def scene_from_dict(d: dict, base_dir: Path | None = None, name: str = "") -> Scene:
     """Build a :class:`Scene` from a parsed scene mapping (see module docstring)."""
     from reachgrasp.errors import ModelError
@@ -70,6 +138,10 @@ def scene_from_dict(d: dict, base_dir: Path | None = None, name: str = "") -> Sc
 
     if not isinstance(d, dict):
         raise InputError("a scene must be a mapping")
+    _unknown(d, SCENE_KEYS, "scene")
+    frame = d.get("frame", "robot")
+    if frame not in ("robot", "world"):
+        raise InputError(f"scene 'frame' must be 'robot' or 'world', got {frame!r}")
     for key in ("name", "robot", "reachability", "hand", "hand_link"):
         if key in d and not isinstance(d[key], str):
             raise InputError(f"scene '{key}' must be a string, got {d[key]!r}")
@@ -90,6 +162,10 @@ def scene_from_dict(d: dict, base_dir: Path | None = None, name: str = "") -> Sc
         raise InputError(f"scene robot: {exc}") from None
     if robot not in BUNDLED:
         robot = str(rspec.source)  # the robot file, absolute
+    region = _base_region(d["base"], rspec) if "base" in d else None
+    if (frame == "world") != (region is not None):
+        raise InputError("a scene with 'frame: world' needs 'base' (where the robot may "
+                         "stand), and 'base' needs 'frame: world'")
     mount = rspec.hand
     if "hand" not in d and mount is None:
         raise InputError(f"scene needs 'hand': robot '{rspec.name}' names no hand")
@@ -104,6 +180,7 @@ def scene_from_dict(d: dict, base_dir: Path | None = None, name: str = "") -> Sc
     obj = d.get("object")
     if not isinstance(obj, dict) or "spec" not in obj:
         raise InputError("scene needs 'object' with a 'spec' (e.g. ycb:006_mustard_bottle)")
+    _unknown(obj, _OBJECT_KEYS, "scene 'object'")
     if not isinstance(obj["spec"], str) or not obj["spec"]:
         raise InputError(f"scene object 'spec' must be a string, got {obj['spec']!r}")
     spec = obj["spec"]
@@ -123,7 +200,8 @@ def scene_from_dict(d: dict, base_dir: Path | None = None, name: str = "") -> Sc
     scene = Scene(name=str(d.get("name", name)), robot=robot, reachability=reach,
                   hand=hand, hand_link=hand_link, object_spec=spec,
                   object_pose=_pose(obj, "object"), table=table, obstacles=obstacles,
-                  source=base_dir, hand_mount=hand_mount)
+                  source=base_dir, hand_mount=hand_mount, frame=str(frame),
+                  base=region)
     _check_object_clear(scene)
     return scene
 

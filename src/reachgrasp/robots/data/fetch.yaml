@@ -14,6 +14,9 @@ defaults: {r_gripper_finger_joint: 0.05, l_gripper_finger_joint: 0.05}   # finge
 fixtures:
   - {type: box, name: floor, size: [6.0, 6.0, 0.1], xyz: [0.0, 0.0, -0.05]}
 grid: fetch-paper
+# base_link moves on the floor, turning about z; its disc covers the base cylinder (r 0.28 m,
+# 2 cm behind the origin)
+mobile: {plane: xy, yaw: z, footprint: 0.30}
 # arm raised beside the body, clear of any table in front (fetch_ros "disco" pose)
 ready: {torso_lift_joint: 0.2, shoulder_pan_joint: 1.32, shoulder_lift_joint: 0.7,
         upperarm_roll_joint: 0.0, elbow_flex_joint: -2.0, forearm_roll_joint: 0.0,
