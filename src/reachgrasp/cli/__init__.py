@@ -39,7 +39,7 @@ class Parser(argparse.ArgumentParser):
 
 #: Modules (under reachgrasp.cli) that contribute commands, in help order.
 COMMAND_MODULES = ["demo_cmd", "robots_cmd", "reach_cmd", "plan_cmd", "scene_cmd", "view_cmd",
-                   "serve_cmd", "execute_cmd", "evaluate_cmd"]
+                   "serve_cmd", "execute_cmd", "evaluate_cmd", "base_cmd"]
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -141,6 +141,10 @@ def _run_scene(args: argparse.Namespace) -> int:
     scene = load_scene(args.scene)
     if args.hand is not None and args.hand != scene.hand:
         raise InputError(f"scene '{scene.name}' uses hand '{scene.hand}', not '{args.hand}'")
+    if scene.base is not None:  # a free base: chosen with the grasps
+        from reachgrasp.cli.base_cmd import run_mobile_plan
+
+        return run_mobile_plan(args, scene)
     energy = canonical_name("reachability" if args.energy is None else args.energy)
     ps = prepare(scene, arm_rule=not args.no_arm_rule)
     cfg = planner_config(args, selection_defaults(args.select))

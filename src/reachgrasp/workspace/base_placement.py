@@ -50,7 +50,7 @@ from reachgrasp.workspace.scene import Scene
 from reachgrasp.workspace.verify import verify
 
 __all__ = ["PlacementConfig", "BasePose", "BaseMap", "BasePlacement", "place_base",
-           "base_map", "scene_at", "base_pose", "footprint_of", "footprint_free"]
+           "base_map", "scene_at", "base_pose", "footprint_of", "footprint_free", "region_error"]
 
 
 @dataclass(frozen=True)
@@ -327,7 +327,7 @@ def _ready_clear(robot: Robot, scene_b: Scene) -> bool:
     return not bool(col.in_collision(robot.ready_configuration()))
 
 
-def _region_error(scene: Scene, bm: BaseMap) -> InputError:
+def region_error(scene: Scene, bm: BaseMap) -> InputError:
     if bm.inside_table.all():
         return InputError(f"scene '{scene.name}': the base region lies inside the table")
     if not bm.free.any():
@@ -350,7 +350,7 @@ def place_base(scene: Scene, config: PlacementConfig | None = None,
     bm = base_map(scene, cfg, rmap)
     ranked = bm.ranked(cfg.poses + cfg.tries, cfg.separation, cfg.yaw_separation)
     if not ranked:
-        raise _region_error(scene, bm)
+        raise region_error(scene, bm)
     robot = resources.robot(scene.robot)
     pcfg = planner or PlannerConfig(**selection_defaults("useful"))
     kept: list[tuple[float, float, float, float]] = []
