@@ -21,6 +21,7 @@ from starlette.routing import Route
 from reachgrasp.errors import InputError, ReachgraspError
 from reachgrasp.fileio import jsonable
 from reachgrasp.geometry.shapes import shape_from_dict
+from reachgrasp.service.base_route import base_route
 from reachgrasp.service.pool import PlanningPool, Saturated
 from reachgrasp.service.schema import parse_plan, parse_pose, parse_rank, parse_scene
 from reachgrasp.service.state import ServiceState, UnknownScene
@@ -149,7 +150,8 @@ def create_app(state: ServiceState, pool: PlanningPool) -> Starlette:
               Route("/scenes", scenes_route, methods=["GET", "POST"]),
               Route("/scenes/{sid}/obstacles", obstacles_route, methods=["POST"]),
               Route("/scenes/{sid}/obstacles/{name}", obstacle_route,
-                    methods=["PUT", "DELETE"])]
+                    methods=["PUT", "DELETE"]),
+              Route("/base", base_route(state, run), methods=["POST"])]
     @contextlib.asynccontextmanager
     async def lifespan(app):
         yield

@@ -185,6 +185,10 @@ def prepare(scene: Scene, rmap: ReachabilityMap | None = None, margin: float = 0
     build time, then its alternatives, in that order) misses the table and the obstacles; it
     keeps the first such one (:mod:`reachgrasp.reachability.embedding`).
     """
+    if scene.base is not None:
+        raise InputError(f"scene '{scene.name}' has a free base (frame: world): plan it with "
+                         "base placement ('reachgrasp plan --scene', POST /base, "
+                         "reachgrasp.workspace.base_placement.place_base)")
     robot = resources.robot(scene.robot)
     if rmap is None:
         rmap = resources.reach_map(scene.robot, scene.reachability)
