@@ -13,7 +13,8 @@ the hand lift test (MuJoCo, the project's default contact). Methods:
   from the map, footprint, the fixed-base pipeline at the best base poses);
 * ``naive``: random base poses in the room (uniform x, y, yaw; those whose footprint or
   ready pose collides drawn again, not planned), each planned with the fixed-base planner
-  until one gives a useful grasp (at most ``--naive-tries`` plans);
+  until one gives a useful grasp (at most ``--naive-tries`` poses, a pose whose object lies
+  outside the map's workspace counted, and ``--naive-seconds`` per room);
 * ``standoff``: stand 0.45 m from the table edge nearest the object, on the line through
   the object normal to that edge, facing the object; one fixed-base plan.
 
@@ -156,14 +157,15 @@ def _plan_at(scene, B, steps: int):
     return plan_scene(ps, steps=steps, seed=0), ps
 
 
-def run_naive(scene, steps: int, tries: int, rng) -> tuple[dict, float]:
+def run_naive(scene, steps: int, tries: int, rng, budget: float = 60.0
+              ) -> tuple[dict, float]:
     robot = resources.robot("fetch")
     radius, height = footprint_of(robot)
     reg = scene.base
     t = time.perf_counter()
     planned = 0
     draws = 0
-    while planned < tries and draws < 2000:
+    while planned < tries and draws < 5000 and time.perf_counter() - t < budget:
         draws += 1
         x, y = rng.uniform(*reg.x), rng.uniform(*reg.y)
         yaw = rng.uniform(-np.pi, np.pi)
@@ -226,13 +228,17 @@ def main() -> None:
     ap.add_argument("--rooms", type=int, default=20)
     ap.add_argument("--steps", type=int, default=10000)
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--naive-tries", type=int, default=8)
+    ap.add_argument("--naive-tries", type=int, default=40,
+                    help="base poses the naive baseline plans at, at most (a pose whose "
+                         "object lies outside the map's workspace counts)")
+    ap.add_argument("--naive-seconds", type=float, default=60.0,
+                    help="time budget of the naive baseline per room (s)")
     ap.add_argument("--cli-rooms", type=int, default=3)
     ap.add_argument("--quick", action="store_true", help="3 rooms, 3000 steps, no CLI")
     ap.add_argument("-o", "--output", default=None, help="write the rows as JSON")
     args = ap.parse_args()
     if args.quick:
-        args.rooms, args.steps, args.cli_rooms, args.naive_tries = 3, 3000, 0, 3
+        args.rooms, args.steps, args.cli_rooms, args.naive_tries = 3, 3000, 0, 10
     rng = np.random.default_rng(args.seed)
     names = [n for n in bundled_scenes() if n.startswith("fetch/")]
     rooms = [make_room(names[int(rng.integers(len(names)))], rng) for _ in range(args.rooms)]
@@ -247,7 +253,7 @@ def main() -> None:
         for meth, fn in (("ours", lambda s=scene: run_ours(s, args.steps)),
                          ("standoff", lambda s=scene: run_standoff(s, args.steps)),
                          ("naive", lambda s=scene: run_naive(s, args.steps, args.naive_tries,
-                                                             nrng))):
+                                                             nrng, args.naive_seconds))):
             try:
                 out, dt = fn()
             except Exception as exc:
