@@ -84,3 +84,27 @@ def test_the_service_answers_post_base(room, coarse_reach):
             request(bg.url, "/plan", {"scene": str(room), "steps": 100})
     finally:
         bg.stop()
+
+
+def test_view_shows_the_scene_from_the_chosen_base(room, tmp_path):
+    import argparse
+
+    from reachgrasp.cli.view_cmd import _load
+    from reachgrasp.transforms import invert
+    from reachgrasp.workspace.scene import load_scene
+
+    out = tmp_path / "g.json"
+    assert main(["plan", "--scene", str(room), "--steps", "1000", "--best", "2",
+                 "--candidates", "20", "--quiet", "-o", str(out)]) == 0
+    d = json.loads(out.read_text())
+    B = np.array(d["base_pose_world"])
+    args = argparse.Namespace(scene=str(room), grasps=str(out), object=None, execution=None,
+                              map=None, select=0)
+    view = _load(args)
+    obj_world = load_scene(str(room)).object_pose
+    np.testing.assert_allclose(view.grasp_poses[0], np.array(d["grasps"][0]["pose_base"]))
+    want = (invert(B) @ obj_world)[:3, 3]
+    assert np.linalg.norm(view.target - want) < 0.2  # the object's centre, base frame
+    with pytest.raises(Exception, match="view it with --grasps"):
+        _load(argparse.Namespace(scene=str(room), grasps=None, object=None, execution=None,
+                                 map=None, select=0))

@@ -23,7 +23,7 @@ from reachgrasp.cli.options import positive_real
 from reachgrasp.cli.outputs import check_picture
 from reachgrasp.errors import InputError
 
-__all__ = ["register", "run_base_map", "run_mobile_plan"]
+__all__ = ["register", "run_base_map", "run_mobile_plan", "view_at_base"]
 
 
 def register(subparsers) -> None:
@@ -124,3 +124,35 @@ def run_mobile_plan(args: argparse.Namespace, scene) -> int:
 
             print(summary_line(ex), file=sys.stdout)
     return 0
+
+
+def view_at_base(scene, grasps_path: str | None):
+    """``reachgrasp view`` of a free-base scene: the scene seen from the chosen base of a
+    grasps.json of ``plan --scene`` (``base_pose_world``), with the grasps in that base's
+    frame; returns ``(scene, grasps mapping)``."""
+    import json
+
+    import numpy as np
+
+    from reachgrasp.errors import FileFormatError
+    from reachgrasp.workspace.base_placement import scene_at
+
+    if grasps_path is None:
+        raise InputError(f"scene '{scene.name}' has a free base: view it with --grasps from "
+                         "'reachgrasp plan --scene' (the base pose it chose)")
+    try:
+        with open(grasps_path) as fh:
+            d = json.load(fh)
+    except (OSError, json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise FileFormatError(f"cannot read grasps file {grasps_path}: {exc}") from None
+    raw = d.get("base_pose_world") if isinstance(d, dict) else None
+    try:
+        B = np.asarray(raw, dtype=float)
+    except (TypeError, ValueError):
+        B = np.zeros(0)
+    if raw is None or B.shape != (4, 4) or not np.all(np.isfinite(B)):
+        raise InputError(f"grasps file {grasps_path} has no 'base_pose_world' (4x4): plan "
+                         "the free-base scene with 'reachgrasp plan --scene' first")
+    grasps = [dict(g, pose_world=g["pose_base"]) if isinstance(g, dict) and "pose_base" in g
+              else g for g in d.get("grasps") or []]
+    return scene_at(scene, B), {**d, "grasps": grasps}

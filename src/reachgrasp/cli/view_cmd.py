@@ -53,6 +53,11 @@ def _load(args):
         from reachgrasp.workspace.scene import load_scene
 
         scene = load_scene(scene_name)
+        if scene.base is not None:  # a free base: seen from the base pose plan chose
+            from reachgrasp.cli.base_cmd import view_at_base
+
+            scene, raw = view_at_base(scene, args.grasps)
+            grasps = read_grasps(raw)
     if scene is not None and args.object:
         raise InputError("--object applies to a bare grasps file, not with a scene")
     ex = read_execution(args.execution) if args.execution else None
