@@ -18,8 +18,10 @@ the hand lift test (MuJoCo, the project's default contact). Methods:
 * ``standoff``: stand 0.45 m from the table edge nearest the object, on the line through
   the object normal to that edge, facing the object; one fixed-base plan.
 
-Times are warm, in process (after one warm-up room), for the base pose and 20 useful grasps;
-the CLI time is ``reachgrasp plan --scene ROOM`` as a new process, per room, for a few rooms.
+Times are warm, in process (after one warm-up room), wall seconds for the base pose and 20
+useful grasps; ``CPU s`` is the process's CPU time (all threads) of the method and its
+success check together. The CLI time is ``reachgrasp plan --scene ROOM`` as a new process,
+per room, for a few rooms.
 
     nice python benchmarks/base_placement.py                   # 20 rooms
     nice python benchmarks/base_placement.py --quick           # 3 rooms, no CLI runs
@@ -254,13 +256,14 @@ def main() -> None:
                          ("standoff", lambda s=scene: run_standoff(s, args.steps)),
                          ("naive", lambda s=scene: run_naive(s, args.steps, args.naive_tries,
                                                              nrng, args.naive_seconds))):
+            c0 = time.process_time()
             try:
                 out, dt = fn()
             except Exception as exc:
                 if type(exc).__name__ != "InputError":
                     raise
                 out, dt = {"success": False, "why": str(exc)}, float("nan")
-            row[meth] = {**out, "seconds": dt}
+            row[meth] = {**out, "seconds": dt, "cpu_seconds": time.process_time() - c0}
         rows.append(row)
         print(f"room {k:2d} {room['name']:<18} " + "  ".join(
             f"{m}: {'ok ' if row[m]['success'] else 'NO '}{row[m]['seconds']:6.2f} s"
@@ -270,13 +273,15 @@ def main() -> None:
         for room in rooms[:args.cli_rooms]:
             cli.append(cli_seconds(room, Path(tmp)))
     print(f"\n{len(rooms)} rooms, {args.steps} steps, seed {args.seed} (shared 2-core machine)")
-    print(f"{'method':<9} {'success':>9} {'median s':>9} {'p90 s':>7}  median ratio to ours")
+    print(f"{'method':<9} {'success':>9} {'median s':>9} {'p90 s':>7} {'CPU s':>6}  "
+          "median ratio to ours")
     med_ours = float(np.nanmedian([r["ours"]["seconds"] for r in rows]))
     for m in ("ours", "standoff", "naive"):
         ok = sum(r[m]["success"] for r in rows)
         ts = np.array([r[m]["seconds"] for r in rows], float)
+        cpu = np.median([r[m]["cpu_seconds"] for r in rows])
         print(f"{m:<9} {ok:>4}/{len(rows):<4} {np.nanmedian(ts):9.2f} "
-              f"{np.nanpercentile(ts, 90):7.2f}  {np.nanmedian(ts) / med_ours:6.2f}")
+              f"{np.nanpercentile(ts, 90):7.2f} {cpu:6.2f}  {np.nanmedian(ts) / med_ours:6.2f}")
     maps = [r["ours"].get("map_s", np.nan) for r in rows]
     print(f"ours: inverse-reachability map median {np.nanmedian(maps):.3f} s; base poses "
           f"planned median {np.median([r['ours'].get('tried', 0) for r in rows]):.0f}")
