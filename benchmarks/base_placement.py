@@ -145,11 +145,11 @@ def check(scene, B: np.ndarray, res, ps, picker_cache: dict) -> dict:
 
 
 def run_ours(scene, steps: int) -> tuple[dict, float]:
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     r = place_base(scene, steps=steps, seed=0)
-    dt = time.perf_counter() - t
+    dt, cpu = time.perf_counter() - t, time.process_time() - c
     out = check(scene, r.best.pose_world, r.plan, r.prepared, {})
-    out.update(base=[r.best.x, r.best.y, r.best.yaw], tried=r.tried,
+    out.update(base=[r.best.x, r.best.y, r.best.yaw], tried=r.tried, method_cpu_seconds=cpu,
                n_useful=r.best.n_useful, map_s=r.seconds["map"])
     return out, dt
 
@@ -204,16 +204,17 @@ def run_standoff(scene, steps: int) -> tuple[dict, float]:
             robot.ready_configuration()):
         return {"success": False, "why": "robot collides at the standoff pose"}, \
             time.perf_counter() - t
+    c = time.process_time()
     try:
         res, ps = _plan_at(scene, B, steps)
     except Exception as exc:
         if type(exc).__name__ != "InputError":
             raise
         return {"success": False, "why": str(exc)}, time.perf_counter() - t
-    dt = time.perf_counter() - t
+    dt, cpu = time.perf_counter() - t, time.process_time() - c
     if not any(res.useful):
         return {"success": False, "why": "no useful grasp"}, dt
-    return check(scene, B, res, ps, {}), dt
+    return {**check(scene, B, res, ps, {}), "method_cpu_seconds": cpu}, dt
 
 
 def cli_seconds(room: dict, folder: Path) -> float:
@@ -282,6 +283,10 @@ def main() -> None:
         cpu = np.median([r[m]["cpu_seconds"] for r in rows])
         print(f"{m:<9} {ok:>4}/{len(rows):<4} {np.nanmedian(ts):9.2f} "
               f"{np.nanpercentile(ts, 90):7.2f} {cpu:6.2f}  {np.nanmedian(ts) / med_ours:6.2f}")
+    mc = {m: np.nanmedian([r[m].get("method_cpu_seconds", np.nan) for r in rows])
+          for m in ("ours", "standoff")}
+    print(f"CPU seconds of the method alone (all threads), median: ours {mc['ours']:.2f}, "
+          f"standoff {mc['standoff']:.2f}")
     maps = [r["ours"].get("map_s", np.nan) for r in rows]
     print(f"ours: inverse-reachability map median {np.nanmedian(maps):.3f} s; base poses "
           f"planned median {np.median([r['ours'].get('tried', 0) for r in rows]):.0f}")
