@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from reachgrasp.fileio import atomic_write
-from reachgrasp.geometry.shapes import Cylinder, Shape, Sphere
+from reachgrasp.geometry.shapes import Box, Cylinder, Shape, Sphere
 from reachgrasp.workspace.base_placement import BaseMap
 from reachgrasp.workspace.scene import Scene
 
@@ -27,15 +27,19 @@ def _outline(s: Shape) -> np.ndarray:
         r = float(s.radius)
         a = np.linspace(0, 2 * np.pi, 48)
         return s.pose[:2, 3] + r * np.column_stack([np.cos(a), np.sin(a)])
-    c = s._local_corners() @ s.pose[:3, :3].T + s.pose[:3, 3]
-    from scipy.spatial import ConvexHull
+    if isinstance(s, Box):
+        h = 0.5 * np.asarray(s.size, float)
+        c = np.array([[a, b, e] for a in (-h[0], h[0]) for b in (-h[1], h[1])
+                      for e in (-h[2], h[2])]) @ s.pose[:3, :3].T + s.pose[:3, 3]
+        from scipy.spatial import ConvexHull
 
-    xy = c[:, :2]
-    try:
-        return xy[ConvexHull(xy).vertices]
-    except Exception:  # degenerate (a flat shape seen edge on): its bounding box
-        lo, hi = xy.min(axis=0), xy.max(axis=0)
-        return np.array([[lo[0], lo[1]], [hi[0], lo[1]], [hi[0], hi[1]], [lo[0], hi[1]]])
+        xy = c[:, :2]
+        try:
+            return xy[ConvexHull(xy).vertices]
+        except Exception:  # degenerate (a flat box seen edge on): its bounding box
+            pass
+    lo, hi = s.bounds()[:, :2]
+    return np.array([[lo[0], lo[1]], [hi[0], lo[1]], [hi[0], hi[1]], [lo[0], hi[1]]])
 
 
 def plot_base_map(scene: Scene, bm: BaseMap, path: str | Path, footprint: float,

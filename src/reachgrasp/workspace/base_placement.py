@@ -112,9 +112,10 @@ def footprint_of(robot: Robot) -> tuple[float, float]:
         if g.frame != 0:
             continue
         for s in g.shapes:
-            c = s._local_corners() @ (g.offset @ s.pose)[:3, :3].T + (g.offset @ s.pose)[:3, 3]
-            radius = max(radius, float(np.hypot(c[:, 0], c[:, 1]).max()))
-            top = max(top, float(c[:, 2].max()))
+            b = dataclasses.replace(s, pose=g.offset @ s.pose).bounds()  # base frame
+            radius = max(radius, float(np.hypot(np.abs(b[:, 0]).max(),
+                                                np.abs(b[:, 1]).max())))
+            top = max(top, float(b[1, 2]))
     mobile = robot.spec.mobile if robot.spec is not None else None
     if mobile is not None and mobile.footprint is not None:
         radius = mobile.footprint
