@@ -28,6 +28,7 @@ from reachgrasp.cancel import Cancelled, CancelToken
 from reachgrasp.errors import InputError, ReachgraspError
 from reachgrasp.fileio import jsonable
 from reachgrasp.geometry.shapes import Mesh, shape_from_dict
+from reachgrasp.service.base_route import base_route
 from reachgrasp.service.files import Forbidden, NeedsBuild
 from reachgrasp.service.limits import ServiceLimits
 from reachgrasp.service.pool import PlanningPool, Saturated
@@ -226,7 +227,8 @@ def create_app(state: ServiceState, pool: PlanningPool,
               Route("/scenes/{sid}", scene_route, methods=["DELETE"]),
               Route("/scenes/{sid}/obstacles", obstacles_route, methods=["POST"]),
               Route("/scenes/{sid}/obstacles/{name}", obstacle_route,
-                    methods=["PUT", "DELETE"])]
+                    methods=["PUT", "DELETE"]),
+              Route("/base", base_route(state, run), methods=["POST"])]
 
     @contextlib.asynccontextmanager
     async def lifespan(app):

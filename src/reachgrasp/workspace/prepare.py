@@ -203,6 +203,10 @@ def prepare(scene: Scene, rmap: ReachabilityMap | None = None, margin: float = 0
         ps = rg.prepare(scene, rg.load_map("fetch", grid="test-coarse"))   # a small map
         ps.embed_seconds, ps.rmap_embedded.n_reachable   # s; cells left by the obstacles
     """
+    if scene.base is not None:
+        raise InputError(f"scene '{scene.name}' has a free base (frame: world): plan it with "
+                         "base placement ('reachgrasp plan --scene', POST /base, "
+                         "reachgrasp.workspace.base_placement.place_base)")
     robot = resources.robot(scene.robot)
     if rmap is None:
         rmap = resources.reach_map(scene.robot, scene.reachability)
