@@ -15,6 +15,7 @@ import numpy as np
 from reachgrasp.errors import InputError
 
 __all__ = [
+    "check_rigid", "MAX_TRANSLATION",
     "rpy_to_matrix",
     "matrix_to_rpy",
     "quat_to_matrix",
@@ -43,6 +44,37 @@ def check_finite(name: str, value: np.ndarray) -> np.ndarray:
     if not np.all(np.isfinite(arr)):
         raise InputError(f"{name} contains NaN or infinite values")
     return arr
+
+
+#: Largest accepted translation of a rigid transform (metres): well beyond any robot cell,
+#: small enough that products of poses stay exact to a micrometre.
+MAX_TRANSLATION = 1e3
+
+
+def check_rigid(name: str, value, max_translation: float = MAX_TRANSLATION,
+                tol: float = 1e-6) -> np.ndarray:
+    """``value`` as a 4x4 float rigid transform, else :class:`InputError` naming ``name``.
+
+    Accepted: finite numbers, shape (4, 4), bottom row ``0 0 0 1``, a rotation block that is
+    orthonormal (``R^T R = I`` within ``tol``) with determinant +1 (no mirror, no scale), and a
+    translation with every coordinate within ``max_translation`` metres. The message never
+    repeats the values.
+    """
+    T = check_finite(name, value)
+    if T.shape != (4, 4):
+        raise InputError(f"{name} must be a 4x4 matrix, got shape {T.shape}")
+    if not np.allclose(T[3], (0.0, 0.0, 0.0, 1.0), rtol=0.0, atol=tol):
+        raise InputError(f"{name}: the bottom row must be 0 0 0 1")
+    R = T[:3, :3]
+    if not np.allclose(R.T @ R, np.eye(3), rtol=0.0, atol=tol):
+        raise InputError(f"{name}: the rotation is not orthonormal (scaled or sheared)")
+    if np.linalg.det(R) < 0:
+        raise InputError(f"{name}: the rotation is a mirror (determinant -1)")
+    if np.max(np.abs(T[:3, 3])) > max_translation:
+        raise InputError(f"{name}: the translation is beyond +-{max_translation:g} m")
+    out = T.copy()
+    out[3] = (0.0, 0.0, 0.0, 1.0)
+    return out
 
 
 def rpy_to_matrix(rpy: np.ndarray) -> np.ndarray:
