@@ -12,6 +12,7 @@
   (Windows) it is a no-op.
 * :func:`read_yaml` reads a YAML input file with one-line errors (:func:`parse_yaml`
   parses YAML text, with the C parser where there is one).
+* :func:`read_json` reads a JSON input file with one-line errors (grasp files, run files).
 * :func:`jsonable` turns metadata with numpy values into plain JSON (map headers, service
   answers).
 * :func:`cache_root` is the folder every cache of the package lives under.
@@ -39,7 +40,7 @@ except ImportError:  # pragma: no cover - not POSIX
     fcntl = None  # type: ignore[assignment]
 
 __all__ = ["check_output", "atomic_write", "file_mode", "file_lock", "LockInfo", "jsonable",
-           "read_yaml", "parse_yaml", "cache_root", "DAMAGED"]
+           "read_yaml", "parse_yaml", "read_json", "cache_root", "DAMAGED"]
 
 #: What reading a damaged or partial cache file raises (``np.load`` of a truncated or
 #: foreign ``.npz``, a missing member, a bad header): the caches recompute on these.
@@ -221,3 +222,27 @@ def read_yaml(path: str | Path, what: str, error: type[Exception] = InputError) 
         return parse_yaml(p.read_text())
     except (yaml.YAMLError, UnicodeDecodeError) as exc:
         raise error(f"{what} {p}: not valid YAML: {str(exc).splitlines()[0]}") from None
+
+
+def read_json(path: str | Path, what: str, error: type[Exception] = InputError) -> Any:
+    """The parsed JSON file at ``path``; one line naming ``what`` when the file is missing
+    (``error``), unreadable, not UTF-8 text, not valid JSON or nested too deeply
+    (:class:`~reachgrasp.errors.FileFormatError`)."""
+    import json
+
+    from reachgrasp.errors import FileFormatError
+
+    p = Path(path)
+    if not p.is_file():
+        raise error(f"{what} not found: {p}")
+    try:
+        return json.loads(p.read_bytes().decode("utf-8-sig"))
+    except json.JSONDecodeError as exc:
+        raise FileFormatError(f"{what} {p} is not valid JSON: {exc.msg} (line {exc.lineno})"
+                              ) from None
+    except UnicodeDecodeError:
+        raise FileFormatError(f"{what} {p} is not a JSON text file (not UTF-8)") from None
+    except RecursionError:
+        raise FileFormatError(f"{what} {p} is nested too deeply") from None
+    except OSError as exc:
+        raise error(f"cannot read {what} {p}: {_reason(exc)}") from None

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import yaml
 
-from reachgrasp.motion import GraspTarget, motion_scene
+from reachgrasp.motion import GraspRecord, motion_scene
 from reachgrasp.reachability.build import build_map
 from reachgrasp.reachability.grid import preset
 from reachgrasp.reachability.storage import save
@@ -50,11 +50,11 @@ def ms(prepared):
     return motion_scene(prepared)
 
 
-def side_grasp(dz: float = 0.125, index: int = 0) -> GraspTarget:
+def side_grasp(dz: float = 0.125, index: int = 0) -> GraspRecord:
     """Gripper (root ``gripper_link``, approach +x) level, palm 5 mm before the cylinder."""
     T = np.eye(4)
     T[:3, 3] = OBJ_XYZ + [-0.0375 - 0.005 + 0.032, 0.0, dz]  # palm face 0.032 m behind root
-    return GraspTarget(index, T, None, np.array([0.04]))
+    return GraspRecord(index, T, None, np.array([0.04]))
 
 
 @pytest.fixture(scope="session")

@@ -8,7 +8,7 @@ import pytest
 from reachgrasp.errors import FileFormatError, InputError, ReachgraspError
 from reachgrasp.grasping.results import Grasp, PlanResult
 from reachgrasp.motion import (
-    GraspTarget,
+    GraspRecord,
     MotionConfig,
     grasp_targets,
     motion_scene,
@@ -28,8 +28,8 @@ def _file(prepared, grasps, **over) -> dict:
     return d
 
 
-def _entry(t: GraspTarget) -> dict:
-    return {"pose_world": t.pose_world.tolist(), "pregrasp_dofs": t.hand_dofs.tolist(),
+def _entry(t: GraspRecord) -> dict:
+    return {"pose_world": t.pose_world.tolist(), "pregrasp_dofs": t.pregrasp_dofs.tolist(),
             "q": None}
 
 
@@ -57,14 +57,14 @@ def test_plan_result_input_uses_truth_q_and_pregrasp_dofs(prepared, good):
     t = grasp_targets(res, prepared)
     assert [x.index for x in t] == [0, 1]
     np.testing.assert_array_equal(t[0].q, q)
-    assert t[1].q is None and t[0].hand_dofs.tolist() == [0.03]
+    assert t[1].q is None and t[0].pregrasp_dofs.tolist() == [0.03]
     assert grasp_targets([g], prepared)[0].q is None  # planner grasps without the truth
 
 
 @pytest.mark.parametrize("grasps, error, match", [
     ([{"q": None}], InputError, "grasp 0 has no pose"),
-    ([{"pose_world": [[1, 0], [0, 1]]}], InputError, "finite 4x4"),
-    ([{"pose_world": (2 * np.eye(4)).tolist()}], InputError, "not a rigid transform"),
+    ([{"pose_world": [[1, 0], [0, 1]]}], InputError, "must be a 4x4 matrix"),
+    ([{"pose_world": (2 * np.eye(4)).tolist()}], InputError, "bottom row must be 0 0 0 1"),
     ([{"pose_world": np.eye(4).tolist(), "q": [0.0, 1.0]}], InputError, "q needs 8"),
     ([{"pose_world": np.eye(4).tolist(), "joint_names": ["a"]}], FileFormatError,
      "joint_names"),

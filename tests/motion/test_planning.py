@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from reachgrasp.geometry.shapes import Mesh
-from reachgrasp.motion import GraspTarget, MotionConfig, Outcome, motion_scene, plan_attempts
+from reachgrasp.motion import GraspRecord, MotionConfig, Outcome, motion_scene, plan_attempts
 from reachgrasp.motion.context import hand_links
 from reachgrasp.motion.planning import plan_grasp
 from reachgrasp.motion.rrt import connect, straight
@@ -95,8 +95,8 @@ def test_path_ends_at_the_grasp_after_a_straight_approach(prepared, ms, good, pl
 
 def test_goal_inside_an_obstacle_fails_cleanly(prepared, ms, good):
     box = prepared.scene.obstacles[0]
-    bad = GraspTarget(0, box.pose.copy(), None, np.array([0.04]))
-    res = plan_attempts(prepared, [bad, GraspTarget(1, good.pose_world, None, good.hand_dofs)],
+    bad = GraspRecord(0, box.pose.copy(), None, np.array([0.04]))
+    res = plan_attempts(prepared, [bad, GraspRecord(1, good.pose_world, None, good.pregrasp_dofs)],
                         scene=ms)
     first = res.tried[0]
     assert not first.success and first.path.shape == (0, prepared.robot.model.dof)
@@ -117,7 +117,7 @@ def test_a_grasp_in_the_hand_of_an_obstacle_is_rejected_by_the_margin(prepared, 
     box = prepared.scene.obstacles[0]
     T = np.eye(4)
     T[:3, 3] = box.pose[:3, 3] + [-0.03 - 0.005 + 0.032, 0, 0]
-    p = plan_grasp(ms, GraspTarget(0, T, None, np.array([0.05])))
+    p = plan_grasp(ms, GraspRecord(0, T, None, np.array([0.05])))
     assert not p.success and p.outcome in (Outcome.NO_PREGRASP_IK, Outcome.APPROACH_BLOCKED)
 
 
@@ -185,7 +185,7 @@ def test_attempt_time_limit_is_a_failed_attempt(prepared, good):
 
 
 def test_without_hand_dofs_the_robot_hand_is_checked(prepared, ms, good, make_grasp):
-    p = plan_grasp(ms, GraspTarget(0, good.pose_world))
+    p = plan_grasp(ms, GraspRecord(0, good.pose_world))
     assert p.success and p.hand_dofs is None
     # with pre-grasp DOF values the first clear opening is the grasp's own (0.04 m)
     assert plan_grasp(ms, make_grasp(dz=0.125)).hand_dofs[0] == pytest.approx(0.04)

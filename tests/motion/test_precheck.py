@@ -7,18 +7,18 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from reachgrasp.motion import GraspTarget, Outcome
+from reachgrasp.motion import GraspRecord, Outcome
 from reachgrasp.motion.planning import approach_clear, plan_grasp
 from reachgrasp.motion.precheck import ApproachCheck
 
 
-def _targets(prepared, make_grasp) -> list[GraspTarget]:
+def _targets(prepared, make_grasp) -> list[GraspRecord]:
     box = prepared.scene.obstacles[0]
     beside = np.eye(4)
     beside[:3, 3] = box.pose[:3, 3] + [-0.03 - 0.005 + 0.032, 0, 0]
     out = [make_grasp(dz, i) for i, dz in enumerate((0.125, 0.06, 0.19, -0.05))]
-    out.append(GraspTarget(len(out), box.pose.copy(), None, np.array([0.04])))
-    out.append(GraspTarget(len(out), beside, None, np.array([0.05])))
+    out.append(GraspRecord(len(out), box.pose.copy(), None, np.array([0.04])))
+    out.append(GraspRecord(len(out), beside, None, np.array([0.05])))
     return out
 
 
@@ -38,7 +38,7 @@ def test_approach_clear_agrees_with_the_attempt(prepared, ms, make_grasp):
 
 def test_approach_check_as_an_acceptance_test(prepared, ms, make_grasp):
     ts = _targets(prepared, make_grasp)
-    grasps = [SimpleNamespace(pose_world=t.pose_world, pregrasp_dofs=t.hand_dofs) for t in ts]
+    grasps = [SimpleNamespace(pose_world=t.pose_world, pregrasp_dofs=t.pregrasp_dofs) for t in ts]
     q = np.repeat(prepared.robot.ready_configuration()[None], len(ts), axis=0)
     check = ApproachCheck(ms)
     got = check(grasps, q)

@@ -38,7 +38,7 @@ def test_grouped_check_equals_the_collision_model(ms, seed):
 @given(st.integers(0, 2**31), st.floats(-0.01, 0.03))
 def test_hand_check_equals_brute_force(prepared, ms, good, seed, clearance):
     rng = np.random.default_rng(seed)
-    ch = ms.checkers(good.hand_dofs)
+    ch = ms.checkers(good.pregrasp_dofs)
     surf = ch.approach.hand
     # configurations around the grasp, where the hand is near the object
     res = ms.goal_ik.solve((good.pose_world @ prepared.hand_to_link)[None], seed=seed % 1000)
@@ -64,7 +64,7 @@ def test_hand_description_is_checked_against_obstacles(prepared, ms, good):
     res = ms.goal_ik.solve((good.pose_world @ prepared.hand_to_link)[None], seed=0)
     assert res.success[0]
     q = res.q[0]
-    arrive = ms.checkers(good.hand_dofs).arrive
+    arrive = ms.checkers(good.pregrasp_dofs).arrive
     surf = arrive.hand
     assert arrive.valid(q)
     F = frame_poses(ms.model, q[None])[0, -1]

@@ -20,10 +20,11 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from pathlib import Path
 
 from reachgrasp.cli.options import positive_int
-from reachgrasp.errors import FileFormatError, InputError
+from reachgrasp.cli.outputs import check_outputs
+from reachgrasp.errors import InputError
+from reachgrasp.grasp_file import check_scene, read_grasp_file
 
 __all__ = ["register", "run", "add_execution_arguments", "execution_config", "execute"]
 
@@ -125,35 +126,19 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-def read_grasps_file(path: str) -> dict:
-    """The grasps.json mapping at ``path`` (one-line errors for a missing or bad file)."""
-    p = Path(path)
-    if not p.is_file():
-        raise InputError(f"grasps file {path} does not exist")
-    try:
-        d = json.loads(p.read_text())
-    except json.JSONDecodeError as exc:
-        raise FileFormatError(f"grasps file {path} is not JSON: {exc.msg} (line {exc.lineno})"
-                              ) from None
-    except UnicodeDecodeError:
-        raise FileFormatError(f"grasps file {path} is not UTF-8 text") from None
-    if not isinstance(d, dict):
-        raise FileFormatError(f"grasps file {path} is not a JSON object")
-    return d
-
-
 def run(args: argparse.Namespace) -> int:
     from reachgrasp.workspace.prepare import prepare
     from reachgrasp.workspace.scene import load_scene
 
-    if args.output and Path(args.output).is_dir():
-        raise InputError(f"output {args.output} is a directory")
-    grasps = read_grasps_file(args.grasps)
-    name = args.scene or grasps.get("scene")
+    check_outputs(args.output)  # before the work: a wrong -o fails in the first second
+    grasps = read_grasp_file(args.grasps)  # every field checked
+    name = args.scene or grasps.scene
     if not name:
         raise InputError("give --scene: the grasps file names no scene")
     scene = load_scene(str(name))
+    check_scene(grasps, scene.name, scene.robot, scene.hand, scene.object_pose)
     ps = prepare(scene, arm_rule=False)  # the map is not used: motion and physics only
+    grasps.check_planned_for(object=ps.obj.name)
     res = execute(ps, grasps, args)
     res.write_json(args.output)
     if args.json:

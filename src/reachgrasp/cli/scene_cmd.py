@@ -4,7 +4,6 @@ reachability and quality in a scene)."""
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 from reachgrasp.cli.options import coordinate
 from reachgrasp.cli.outputs import check_outputs
@@ -25,6 +24,9 @@ def register(sub) -> None:
     p.add_argument("--no-embed", action="store_true", help="use the plain field")
     p.add_argument("--no-arm-rule", action="store_true",
                    help="embed obstacles by position only (the paper's rule)")
+    p.add_argument("--force", action="store_true",
+                   help="rank grasps the file says were planned for another scene, robot, "
+                        "hand or object (refused by default)")
     p.add_argument("-o", "--output", default="ranked.json")
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=cmd_rank)
@@ -53,23 +55,22 @@ def cmd_scenes(args) -> int:
 
 
 def cmd_rank(args) -> int:
+    from reachgrasp.grasp_file import read_grasp_file
     from reachgrasp.grasping.results import write_json_atomic
     from reachgrasp.workspace.prepare import prepare
     from reachgrasp.workspace.ranking import grasps_from_json, rank_grasps
     from reachgrasp.workspace.scene import load_scene
 
     check_outputs(args.output)
-    p = Path(args.grasps)
-    if not p.is_file():
-        raise InputError(f"grasp file not found: {p}")
-    try:
-        data = json.loads(p.read_text())
-    except json.JSONDecodeError as exc:
-        raise InputError(f"{p} is not valid JSON: {exc.msg} (line {exc.lineno})") from None
-    except (UnicodeDecodeError, RecursionError):
-        raise InputError(f"{p} is not a JSON text file") from None
-    grasps = grasps_from_json(data)
-    ps = prepare(load_scene(args.scene), arm_rule=not args.no_arm_rule)
+    gf = read_grasp_file(args.grasps, "grasp file")
+    grasps = grasps_from_json(gf)
+    scene = load_scene(args.scene)
+    hint = " (give --force to rank them anyway)"
+    if not args.force:
+        gf.check_planned_for(hint, scene=scene.name, robot=scene.robot, hand=scene.hand)
+    ps = prepare(scene, arm_rule=not args.no_arm_rule)
+    if not args.force:
+        gf.check_planned_for(hint, object=ps.obj.name)
     ranking = rank_grasps(ps, grasps, verify=args.verify, embed=not args.no_embed,
                           threshold=args.threshold)
     out = {"scene": ps.scene.name, "mode": "verified" if args.verify else "fast",

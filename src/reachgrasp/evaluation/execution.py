@@ -8,7 +8,7 @@ following the planned path, closing and lifting (``lift="arm"``, level (b)); ``"
 stops after motion planning.
 
     picker = Picker(prepare(load_scene("fetch/crowded")))
-    res = picker.run(json.load(open("grasps.json")))      # or a ScenePlanResult
+    res = picker.run(read_grasp_file("grasps.json"))      # or a ScenePlanResult
     res.attempts, res.first_valid, res.lift_success
     res.write_json("run.json")
 
@@ -30,19 +30,19 @@ radians, seconds.
 from __future__ import annotations
 
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from reachgrasp.errors import InputError
+from reachgrasp.grasp_file import GraspFile, GraspRecord
 from reachgrasp.grasping.results import write_json_atomic
 from reachgrasp.motion import MotionConfig, MotionPlan, MotionScene, grasp_targets, motion_scene
 from reachgrasp.motion.planning import plan_grasp
-from reachgrasp.physics.inputs import GraspSpec, grasp_spec
+from reachgrasp.physics.inputs import grasp_spec
 from reachgrasp.physics.params import ContactModel, PhysicsParams, load_params
 from reachgrasp.physics.results import LiftResult
 from reachgrasp.workspace.prepare import PreparedScene
-from reachgrasp.workspace.results import ScenePlanResult
 
 __all__ = ["FORMAT", "FORMAT_VERSION", "LIFT_LEVELS", "ExecutionConfig",
            "TriedGrasp", "Proof", "ExecutionResult", "Picker", "execute_grasps"]
@@ -200,20 +200,13 @@ class ExecutionResult:
         return write_json_atomic(path, self.to_dict())
 
 
-def _sources(grasps, n: int) -> list:
-    """The grasp objects (planner Grasp or grasps.json mapping) behind the targets."""
-    if isinstance(grasps, ScenePlanResult):
-        return list(grasps.grasps)
-    if isinstance(grasps, Mapping):
-        items = list(grasps.get("grasps") or [])
-        for i, g in enumerate(items):
-            if isinstance(g, Mapping) and "q" not in g:
-                raise InputError(f"grasp {i} has no 'q' (its arm configuration): plan the "
-                                 "grasps in a scene (reachgrasp plan --scene) first")
-        return items
-    if isinstance(grasps, Sequence):
-        return list(grasps)
-    return [None] * n  # pragma: no cover - grasp_targets rejects anything else
+def _require_q(grasps, targets: list[GraspRecord]) -> None:
+    """A grasps.json grasp must carry ``q`` (null where the IK found none)."""
+    if isinstance(grasps, (Mapping, GraspFile)):
+        for t in targets:
+            if t.source is not None and "q" not in t.source:
+                raise InputError(f"grasp {t.index} has no 'q' (its arm configuration): plan "
+                                 "the grasps in a scene (reachgrasp plan --scene) first")
 
 
 class Picker:
@@ -253,7 +246,7 @@ class Picker:
                                                obj=ps.obj)
         return self._tests[key]
 
-    def lift(self, level: str, spec: GraspSpec, plan: MotionPlan) -> LiftResult:
+    def lift(self, level: str, spec: GraspRecord, plan: MotionPlan) -> LiftResult:
         """Lift test of one grasp with its motion plan at ``level`` (``hand`` or ``arm``)."""
         test = self.lift_test(level)
         if level == "hand":
@@ -261,15 +254,15 @@ class Picker:
         return test.run(plan.path, spec, plan.hand_dofs)  # type: ignore[attr-defined]
 
     def run(self, grasps, lift: str | None = None) -> ExecutionResult:
-        """Try ``grasps`` in order (a ScenePlanResult, a grasps.json mapping or a list of its
-        grasps) and lift the first valid one at ``lift`` (default ``config.lift``)."""
+        """Try ``grasps`` in order (a ScenePlanResult, a read or parsed grasps.json, or a list
+        of its grasps) and lift the first valid one at ``lift`` (default ``config.lift``)."""
         level = self.config.lift if lift is None else lift
         ExecutionConfig(lift=level)  # validates the level
         t0 = time.perf_counter()
         ps, hand = self.ps, self.ps.loaded_hand()
         targets = grasp_targets(grasps, ps)
-        sources = _sources(grasps, len(targets))
-        specs = [grasp_spec(s, hand) if level != "none" else None for s in sources]
+        _require_q(grasps, targets)
+        specs = [grasp_spec(t, hand) if level != "none" else None for t in targets]
         out = ExecutionResult(ps.scene.name, ps.robot.name, hand.name, level,
                               self.contact.name, float(self.contact.friction), len(targets),
                               time_limit=float(self.motion.config.time_limit))
@@ -280,7 +273,7 @@ class Picker:
                 break
             if cfg.prove is not False and len(out.proofs) < cfg.max_proofs:
                 t = time.perf_counter()
-                spec = specs[tg.index] or grasp_spec(sources[tg.index], hand)
+                spec = specs[tg.index] or grasp_spec(tg, hand)
                 test = self.lift_test("hand", self.proof_contact)
                 proof = Proof(tg.index, test.run(spec),  # type: ignore[attr-defined]
                               self.params.proof.max_drop_m)

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from reachgrasp.fileio import atomic_write
+from reachgrasp.grasp_file import FORMAT, VERSION
 from reachgrasp.grasping.contacts import Contact
 
 __all__ = ["Grasp", "PlanResult", "PlanStats", "Contact", "write_json_atomic"]
@@ -137,6 +138,8 @@ class PlanResult:
 
     def to_dict(self, traces: bool = False) -> dict:
         d = {
+            "format": FORMAT,
+            "format_version": VERSION,
             "hand": self.hand,
             "object": self.object,
             "seed": int(self.seed),

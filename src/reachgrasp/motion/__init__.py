@@ -14,10 +14,10 @@ Example::
 
 from reachgrasp.motion.config import MotionConfig
 from reachgrasp.motion.context import MotionScene, motion_scene
-from reachgrasp.motion.inputs import GraspTarget, grasp_targets
+from reachgrasp.motion.inputs import GraspRecord, grasp_targets
 from reachgrasp.motion.planning import plan_attempts, plan_grasp
 from reachgrasp.motion.results import MotionPlan, Outcome, PlanAttempts, interpolate_path
 
-__all__ = ["MotionConfig", "MotionScene", "motion_scene", "GraspTarget", "grasp_targets",
+__all__ = ["MotionConfig", "MotionScene", "motion_scene", "GraspRecord", "grasp_targets",
            "plan_attempts", "plan_grasp", "MotionPlan", "Outcome", "PlanAttempts",
            "interpolate_path"]

@@ -32,7 +32,7 @@ from reachgrasp.motion.approach import approach_paths, line_targets
 from reachgrasp.motion.config import MotionConfig
 from reachgrasp.motion.context import Checkers, MotionScene, motion_scene
 from reachgrasp.motion.goals import joint_distance, pregrasp_goals, pregrasp_pose
-from reachgrasp.motion.inputs import GraspTarget, grasp_targets
+from reachgrasp.motion.inputs import GraspRecord, grasp_targets
 from reachgrasp.motion.results import MotionPlan, Outcome, PlanAttempts, path_length
 from reachgrasp.motion.rrt import connect, straight
 from reachgrasp.transforms import invert
@@ -77,10 +77,10 @@ class _Postures:
     """(hand DOF values or None, their checkers) per approach opening whose hand alone sweeps
     the approach line clear; each built when first needed and kept for the second IK stage."""
 
-    def __init__(self, ms: MotionScene, target: GraspTarget, F: np.ndarray) -> None:
+    def __init__(self, ms: MotionScene, target: GraspRecord, F: np.ndarray) -> None:
         self._made: list = []
-        self._todo = iter([None] if target.hand_dofs is None else
-                          [ms.opened(target.hand_dofs, t) for t in ms.config.approach_openings])
+        self._todo = iter([None] if target.pregrasp_dofs is None else
+                          [ms.opened(target.pregrasp_dofs, t) for t in ms.config.approach_openings])
         self._ms, self._F = ms, F
         self._tried: list[np.ndarray] = []
         self.blocked: list[tuple[Outcome, str]] = []
@@ -100,12 +100,12 @@ class _Postures:
             yield self._made[-1]
 
 
-def _goals(ms: MotionScene, target: GraspTarget, seed: int) -> _Goals:
+def _goals(ms: MotionScene, target: GraspRecord, seed: int) -> _Goals:
     cfg = ms.config
     model = ms.model
-    pre = pregrasp_pose(target.pose_world, ms.approach_dir, cfg.pregrasp_distance)
+    pre = pregrasp_pose(target.need("pose_world"), ms.approach_dir, cfg.pregrasp_distance)
     pre_link = pre @ ms.hand_to_link
-    grasp_link = target.pose_world @ ms.hand_to_link
+    grasp_link = target.need("pose_world") @ ms.hand_to_link
     line = np.concatenate([pre_link[None], line_targets(pre_link, grasp_link,
                                                         cfg.approach_step)])
     postures = _Postures(ms, target, line @ invert(model.tip_offset))
@@ -153,7 +153,7 @@ def _goals(ms: MotionScene, target: GraspTarget, seed: int) -> _Goals:
     return out
 
 
-def approach_clear(ms: MotionScene, target: GraspTarget) -> tuple[bool, str]:
+def approach_clear(ms: MotionScene, target: GraspRecord) -> tuple[bool, str]:
     """Stages 0-2 of an attempt alone (no transit planning): whether some collision-free
     pre-grasp configuration has a clear straight approach to ``target``, with the attempt's
     own seed, and the reason when none has. (True, "") when the attempt would go on to the
@@ -168,7 +168,7 @@ def approach_clear(ms: MotionScene, target: GraspTarget) -> tuple[bool, str]:
     return False, g.reason or "no clear straight approach"
 
 
-def plan_grasp(ms: MotionScene, target: GraspTarget) -> MotionPlan:
+def plan_grasp(ms: MotionScene, target: GraspRecord) -> MotionPlan:
     """Plan from ``ms.start`` to ``target`` (see module docstring)."""
     cfg = ms.config
     model = ms.model

@@ -21,8 +21,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from reachgrasp.grasp_file import GraspRecord
 from reachgrasp.motion.context import MotionScene
-from reachgrasp.motion.inputs import GraspTarget
 from reachgrasp.motion.planning import approach_clear
 
 __all__ = ["ApproachCheck"]
@@ -49,7 +49,7 @@ class ApproachCheck:
         out = []
         for k, (g, qk) in enumerate(zip(grasps, q, strict=True)):
             dofs = getattr(g, "pregrasp_dofs", None)
-            target = GraspTarget(self.checked + k, np.asarray(g.pose_world, dtype=float), qk,
+            target = GraspRecord(self.checked + k, np.asarray(g.pose_world, dtype=float), qk,
                                  None if dofs is None else np.asarray(dofs, dtype=float))
             ok, why = approach_clear(self.ms, target)
             if not ok:

@@ -226,9 +226,9 @@ class ArmExecution:
         self._set_arm(d, P[0])
         d.ctrl[self._act] = P[0]
         if approach_dofs is None:
-            start = self._approach_dofs(spec.start_dofs)
+            start = self._approach_dofs(spec.need("start_dofs"))
         else:
-            start = finite_array("approach DOFs", approach_dofs, spec.start_dofs.shape)
+            start = finite_array("approach DOFs", approach_dofs, spec.need("start_dofs").shape)
         rig.set_hand_joints(start)
         rig.hand_ctrl(start)
         rig.set_object_pose(self.object_pose)
@@ -252,13 +252,13 @@ class ArmExecution:
         rig.run(a.settle_s)
         log.end("settle")
         placement = float(np.linalg.norm(rig.grip().p_world - p_start))
-        T_goal = self.object_pose @ spec.pose_object
+        T_goal = self.object_pose @ spec.need("pose_object")
         T_act = rig.hand_pose()
         pose_err = float(np.linalg.norm(T_act[:3, 3] - T_goal[:3, 3]))
         rot_err = float(rotation_angle(T_act[:3, :3], T_goal[:3, :3]))
         if approach_dofs is not None and a.preshape_s > 0 and \
-                not np.allclose(start, spec.start_dofs):
-            shape_from, shape_to = start.copy(), np.asarray(spec.start_dofs, float)
+                not np.allclose(start, spec.need("start_dofs")):
+            shape_from, shape_to = start.copy(), np.asarray(spec.need("start_dofs"), float)
 
             def preshape(s: float) -> None:
                 rig.hand_ctrl(shape_from + (shape_to - shape_from) * s)

@@ -3,29 +3,14 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import replace
 
 import numpy as np
 
 from reachgrasp.errors import InputError
+from reachgrasp.grasp_file import GraspRecord, parse_grasp
 
-__all__ = ["GraspSpec", "grasp_spec", "finite_array", "joint_path", "resolve"]
-
-
-@dataclass(frozen=True)
-class GraspSpec:
-    """A grasp for physics: hand root pose ``pose_object`` (4x4, object frame, m) and the DOF
-    values to start closing from (``start_dofs``: the planner's pre-grasp DOFs when known,
-    else the grasp's DOFs)."""
-
-    pose_object: np.ndarray
-    start_dofs: np.ndarray
-
-
-def _field(grasp, name: str):
-    if isinstance(grasp, Mapping):
-        return grasp.get(name)
-    return getattr(grasp, name, None)
+__all__ = ["grasp_spec", "finite_array", "joint_path", "resolve"]
 
 
 def finite_array(what: str, value, shape: tuple) -> np.ndarray:
@@ -42,32 +27,32 @@ def finite_array(what: str, value, shape: tuple) -> np.ndarray:
     return a
 
 
-def grasp_spec(grasp, hand) -> GraspSpec:
-    """A :class:`GraspSpec` from a :class:`~reachgrasp.grasping.results.Grasp`, a grasps.json
-    entry (mapping with ``pose_object`` and ``dofs``, optional ``pregrasp_dofs``) or a
-    GraspSpec; raises :class:`InputError` with a one-line message on bad input."""
-    if isinstance(grasp, GraspSpec):
-        pose, dofs = grasp.pose_object, grasp.start_dofs
-    else:
-        pose = _field(grasp, "pose_object")
-        dofs = _field(grasp, "pregrasp_dofs")
-        if dofs is None:
-            dofs = _field(grasp, "dofs")
-    if pose is None:
-        raise InputError("grasp has no pose_object (4x4 hand pose in the object frame)")
+def grasp_spec(grasp, hand, index: int | None = None) -> GraspRecord:
+    """The grasp to lift, checked against ``hand``: a :class:`~reachgrasp.grasp_file.
+    GraspRecord` whose ``pose_object`` (4x4, object frame, m) is a rigid transform and whose
+    :attr:`~reachgrasp.grasp_file.GraspRecord.start_dofs` (``pregrasp_dofs`` when known,
+    else ``dofs``; clipped to the hand's limits) are the DOFs to start closing from.
+
+    ``grasp``: a GraspRecord, a planner :class:`~reachgrasp.grasping.results.Grasp` or a
+    grasps.json entry (mapping with ``pose_object`` and ``dofs``, optional
+    ``pregrasp_dofs``); ``index`` names it in errors (default: the record's own). Raises
+    :class:`InputError` with a one-line message on bad input."""
+    if not isinstance(grasp, GraspRecord):
+        entry = dict(grasp) if isinstance(grasp, Mapping) else {
+            k: getattr(grasp, k, None) for k in ("pose_object", "pregrasp_dofs", "dofs")}
+        grasp = parse_grasp(entry, 0 if index is None else index)
+    i = grasp.index if index is None else index
+    dofs = grasp.start_dofs
+    if grasp.pose_object is None:
+        raise InputError(f"grasp {i} has no pose_object (4x4 hand pose in the object frame)")
     if dofs is None:
-        raise InputError(f"grasp has no dofs ({hand.n_dofs} values for hand {hand.name})")
-    T = finite_array("grasp pose_object", pose, (4, 4))
-    R = T[:3, :3]
-    if not (np.allclose(R.T @ R, np.eye(3), atol=1e-5) and np.linalg.det(R) > 0
-            and np.allclose(T[3], [0, 0, 0, 1])):
-        raise InputError("grasp pose_object is not a rigid transform")
-    d = finite_array("grasp dofs", dofs, (hand.n_dofs,))
+        raise InputError(f"grasp {i} has no dofs ({hand.n_dofs} values for hand {hand.name})")
+    d = finite_array(f"grasp {i} dofs", dofs, (hand.n_dofs,))
     lo, hi = hand.dof_limits[:, 0], hand.dof_limits[:, 1]
     if np.any(d < lo - 1e-6) or np.any(d > hi + 1e-6):
-        raise InputError(f"grasp dofs {np.round(d, 4).tolist()} are outside the limits of "
+        raise InputError(f"grasp {i} dofs {np.round(d, 4).tolist()} are outside the limits of "
                          f"hand {hand.name}")
-    return GraspSpec(T, np.clip(d, lo, hi))
+    return replace(grasp, pregrasp_dofs=np.clip(d, lo, hi))
 
 
 def joint_path(path, dof: int, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:

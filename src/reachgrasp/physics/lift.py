@@ -121,14 +121,14 @@ class HandLiftTest:
         """Lift test of ``grasp`` (Grasp, grasps.json entry or GraspSpec; object frame)."""
         spec = grasp_spec(grasp, self.hand)
         t0, c0 = clocks()
-        T_hand = self.object_pose @ spec.pose_object
+        T_hand = self.object_pose @ spec.need("pose_object")
         rig, p = self.rig, self.params.protocol
         self._reset()
         log = PhaseLog(rig)
         if self.supported and p.rest_s > 0:
             rig.run(p.rest_s)  # the object alone settles on its support
             log.end("rest")
-        self._place_hand(T_hand, spec.start_dofs)
+        self._place_hand(T_hand, spec.need("start_dofs"))
         log.mark()
         rig.run(p.settle_s)
         log.end("settle")
@@ -139,7 +139,7 @@ class HandLiftTest:
         def lift(s: float) -> None:
             rig.data.mocap_pos[mocap, 2] = z0 + p.lift_height_m * s
 
-        out = close_and_lift(rig, log, spec.start_dofs, lift)
+        out = close_and_lift(rig, log, spec.need("start_dofs"), lift)
         unstable = rig.unstable()
         t1, c1 = clocks()
         c = self.params.contact

@@ -1,9 +1,8 @@
 """Typed readers of the files the viewers show: ``grasps.json`` and an execution ``run.json``.
 
-``grasps.json`` is the planner's output (README "grasps.json"): per grasp ``pose_world`` (hand
-root pose, 4x4, world = robot base frame, m), ``pose_object``, ``joints`` (hand joint values,
-rad or m), ``epsilon``, ``energy``, and with a scene also ``ik_reachable``, ``q`` and
-``joint_names`` (arm configuration), ``pose_robot`` and ``sdf``.
+``grasps.json`` is the planner's output, read with the one reader,
+:mod:`reachgrasp.grasp_file` (its :class:`~reachgrasp.grasp_file.GraspRecord` per grasp;
+``docs/formats-grasps.md``).
 
 An execution file (``reachgrasp execute``) holds a list ``tried``, one entry per grasp tried
 in rank order, each with ``attempt``, ``planned``, ``path`` (configurations in
@@ -14,48 +13,20 @@ list unless it names its grasp with ``grasp`` (or ``grasp_index``).
 
 from __future__ import annotations
 
-import json
-from dataclasses import dataclass, field
-from pathlib import Path
+from dataclasses import dataclass
 
 import numpy as np
 
 from reachgrasp.errors import FileFormatError, InputError
+from reachgrasp.fileio import read_json
+from reachgrasp.grasp_file import GraspFile, GraspRecord, parse_grasps, read_grasp_file
 
 __all__ = ["GraspRecord", "GraspSet", "Attempt", "Execution", "read_grasps", "read_execution",
            "infer_object_spec"]
 
 
-@dataclass
-class GraspRecord:
-    """One grasp as the viewer needs it (world = robot base frame, metres, radians)."""
-
-    index: int
-    pose_world: np.ndarray | None  # (4, 4) hand root pose in the world frame, if given
-    pose_object: np.ndarray | None  # (4, 4) hand root pose in the object frame, if given
-    joints: np.ndarray  # (n_hand_joints,) hand joint values
-    epsilon: float  # Ferrari-Canny quality; -1 when not in force closure
-    energy: float
-    ik_reachable: bool | None = None  # None: the file has no IK check (bare plan)
-    q: np.ndarray | None = None  # (dof,) arm configuration in ``joint_names`` order
-    joint_names: list[str] = field(default_factory=list)
-    sdf: float | None = None  # reachability SDF of the grasp (grid cells)
-
-    @property
-    def force_closure(self) -> bool:
-        return self.epsilon > 0
-
-
-@dataclass
-class GraspSet:
-    """A grasp list with the run fields the viewer uses."""
-
-    grasps: list[GraspRecord]
-    hand: str
-    object_name: str = ""
-    object_spec: str | None = None
-    scene: str | None = None
-    robot: str | None = None
+#: A read grasp list with the run fields the viewer uses (the one grasp file reader's type).
+GraspSet = GraspFile
 
 
 @dataclass
@@ -87,91 +58,30 @@ class Execution:
 def _read_json(src, what: str) -> dict:
     if isinstance(src, dict):
         return src
-    p = Path(src)
-    if not p.is_file():
-        raise InputError(f"{what} file not found: {p}")
-    try:
-        data = json.loads(p.read_text())
-    except json.JSONDecodeError as exc:
-        raise FileFormatError(f"{p} is not valid JSON: {exc.msg} (line {exc.lineno})") from None
-    except UnicodeDecodeError:
-        raise FileFormatError(f"{p} is not a text JSON file") from None
+    data = read_json(src, f"{what} file", error=InputError)
     if not isinstance(data, dict):
-        raise FileFormatError(f"{p}: expected a JSON object at the top level")
+        raise FileFormatError(f"{src}: expected a JSON object at the top level")
     return data
 
 
-def _matrix(value, what: str) -> np.ndarray:
-    try:
-        T = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise FileFormatError(f"{what} is not a 4x4 matrix") from None
-    if T.shape != (4, 4) or not np.all(np.isfinite(T)):
-        raise FileFormatError(f"{what} is not a finite 4x4 matrix")
-    return T
-
-
-def _vector(value, what: str) -> np.ndarray:
-    try:
-        v = np.asarray(value, dtype=float).reshape(-1)
-    except (TypeError, ValueError):
-        raise FileFormatError(f"{what} is not a list of numbers") from None
-    if not np.all(np.isfinite(v)):
-        raise FileFormatError(f"{what} has NaN or infinite values")
-    return v
-
-
-def _truth(g: dict) -> dict:
-    """The reachability check of one grasp (``ik_reachable``, ``q``, ``joint_names``, ``sdf``).
-
-    The one place that knows where these fields live.
-    """
-    return {k: g.get(k) for k in ("ik_reachable", "q", "joint_names", "sdf")}
-
-
-def _as_dict(src) -> dict:
-    """A grasps.json mapping from a path, a mapping, or a planning result (``PlanResult`` or
-    ``ScenePlanResult``: their JSON form)."""
-    if hasattr(src, "to_dict") and hasattr(src, "grasps"):
-        return src.to_dict()
-    return _read_json(src, "grasps")
-
-
 def read_grasps(src) -> GraspSet:
-    """Read grasps from a ``grasps.json`` path, its parsed mapping, or a ``PlanResult``.
+    """Read grasps from a ``grasps.json`` path, its parsed mapping, or a planning result
+    (``PlanResult`` or ``ScenePlanResult``: their JSON form), with
+    :mod:`reachgrasp.grasp_file`; every grasp needs ``pose_world`` or ``pose_object``.
 
-    Raises :class:`FileFormatError` for a malformed file, :class:`InputError` when missing.
+    Raises :class:`FileFormatError` for a malformed file, :class:`InputError` for a missing
+    file or a bad field.
     """
-    d = _as_dict(src)
-    raw = d.get("grasps")
-    if not isinstance(raw, list):
-        raise FileFormatError("grasps file has no 'grasps' list")
-    out = []
-    for i, g in enumerate(raw):
-        if not isinstance(g, dict):
-            raise FileFormatError(f"grasp {i} is not a mapping")
-        if "pose_object" not in g and "pose_world" not in g:
-            raise FileFormatError(f"grasp {i} has neither 'pose_world' nor 'pose_object'")
-        pw, po = g.get("pose_world"), g.get("pose_object")
-        t = _truth(g)
-        q = None if t["q"] is None else _vector(t["q"], f"grasp {i} q")
-        names = [str(n) for n in (t["joint_names"] or [])]
-        if q is not None and names and len(names) != len(q):
-            raise FileFormatError(f"grasp {i}: {len(q)} joint values for {len(names)} names")
-        out.append(GraspRecord(
-            index=i, pose_world=None if pw is None else _matrix(pw, f"grasp {i} pose_world"),
-            pose_object=None if po is None else _matrix(po, f"grasp {i} pose_object"),
-            joints=_vector(g.get("joints", []), f"grasp {i} joints"),
-            epsilon=float(g.get("epsilon", -1.0)), energy=float(g.get("energy", 0.0)),
-            ik_reachable=None if t["ik_reachable"] is None else bool(t["ik_reachable"]),
-            q=q, joint_names=names, sdf=None if t["sdf"] is None else float(t["sdf"])))
-    raw_obj = d.get("object")
-    obj: dict = raw_obj if isinstance(raw_obj, dict) else {}
-    spec = d.get("object_spec") or obj.get("spec")
-    return GraspSet(grasps=out, hand=str(d.get("hand", "")), object_name=str(obj.get("name", "")),
-                    object_spec=None if spec is None else str(spec),
-                    scene=None if d.get("scene") is None else str(d["scene"]),
-                    robot=None if d.get("robot") is None else str(d["robot"]))
+    if hasattr(src, "to_dict") and hasattr(src, "grasps"):
+        gs = parse_grasps(src.to_dict())
+    elif isinstance(src, dict):
+        gs = parse_grasps(src)
+    else:
+        gs = read_grasp_file(src)
+    for g in gs.grasps:
+        if g.pose_object is None and g.pose_world is None:
+            raise FileFormatError(f"grasp {g.index} has neither 'pose_world' nor 'pose_object'")
+    return gs
 
 
 def read_execution(src) -> Execution:

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from reachgrasp.errors import InputError
+from reachgrasp.grasp_file import GraspFile, parse_grasps
 from reachgrasp.workspace.prepare import PreparedScene
 from reachgrasp.workspace.verify import verify as verify_ik
 
@@ -65,34 +66,20 @@ class Ranking:
 
 
 def grasps_from_json(data) -> list[dict]:
-    """Grasp entries of a reachgrasp grasps.json, or of a plain list of hand poses.
+    """Grasp entries of a reachgrasp grasps.json, or of a plain list of hand poses, read with
+    :mod:`reachgrasp.grasp_file` (every field checked): each entry as given, with
+    ``pose_object`` as a 4x4 array.
 
-    A plain list holds mappings with ``pose_object`` (4x4) and optional ``dofs``/``epsilon``,
-    or bare 4x4 matrices.
+    ``data``: a read :class:`~reachgrasp.grasp_file.GraspFile`, a parsed grasps.json mapping,
+    or a plain list of mappings with ``pose_object`` (4x4) and optional ``dofs``/``epsilon``,
+    or of bare 4x4 matrices.
     """
-    items = data.get("grasps") if isinstance(data, dict) else data
-    if not isinstance(items, list):
+    if not isinstance(data, (GraspFile, dict, list)) or (
+            isinstance(data, dict) and not isinstance(data.get("grasps"), list)):
         raise InputError("grasp file must hold a list of grasps or a mapping with 'grasps'")
-    out = []
-    for i, g in enumerate(items):
-        d = g if isinstance(g, dict) else {"pose_object": g}
-        try:
-            T = np.asarray(d.get("pose_object"), dtype=float)
-        except (TypeError, ValueError):
-            T = np.zeros(0)
-        if T.shape != (4, 4) or not np.all(np.isfinite(T)):
-            raise InputError(f"grasp {i}: 'pose_object' must be a finite 4x4 matrix")
-        R = T[:3, :3]
-        if (not np.allclose(R @ R.T, np.eye(3), atol=1e-4) or np.linalg.det(R) < 0
-                or not np.allclose(T[3], [0, 0, 0, 1], atol=1e-9)):
-            raise InputError(f"grasp {i}: 'pose_object' is not a rigid transform (rotation "
-                             "block orthonormal, last row 0 0 0 1)")
-        eps = d.get("epsilon", 0.0)
-        if eps is not None and (isinstance(eps, bool) or not isinstance(eps, (int, float))
-                                or not np.isfinite(eps)):
-            raise InputError(f"grasp {i}: 'epsilon' must be a finite number, got {eps!r}")
-        out.append(dict(d, pose_object=T))
-    return out
+    gf = data if isinstance(data, GraspFile) else parse_grasps(data)
+    gf.require("pose_object", " (4x4 hand pose in the object frame)")
+    return [dict(g.source or {}, pose_object=g.pose_object) for g in gf.grasps]
 
 
 def rank_grasps(ps: PreparedScene, grasps: list[dict], verify: bool = False, embed: bool = True,
