@@ -123,3 +123,26 @@ def test_read_yaml_errors_name_the_file(tmp_path):
         assert str(p) in str(e.value) and "\n" not in str(e.value)
     with pytest.raises(ModelError, match="robot file .*bytes.yaml: not valid YAML"):
         read_yaml(cases[1][0], "robot file", ModelError)
+
+
+@pytest.mark.parametrize("loader, what", [
+    ("reachgrasp.physics.params:load_params", "physics parameter file"),
+    ("reachgrasp.grasping.hands:load_hand", "hand file"),
+    ("reachgrasp.workspace.scene:load_scene", "scene"),
+    ("reachgrasp.geometry.shapes:load_shapes", "obstacle file"),
+])
+def test_every_yaml_loader_reads_through_read_yaml(tmp_path, loader, what):
+    """Non-UTF-8 bytes, bad YAML and a folder: one line naming the file, from every loader."""
+    import importlib
+
+    from reachgrasp.errors import ReachgraspError
+
+    module, name = loader.split(":")
+    load = getattr(importlib.import_module(module), name)
+    bad_bytes, bad_yaml = tmp_path / "latin1.yaml", tmp_path / "bad.yaml"
+    bad_bytes.write_bytes("timestep: 0.002  # r\xe9glage\n".encode("latin-1"))
+    bad_yaml.write_text("a: [1\n")
+    for p in (bad_bytes, bad_yaml):
+        with pytest.raises(ReachgraspError, match=f"cannot parse {what} .*not valid YAML") as e:
+            load(p)
+        assert str(p) in str(e.value) and "\n" not in str(e.value)

@@ -211,17 +211,23 @@ def parse_yaml(text: str) -> Any:
 
 
 def read_yaml(path: str | Path, what: str, error: type[Exception] = InputError) -> Any:
-    """The parsed YAML file at ``path``; ``error`` with one line naming ``what`` (e.g.
-    ``"grid file"``) when the file is missing, not UTF-8 text or not valid YAML."""
+    """The parsed YAML file at ``path`` (every YAML input of the package is read here);
+    ``error`` with one line naming ``what`` (e.g. ``"grid file"``) when the file is missing,
+    unreadable, not UTF-8 text or not valid YAML."""
     import yaml
 
     p = Path(path)
     if not p.is_file():
         raise error(f"{what} not found: {p}")
     try:
-        return parse_yaml(p.read_text())
+        return parse_yaml(p.read_text(encoding="utf-8"))
     except (yaml.YAMLError, UnicodeDecodeError) as exc:
-        raise error(f"{what} {p}: not valid YAML: {str(exc).splitlines()[0]}") from None
+        first = (str(exc).splitlines() or [type(exc).__name__])[0]
+        raise error(f"cannot parse {what} {p}: not valid YAML: {first}") from None
+    except RecursionError:
+        raise error(f"cannot parse {what} {p}: nested too deeply") from None
+    except OSError as exc:
+        raise error(f"cannot read {what} {p}: {_reason(exc)}") from None
 
 
 def read_json(path: str | Path, what: str, error: type[Exception] = InputError) -> Any:

@@ -202,9 +202,9 @@ def _run_server(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     scene = args.scene
     if Path(scene).is_file():  # a local scene file travels as its contents
-        from reachgrasp.fileio import parse_yaml
+        from reachgrasp.fileio import read_yaml
 
-        scene = parse_yaml(Path(scene).read_text())
+        scene = read_yaml(scene, "scene file")
     body = {"scene": scene, "steps": args.steps, "seed": args.seed, "best": args.best,
             "candidates": args.candidates, "restarts": args.restarts, "select": args.select,
             "embed": not args.no_embed, "approach_retry": args.approach_retry}

@@ -153,14 +153,9 @@ def _load_hand(path):
         except (KeyError, ValueError, OSError, EOFError, AttributeError):
             raise InputError(want) from None
     else:
-        import yaml
+        from reachgrasp.fileio import read_yaml
 
-        from reachgrasp.fileio import parse_yaml
-
-        try:
-            d = parse_yaml(p.read_text())
-        except (yaml.YAMLError, UnicodeDecodeError) as exc:
-            raise InputError(f"cannot parse {p}: {str(exc).splitlines()[0]}") from None
+        d = read_yaml(p, "hand sphere file")
         if not isinstance(d, dict) or "centers" not in d or "radii" not in d:
             raise InputError(f"{p}: expected a mapping with 'centers' and 'radii'")
         centers, radii = d["centers"], d["radii"]

@@ -349,17 +349,10 @@ def shape_to_dict(s: Shape) -> dict:
 
 def load_shapes(path: str | Path) -> list[Shape]:
     """Read a YAML file holding a list of shapes (or ``{obstacles: [...]}``)."""
-    import yaml
-
-    from reachgrasp.fileio import parse_yaml
+    from reachgrasp.fileio import read_yaml
 
     p = Path(path)
-    if not p.is_file():
-        raise InputError(f"obstacle file not found: {p}")
-    try:
-        data = parse_yaml(p.read_text())
-    except (yaml.YAMLError, UnicodeDecodeError) as exc:
-        raise InputError(f"cannot parse {p}: {str(exc).splitlines()[0]}") from None
+    data = read_yaml(p, "obstacle file")
     if isinstance(data, dict):
         data = data.get("obstacles", data.get("shapes"))
     if not isinstance(data, list):

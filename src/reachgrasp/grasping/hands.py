@@ -200,9 +200,7 @@ def _vec(src: str, what: str, value, n: int) -> np.ndarray:
 
 def load_hand(name_or_path: str | Path) -> Hand:
     """Load a hand by shipped name (``barrett``, ``fetch_gripper``, ...) or YAML path."""
-    import yaml
-
-    from reachgrasp.fileio import parse_yaml
+    from reachgrasp.fileio import read_yaml
 
     p = Path(name_or_path)
     if not p.suffix:
@@ -210,10 +208,7 @@ def load_hand(name_or_path: str | Path) -> Hand:
     if not p.is_file():
         raise ModelError(f"unknown hand '{name_or_path}' "
                          f"(available: {', '.join(available_hands())})")
-    try:
-        data = parse_yaml(p.read_text())
-    except (yaml.YAMLError, UnicodeDecodeError) as exc:
-        raise ModelError(f"cannot parse hand file {p}: {str(exc).splitlines()[0]}") from None
+    data = read_yaml(p, "hand file", ModelError)
     try:
         return _build_hand(data, str(p), p.parent)
     except ModelError:

@@ -288,17 +288,10 @@ def _validate(p: PhysicsParams) -> PhysicsParams:
 def load_params(path: str | Path | None = None, **overrides) -> PhysicsParams:
     """Defaults from ``params.yaml``, then the file at ``path``, then ``overrides``
     (top-level keys, e.g. ``timestep=0.001`` or ``protocol={"hold_s": 1.0}``)."""
-    import yaml
-
-    from reachgrasp.fileio import parse_yaml
+    from reachgrasp.fileio import read_yaml
 
     def read(p: Path) -> dict:
-        if not p.is_file():
-            raise InputError(f"physics parameter file not found: {p}")
-        try:
-            data = parse_yaml(p.read_text()) or {}
-        except yaml.YAMLError as exc:
-            raise InputError(f"cannot parse {p}: {str(exc).splitlines()[0]}") from None
+        data = read_yaml(p, "physics parameter file") or {}
         if not isinstance(data, dict):
             raise InputError(f"{p}: physics parameters must be a mapping")
         return data

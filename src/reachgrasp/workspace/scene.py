@@ -212,9 +212,7 @@ def check_object_clear(scene: Scene, obj, fixtures: list[Shape] | None = None,
 
 def load_scene(name_or_path: str) -> Scene:
     """Load a scene file, or a bundled scene by name (``fetch/crowded``)."""
-    import yaml
-
-    from reachgrasp.fileio import parse_yaml
+    from reachgrasp.fileio import read_yaml
 
     p = Path(name_or_path)
     if not p.is_file():
@@ -224,10 +222,7 @@ def load_scene(name_or_path: str) -> Scene:
         else:
             raise InputError(f"scene '{name_or_path}' is neither a file nor a bundled scene "
                              "(see 'reachgrasp scenes')")
-    try:
-        data = parse_yaml(p.read_text())
-    except (yaml.YAMLError, UnicodeDecodeError) as exc:
-        raise InputError(f"cannot parse scene {p}: {str(exc).splitlines()[0]}") from None
+    data = read_yaml(p, "scene")
     default = f"{p.parent.name}/{p.stem}"
     return scene_from_dict(data, p.parent, name=default)
 
