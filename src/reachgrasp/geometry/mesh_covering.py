@@ -225,35 +225,26 @@ def cached_covering(vertices: np.ndarray, faces: np.ndarray, n_spheres: int = 16
     ``~/.cache/reachgrasp``), keyed by the mesh's vertices and faces, ``n_spheres`` and
     :data:`MESH_COVERING_VERSION`; written atomically. An unreadable or unwritable cache only
     costs the computation."""
-    import hashlib
-    import os
-    import tempfile
+    from reachgrasp.disk_cache import DiskCache, cache_key
 
     V = np.ascontiguousarray(vertices, dtype=np.float64)
     F = np.ascontiguousarray(faces, dtype=np.int64)
-    h = hashlib.sha256(V.tobytes() + F.tobytes() + f"|{n_spheres}|{MESH_COVERING_VERSION}".encode())
-    from reachgrasp.fileio import DAMAGED, cache_root
+    key = cache_key(V.tobytes(), F.tobytes(), f"|{n_spheres}|{MESH_COVERING_VERSION}")
+    cache = DiskCache("coverings", "covering cache")
+    names = ("centres", "radii", "box_poses", "box_halves")
 
-    d = cache_root()
-    path = d / "coverings" / f"{h.hexdigest()[:32]}.npz"
-    keys = ("centres", "radii", "box_poses", "box_halves")
-    try:
-        with np.load(path) as z:
-            if int(z["version"]) == MESH_COVERING_VERSION:
-                c, r, bp, bh = (np.array(z[k]) for k in keys)
-                return c, r, bp, bh
-    except DAMAGED:
-        pass
+    def decode(z):
+        if int(z["version"]) != MESH_COVERING_VERSION:
+            return None
+        c, r, bp, bh = (np.array(z[k]) for k in names)
+        return c, r, bp, bh
+
+    got = cache.read(key, decode)
+    if got is not None:
+        return got
     C, R, (BP, BH) = mesh_covering_spheres(V, F, n_spheres, with_boxes=True)
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-        with os.fdopen(fd, "wb") as f:
-            np.savez(f, centres=C, radii=R, box_poses=BP, box_halves=BH,
-                     version=MESH_COVERING_VERSION, n_spheres=n_spheres)
-        os.replace(tmp, path)
-    except OSError:
-        pass
+    cache.write(key, {"centres": C, "radii": R, "box_poses": BP, "box_halves": BH,
+                      "version": MESH_COVERING_VERSION, "n_spheres": n_spheres})
     return C, R, BP, BH
 
 

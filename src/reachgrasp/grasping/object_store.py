@@ -12,9 +12,9 @@ from the mesh: bounds, the clearance check's surface samples, the oriented bound
 * the source text of the modules that build objects, and the numpy, scipy and trimesh
   versions (another code version, a second installed copy that differs, gets its own key).
 
-Files are written atomically (temporary file and rename); an entry that cannot be read or
-does not match its key is rebuilt and replaced, and a read-only cache only costs the
-computation. The material is not part of the entry (the caller sets it).
+Entries are kept by :class:`reachgrasp.disk_cache.DiskCache` (atomic writes; an entry that
+cannot be read or does not match its key is rebuilt and replaced, and a read-only cache only
+costs the computation). The material is not part of the entry (the caller sets it).
 """
 
 from __future__ import annotations
@@ -27,8 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from reachgrasp.errors import InputError
-from reachgrasp.fileio import DAMAGED, atomic_write, cache_root
+from reachgrasp.disk_cache import DiskCache, cache_key
 
 __all__ = ["STORE_VERSION", "entry_key", "read_entry", "write_entry"]
 
@@ -44,6 +43,7 @@ _ARRAYS = {"vertices": (np.float64, 2), "faces": (np.int64, 2), "grid_lo": (np.f
            "surface_samples": (np.float64, 2), "obb_half": (np.float64, 1),
            "obb_pose": (np.float64, 2)}
 _code: str | None = None
+_CACHE = DiskCache("objects", "object cache")
 
 
 def _code_hash() -> str:
@@ -65,25 +65,23 @@ def _code_hash() -> str:
 def entry_key(spec: str, pitch: float, pad: float, source: Path | None) -> str:
     """The key of an object: spec, grid pitch and pad (m), the mesh file's bytes
     (``source``, None for a built-in shape) and the code version (32 hex digits)."""
-    h = hashlib.sha256(f"v{STORE_VERSION}|{spec}|{pitch!r}|{pad!r}|{_code_hash()}|".encode())
-    if source is not None:
-        h.update(hashlib.sha256(source.read_bytes()).digest())
-    return h.hexdigest()[:32]
+    head = f"v{STORE_VERSION}|{spec}|{pitch!r}|{pad!r}|{_code_hash()}|"
+    if source is None:
+        return cache_key(head)
+    return cache_key(head, hashlib.sha256(source.read_bytes()).digest())
 
 
-def _path(key: str) -> Path:
-    return cache_root() / "objects" / f"{key}.npz"
+def _decode(z) -> tuple[dict, dict[str, np.ndarray]]:
+    return json.loads(str(z["header"])), {k: np.array(z[k]) for k in _ARRAYS}
 
 
 def read_entry(key: str) -> tuple[dict, dict[str, np.ndarray]] | None:
     """``(header, arrays)`` of entry ``key``, or None when it is absent, unreadable or not
     the entry of ``key`` (every array present with its dtype and rank)."""
-    try:
-        with np.load(_path(key), allow_pickle=False) as z:
-            header = json.loads(str(z["header"]))
-            arrays = {k: np.array(z[k]) for k in _ARRAYS}
-    except DAMAGED:
+    got = _CACHE.read(key, _decode)
+    if got is None:
         return None
+    header, arrays = got
     if not isinstance(header, dict) or header.get("key") != key:
         return None
     for k, (dtype, ndim) in _ARRAYS.items():
@@ -94,12 +92,6 @@ def read_entry(key: str) -> tuple[dict, dict[str, np.ndarray]] | None:
 
 def write_entry(key: str, header: dict, arrays: dict[str, np.ndarray]) -> None:
     """Store entry ``key`` atomically; an unwritable cache is no error."""
-    p = _path(key)
     data: dict[str, Any] = {k: np.ascontiguousarray(arrays[k], dtype=dt)
                             for k, (dt, _) in _ARRAYS.items()}
-    try:
-        p.parent.mkdir(parents=True, exist_ok=True)
-        with atomic_write(p, "wb", what="object cache") as fh:
-            np.savez(fh, header=np.array(json.dumps({**header, "key": key})), **data)
-    except (OSError, InputError):
-        pass
+    _CACHE.write(key, {"header": np.array(json.dumps({**header, "key": key})), **data})

@@ -11,13 +11,12 @@ from __future__ import annotations
 import hashlib
 import warnings
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from reachgrasp.disk_cache import DiskCache
 from reachgrasp.errors import MeshError
-from reachgrasp.fileio import DAMAGED, atomic_write
 from reachgrasp.physics.params import DecompositionParams
 
 __all__ = ["ConvexParts", "convex_parts", "mesh_key"]
@@ -56,12 +55,7 @@ def mesh_key(mesh, p: DecompositionParams) -> str:
     return h.hexdigest()[:24]
 
 
-def _cache_dir() -> Path:
-    from reachgrasp.reachability.cache import cache_dir
-
-    d = cache_dir() / "physics"
-    d.mkdir(parents=True, exist_ok=True)
-    return d
+_CACHE = DiskCache("physics", "convex decomposition")
 
 
 def _fill(mesh) -> float:
@@ -111,26 +105,25 @@ def _compute(mesh, p: DecompositionParams, key: str) -> ConvexParts:
                        tuple(np.asarray(q.faces, np.int64) for q in parts), method, fill, key)
 
 
-def _save(path: Path, cp: ConvexParts) -> None:
+def _save(key: str, cp: ConvexParts) -> None:
     arrays: dict[str, Any] = {"method": np.array(cp.method), "fill": np.array(cp.fill),
                               "version": np.array(FORMAT_VERSION)}
     for i, (v, f) in enumerate(zip(cp.vertices, cp.faces, strict=True)):
         arrays[f"v{i}"], arrays[f"f{i}"] = v, f
-    with atomic_write(path, "wb", what="convex decomposition") as fh:
-        np.savez(fh, **arrays)
+    _CACHE.write(f"decomp-{key}", arrays)
 
 
-def _load(path: Path, key: str) -> ConvexParts | None:
-    try:
-        with np.load(path) as z:
-            if int(z["version"]) != FORMAT_VERSION:
-                return None
-            n = sum(1 for k in z.files if k.startswith("v") and k[1:].isdigit())
-            verts = tuple(np.asarray(z[f"v{i}"], float) for i in range(n))
-            faces = tuple(np.asarray(z[f"f{i}"], np.int64) for i in range(n))
-            return ConvexParts(verts, faces, str(z["method"]), float(z["fill"]), key)
-    except DAMAGED:
-        return None  # unreadable or partial: recompute
+def _load(key: str) -> ConvexParts | None:
+    """The stored decomposition of ``key``; None when absent, unreadable or partial."""
+    def decode(z) -> ConvexParts | None:
+        if int(z["version"]) != FORMAT_VERSION:
+            return None
+        n = sum(1 for k in z.files if k.startswith("v") and k[1:].isdigit())
+        verts = tuple(np.asarray(z[f"v{i}"], float) for i in range(n))
+        faces = tuple(np.asarray(z[f"f{i}"], np.int64) for i in range(n))
+        return ConvexParts(verts, faces, str(z["method"]), float(z["fill"]), key)
+
+    return _CACHE.read(f"decomp-{key}", decode)
 
 
 _MEMO: dict[str, ConvexParts] = {}
@@ -143,11 +136,10 @@ def convex_parts(mesh, params: DecompositionParams | None = None,
     key = mesh_key(mesh, p)
     if key in _MEMO:
         return _MEMO[key]
-    path = _cache_dir() / f"decomp-{key}.npz" if cache else None
-    cp = _load(path, key) if path is not None and path.exists() else None
+    cp = _load(key) if cache else None
     if cp is None:
         cp = _compute(mesh, p, key)
-        if path is not None:
-            _save(path, cp)
+        if cache:
+            _save(key, cp)
     _MEMO[key] = cp
     return cp

@@ -10,12 +10,9 @@ direction. Poses in the base frame, metres.
 
 from __future__ import annotations
 
-import hashlib
-from pathlib import Path
-
 import numpy as np
 
-from reachgrasp.fileio import DAMAGED, cache_root
+from reachgrasp.disk_cache import DiskCache, cache_key
 from reachgrasp.robots.kinematics import forward_kinematics, jacobian
 from reachgrasp.robots.model import RobotModel
 
@@ -79,40 +76,32 @@ _WS_CACHE: dict = {}
 _DISK_VERSION = 1
 
 
-def _disk_path(key: tuple) -> Path:
-    """``$REACHGRASP_CACHE`` (default ``~/.cache/reachgrasp``) ``/prefilter/<key>.npz``."""
-    base = cache_root()
-    h = hashlib.sha1(repr((_DISK_VERSION,) + key).encode()).hexdigest()[:20]
-    return base / "prefilter" / f"{h}.npz"
+_DISK = DiskCache("prefilter", "prefilter cache")
+
+
+def _disk_key(key: tuple) -> str:
+    """The entry name of ``key`` in ``$REACHGRASP_CACHE/prefilter``."""
+    return cache_key(repr((_DISK_VERSION,) + key), digits=20)
+
+
+def _decode(z) -> tuple:
+    ws = (np.array(z["lo"]), float(z["v"]), np.array(z["mask"]))
+    dws = ((np.array(z["axis"]), (np.array(z["dlo"]), float(z["dv"]), np.array(z["dmask"])))
+           if "axis" in z.files else None)
+    return ws, dws
 
 
 def _read_disk(key: tuple) -> tuple | None:
     """The masks saved by an earlier process (None if absent or unreadable)."""
-    try:
-        with np.load(_disk_path(key)) as z:
-            ws = (z["lo"], float(z["v"]), z["mask"])
-            dws = ((z["axis"], (z["dlo"], float(z["dv"]), z["dmask"])) if "axis" in z.files
-                   else None)
-            return ws, dws
-    except DAMAGED:
-        return None
+    return _DISK.read(_disk_key(key), _decode)
 
 
 def _write_disk(key: tuple, ws: tuple, dws: tuple | None) -> None:
     """Save the masks atomically; a read-only cache is no error."""
-    p = _disk_path(key)
     arrays = {"lo": ws[0], "v": ws[1], "mask": ws[2]}
     if dws is not None:
         arrays.update(axis=dws[0], dlo=dws[1][0], dv=dws[1][1], dmask=dws[1][2])
-    from reachgrasp.errors import InputError
-    from reachgrasp.fileio import atomic_write
-
-    try:
-        p.parent.mkdir(parents=True, exist_ok=True)
-        with atomic_write(p, "wb", what="prefilter cache") as fh:
-            np.savez(fh, **arrays)
-    except (OSError, InputError):
-        pass
+    _DISK.write(_disk_key(key), arrays)
 
 
 _DIR_VOXEL = 0.1  # m, position voxel of the direction mask
