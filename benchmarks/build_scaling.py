@@ -1,6 +1,6 @@
 """Map build scaling: the Ray executor against the local executor, and a fetch-dense forecast.
 
-Peer: ``reachgrasp.reachability.build.LocalExecutor`` (this process, numba threads), run in
+Peer: ``reachgrasp.executors.LocalPool`` (this process, numba threads), run in
 the same process and alternated with the Ray runs.
 
     nice python benchmarks/build_scaling.py --sections compare --repeats 3
@@ -43,7 +43,6 @@ from reachgrasp.reachability.build import (
     chunk_count,
 )
 from reachgrasp.reachability.grid import preset
-from reachgrasp.reachability.ray_executor import RayExecutor
 from reachgrasp.reachability.sdf import compute_sdf
 from reachgrasp.robots.registry import load_robot
 
@@ -63,7 +62,7 @@ def compare(robot, repeats: int, modes: list[str]) -> dict:
     for r in range(repeats):
         order = modes[r % len(modes):] + modes[:r % len(modes)]
         for mode in order:
-            ex = None if mode == "local" else RayExecutor(num_cpus=int(mode[3:]))
+            ex = None if mode == "local" else RayPool(num_cpus=int(mode[3:]))
             t0 = time.perf_counter()
             m = build_map(robot, spec, seed=0, workers=2, executor=ex, progress=False)
             wall = time.perf_counter() - t0
@@ -71,9 +70,9 @@ def compare(robot, repeats: int, modes: list[str]) -> dict:
                        chunk_sum=m.timings["chunk_seconds_sum"],
                        xy=m.timings["xy_propagation_seconds"], sdf=m.timings["sdf_seconds"])
             if ex is not None:
-                tasks = ex.pool.tasks
+                tasks = ex.tasks
                 first = [t for t in tasks if t.first_in_worker]
-                rec.update(init=ex.pool.init_seconds, first_task=max(t.seconds for t in first),
+                rec.update(init=ex.init_seconds, first_task=max(t.seconds for t in first),
                            chunk_median=float(np.median([t.seconds for t in tasks
                                                          if not t.first_in_worker])))
             if ref is None:

@@ -28,3 +28,18 @@ def test_unreachable_address_fails_fast():
     with pytest.raises(ClusterError, match="cannot connect to Ray at '127.0.0.1:1'"):
         list(RayPool(address="127.0.0.1:1").imap_unordered(abs, [1]))
     assert not ray.is_initialized()
+
+
+def test_local_pool_runs_numba_with_its_thread_count_and_restores_it():
+    import numba
+
+    from reachgrasp.executors import LocalPool
+
+    n = numba.get_num_threads()
+    seen = [r for _, r in LocalPool(threads=1).imap_unordered(
+        lambda _: numba.get_num_threads(), range(3))]
+    assert seen == [1, 1, 1] and numba.get_num_threads() == n
+    big = [r for _, r in LocalPool(threads=10_000).imap_unordered(
+        lambda _: numba.get_num_threads(), [0])]
+    assert big == [numba.config.NUMBA_NUM_THREADS]
+    assert [i for i, _ in LocalPool().imap_unordered(abs, [-1, 2])] == [0, 1]

@@ -58,11 +58,28 @@ class Pool(Protocol):
 
 
 class LocalPool:
-    """Every task in this process, one after another, in order."""
+    """Every task in this process, one after another, in order. With ``threads``, numba runs
+    that many threads during the map (clamped to 1 .. ``NUMBA_NUM_THREADS``, the previous
+    count restored after); None leaves numba's thread count as it is."""
+
+    def __init__(self, threads: int | None = None) -> None:
+        self.threads = threads
 
     def imap_unordered(self, fn, items):
-        for i, x in enumerate(items):
-            yield i, fn(x)
+        if self.threads is None:
+            for i, x in enumerate(items):
+                yield i, fn(x)
+            return
+        import numba
+
+        n = getattr(numba.config, "NUMBA_NUM_THREADS")  # noqa: B009 (untyped config)
+        prev = numba.get_num_threads()
+        numba.set_num_threads(max(1, min(int(self.threads), n)))
+        try:
+            for i, x in enumerate(items):
+                yield i, fn(x)
+        finally:
+            numba.set_num_threads(prev)
 
 
 def ray_available() -> bool:

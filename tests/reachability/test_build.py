@@ -87,13 +87,14 @@ def test_resume_after_kill_9(tmp_path, coarse_map):
     chunks = tmp_path / "map.reach.chunks"
     script = textwrap.dedent(f"""
         import os, signal
-        from reachgrasp.reachability.build import LocalExecutor, build_map
+        from reachgrasp.executors import LocalPool
+        from reachgrasp.reachability.build import build_map
         from reachgrasp.reachability.grid import preset
         from reachgrasp.robots.registry import load_robot
 
-        class Dying(LocalExecutor):
-            def run(self, fn, chunks):
-                for k, r in enumerate(super().run(fn, chunks)):
+        class Dying(LocalPool):
+            def imap_unordered(self, fn, chunks):
+                for k, r in enumerate(super().imap_unordered(fn, chunks)):
                     if k == 7:
                         os.kill(os.getpid(), signal.SIGKILL)
                     yield r

@@ -18,7 +18,6 @@ from reachgrasp.errors import ClusterError, InputError
 from reachgrasp.executors import RayPool
 from reachgrasp.reachability.build import build_map, chunk_count
 from reachgrasp.reachability.grid import preset
-from reachgrasp.reachability.ray_executor import RayExecutor
 from reachgrasp.reachability.storage import load
 
 ray = pytest.importorskip("ray")
@@ -39,12 +38,12 @@ def local_map(fetch):
 
 
 def test_ray_build_equals_local_build(ray_cluster, fetch, local_map, tmp_path):
-    ex = RayExecutor()
+    ex = RayPool()
     m = build_map(fetch, preset("test-coarse"), seed=1, progress=False, executor=ex,
                   chunk_dir=tmp_path / "c")
     assert_same_map(m, local_map)
-    assert m.build["executor"] == "RayExecutor" and m.build["key"] == local_map.build["key"]
-    tasks = ex.pool.tasks
+    assert m.build["executor"] == "RayPool" and m.build["key"] == local_map.build["key"]
+    tasks = ex.tasks
     assert sorted(t.index for t in tasks) == list(range(chunk_count(m.spec)))
     assert len({t.pid for t in tasks}) == 2 and os.getpid() not in {t.pid for t in tasks}
     assert len(list((tmp_path / "c").glob("chunk_*.npz"))) == chunk_count(m.spec)
@@ -95,13 +94,13 @@ class _DieOnce:
         return self.task(c)
 
 
-class _DyingRay(RayExecutor):
+class _DyingRay(RayPool):
     def __init__(self, marker):
         super().__init__()
         self.marker = marker
 
-    def run(self, fn, chunks):
-        return super().run(_DieOnce(fn, self.marker, 5), chunks)
+    def imap_unordered(self, fn, chunks):
+        return super().imap_unordered(_DieOnce(fn, self.marker, 5), chunks)
 
 
 def _alive(pid: int) -> bool:
@@ -118,16 +117,16 @@ def test_killed_worker_is_retried_and_the_map_is_the_same(ray_cluster, fetch, lo
     m = build_map(fetch, preset("test-coarse"), seed=1, progress=False, executor=ex)
     killed = int(marker.read_text())
     assert not _alive(killed)
-    retried = [t for t in ex.pool.tasks if t.index == 5]
+    retried = [t for t in ex.tasks if t.index == 5]
     assert len(retried) == 1 and retried[0].pid != killed
     assert_same_map(m, local_map)
 
 
-class _Interrupted(RayExecutor):
+class _Interrupted(RayPool):
     """Ctrl-C in the driver after 7 finished chunks."""
 
-    def run(self, fn, chunks):
-        for k, r in enumerate(super().run(fn, chunks)):
+    def imap_unordered(self, fn, chunks):
+        for k, r in enumerate(super().imap_unordered(fn, chunks)):
             if k == 7:
                 raise KeyboardInterrupt
             yield r
@@ -141,7 +140,7 @@ def test_interrupted_driver_resumes_from_the_chunk_store(ray_cluster, fetch, loc
                   executor=_Interrupted())
     assert len(list(chunks.glob("chunk_*.npz"))) == 7 and not list(chunks.glob("*.tmp"))
     m = build_map(fetch, preset("test-coarse"), seed=1, progress=False, chunk_dir=chunks,
-                  executor=RayExecutor())
+                  executor=RayPool())
     assert m.build["resumed_chunks"] == 7
     assert_same_map(m, local_map)
 

@@ -89,9 +89,9 @@ def cmd_build(args) -> int:
     out = check_output(args.output, "reachability file")
     executor = None
     if args.executor == "ray":
-        from reachgrasp.reachability.ray_executor import RayExecutor
+        from reachgrasp.executors import RayPool
 
-        executor = RayExecutor(address=args.address, num_cpus=args.workers)
+        executor = RayPool(address=args.address, num_cpus=args.workers)
     elif args.address is not None:
         raise InputError("--address needs --executor ray")
     robot = load_robot(args.robot, tip=args.tip, base=args.base, srdf=args.srdf)

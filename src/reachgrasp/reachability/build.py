@@ -4,10 +4,11 @@ Every grid pose (the reachability link's pose in the robot base frame, metres / 
 checked with the collision-aware IK of :mod:`reachgrasp.robots.ik`. The grid is cut into
 independent *chunks*, one per (x, y) column (all z and orientations), so that:
 
-* chunks can run anywhere behind the :class:`ChunkExecutor` interface (here: in-process with
-  every core through numba threads; :mod:`reachgrasp.reachability.ray_executor` runs them as
-  Ray tasks): the executor gets a picklable :class:`ChunkTask` that builds its IK solver on
-  first use in each process;
+* chunks run on any :class:`reachgrasp.executors.Pool` (default: in this process with every
+  core through numba threads, :class:`~reachgrasp.executors.LocalPool`; on a Ray cluster,
+  :class:`~reachgrasp.executors.RayPool`): the pool gets a picklable :class:`ChunkTask` that
+  builds its IK solver on first use in each process, and the driver keeps its own copy of
+  each result (Ray's object-store buffers are read-only and released at once);
 * each finished chunk is written atomically to ``<output>.chunks/`` and a restarted build
   (after Ctrl-C or ``kill -9``) only solves the chunks that are missing;
 * the result depends only on the seed: chunk ``c`` uses IK seed ``seed * 1_000_003 + c``, and
@@ -26,14 +27,13 @@ from __future__ import annotations
 import hashlib
 import json
 import time
-from collections.abc import Callable, Iterable, Iterator
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
-from typing import Protocol
 
 import numpy as np
 
 from reachgrasp.errors import FileFormatError, InputError
+from reachgrasp.executors import LocalPool, Pool
 from reachgrasp.fileio import atomic_write
 from reachgrasp.geometry.shapes import shape_to_dict
 from reachgrasp.reachability.grid import GridSpec
@@ -50,8 +50,8 @@ ALTERNATIVE_IK_SETTINGS = IKSettings(restarts=2, collision_restarts=4)
 #: two configurations closer than this on every joint (rad or m) count as the same
 _SAME_Q = 1e-2
 
-__all__ = ["BUILD_IK_SETTINGS", "ALTERNATIVES", "build_key", "ChunkResult", "ChunkExecutor",
-           "ChunkTask", "LocalExecutor", "solve_chunk", "build_map", "chunk_count",
+__all__ = ["BUILD_IK_SETTINGS", "ALTERNATIVES", "build_key", "ChunkResult",
+           "ChunkTask", "solve_chunk", "build_map", "chunk_count",
            "propagate_xy", "solve_alternatives", "with_alternatives"]
 
 
@@ -85,33 +85,6 @@ class ChunkTask:
 
     def __getstate__(self):
         return {**self.__dict__, "solver": None}
-
-
-class ChunkExecutor(Protocol):
-    """Runs ``fn(chunk_id)`` for every chunk id and yields the results in any order."""
-
-    def run(self, fn: Callable[[int], ChunkResult], chunks: Iterable[int]
-            ) -> Iterator[ChunkResult]: ...
-
-
-class LocalExecutor:
-    """In-process executor: chunks one after another, each using ``workers`` numba threads."""
-
-    def __init__(self, workers: int | None = None) -> None:
-        self.workers = workers
-
-    def run(self, fn, chunks):
-        import numba
-
-        n = getattr(numba.config, "NUMBA_NUM_THREADS")  # noqa: B009
-        w = n if self.workers is None else max(1, min(int(self.workers), n))
-        prev = numba.get_num_threads()
-        numba.set_num_threads(w)
-        try:
-            for c in chunks:
-                yield fn(c)
-        finally:
-            numba.set_num_threads(prev)
 
 
 def chunk_count(spec: GridSpec) -> int:
@@ -305,7 +278,7 @@ def _read_chunks(d: Path, key: str, m: int, dof: int) -> dict[int, ChunkResult]:
 
 def build_map(robot: Robot, spec: GridSpec, *, seed: int = 0, workers: int | None = None,
               settings: IKSettings | None = None, chunk_dir: str | Path | None = None,
-              executor: ChunkExecutor | None = None, progress: bool = True,
+              executor: Pool | None = None, progress: bool = True,
               sdf_method: str = "edt", ratio: float = 1.0,
               alternatives: int = ALTERNATIVES) -> ReachabilityMap:
     """Build the reachability map of ``robot`` over ``spec`` (see module docstring); an
@@ -343,10 +316,14 @@ def build_map(robot: Robot, spec: GridSpec, *, seed: int = 0, workers: int | Non
         bar = tqdm(total=n_chunks * m, initial=len(done) * m, unit="cell", unit_scale=True,
                    desc=f"reach {robot.name}", smoothing=0.1)
         bar.set_postfix(reachable=sum(int(r.reachable.sum()) for r in done.values()))
-    ex = executor or LocalExecutor(workers)
+    import numba
+
+    ex = executor or LocalPool(
+        getattr(numba.config, "NUMBA_NUM_THREADS") if workers is None else workers)  # noqa: B009
     n_reach = sum(int(r.reachable.sum()) for r in done.values())
     try:
-        for r in ex.run(ChunkTask(robot, spec, seed, settings, solver), todo):
+        for _, got in ex.imap_unordered(ChunkTask(robot, spec, seed, settings, solver), todo):
+            r = ChunkResult(got.chunk, np.array(got.reachable), np.array(got.q), got.seconds)
             done[r.chunk] = r
             n_reach += int(r.reachable.sum())
             if cdir is not None:
@@ -359,8 +336,6 @@ def build_map(robot: Robot, spec: GridSpec, *, seed: int = 0, workers: int | Non
             bar.close()
     reachable = np.concatenate([done[c].reachable for c in range(n_chunks)])
     q = np.concatenate([done[c].q for c in range(n_chunks)])
-    import numba
-
     t_xy = time.perf_counter()
     prev = numba.get_num_threads()
     if workers is not None:
