@@ -39,7 +39,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from reachgrasp.evaluation.execution import ExecutionConfig, Picker
+from reachgrasp.picking.execution import ExecutionConfig, Picker
 from reachgrasp.robots.kinematics import frame_poses
 from reachgrasp.transforms import invert, pose_to_xyz_rpy, rotation_angle
 from reachgrasp.workspace import resources

@@ -93,8 +93,8 @@ def run_mobile_plan(args: argparse.Namespace, scene) -> int:
     factory = None
     if args.execute:
         from reachgrasp.cli.execute_cmd import execution_config
-        from reachgrasp.evaluation.execution import Picker
         from reachgrasp.motion.precheck import ApproachCheck
+        from reachgrasp.picking.execution import Picker
 
         ecfg = execution_config(args)
 

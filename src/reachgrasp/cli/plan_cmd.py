@@ -220,9 +220,9 @@ def _run_server(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     scene = args.scene
     if Path(scene).is_file():  # a local scene file travels as its contents
-        from reachgrasp.fileio import parse_yaml
+        from reachgrasp.fileio import read_yaml
 
-        scene = parse_yaml(Path(scene).read_text())
+        scene = read_yaml(scene, "scene file")
     body = plan_body(scene, planner_config(args, selection_defaults(args.select)),
                      args.select, args.energy, embed=not args.no_embed)
     res = request(args.server, "/plan", body, token=client_token(args.token_file))

@@ -209,9 +209,7 @@ def load_hand(name_or_path: str | Path) -> Hand:
         hand = rg.load_hand("barrett")           # or a hand file, "my_hand.yaml"
         hand.joint_names                         # topological order: the `joints` of a grasp
     """
-    import yaml
-
-    from reachgrasp.fileio import parse_yaml
+    from reachgrasp.fileio import read_yaml
 
     p = Path(name_or_path)
     if not p.suffix:
@@ -219,10 +217,7 @@ def load_hand(name_or_path: str | Path) -> Hand:
     if not p.is_file():
         raise ModelError(f"unknown hand '{name_or_path}' "
                          f"(available: {', '.join(available_hands())})")
-    try:
-        data = parse_yaml(p.read_text())
-    except (yaml.YAMLError, UnicodeDecodeError) as exc:
-        raise ModelError(f"cannot parse hand file {p}: {str(exc).splitlines()[0]}") from None
+    data = read_yaml(p, "hand file", ModelError)
     try:
         return _build_hand(data, str(p), p.parent)
     except ModelError:

@@ -300,9 +300,7 @@ def load_scene(name_or_path: str) -> Scene:
         scene.robot, scene.hand, scene.object_spec   # 'fetch', 'fetch_gripper', 'cylinder:...'
         [s.name for s in scene.obstacles]            # the runtime obstacles
     """
-    import yaml
-
-    from reachgrasp.fileio import parse_yaml
+    from reachgrasp.fileio import read_yaml
 
     p = Path(name_or_path)
     if not p.is_file():
@@ -312,10 +310,7 @@ def load_scene(name_or_path: str) -> Scene:
         else:
             raise InputError(f"scene '{name_or_path}' is neither a file nor a bundled scene "
                              "(see 'reachgrasp scenes')")
-    try:
-        data = parse_yaml(p.read_text())
-    except (yaml.YAMLError, UnicodeDecodeError) as exc:
-        raise InputError(f"cannot parse scene {p}: {str(exc).splitlines()[0]}") from None
+    data = read_yaml(p, "scene")
     default = f"{p.parent.name}/{p.stem}"
     return scene_from_dict(data, p.parent, name=default)
 
