@@ -167,3 +167,20 @@ def test_scene_paths_names_every_file_field():
         "scene.table.path", "scene.obstacles[1].path"]
     assert scene_paths({"robot": "fetch", "object": {"spec": "ycb:006_mustard_bottle"},
                         "reachability": "test-coarse"}) == []
+
+
+def test_files_inside_the_allow_list_named_by_a_request_are_not_echoed(client, data_dir):
+    bad_mesh = data_dir / "bad.stl"
+    bad_mesh.write_text(f"solid {SECRET}\nfacet normal {SECRET}\n")
+    sid = client.call("POST", "/scenes", {"scene": str(data_dir / "scene.yaml"),
+                                          "id": "echo-check"})[1]["id"]
+    st, body = client.call("POST", f"/scenes/{sid}/obstacles",
+                           {"type": "mesh", "name": "m", "path": str(bad_mesh)})
+    assert 400 <= st < 500 and SECRET not in str(body), body
+    hand = data_dir / "hand.yaml"
+    hand.write_text(yaml.safe_dump({"name": SECRET, "links": {"x": SECRET}}))  # no joints
+    scene = {"robot": "fetch", "hand": str(hand), "hand_link": "wrist_roll_link",
+             "object": {"spec": "cylinder:0.03:0.2", "xyz": [0.6, 0, 0.7]}}
+    st, body = client.call("POST", "/plan", {"scene": scene})
+    assert 400 <= st < 500 and SECRET not in str(body), body
+    assert "'joints'" not in body["error"]  # redacted: the quoted parts are gone

@@ -28,7 +28,7 @@ from reachgrasp.cancel import Cancelled, CancelToken
 from reachgrasp.errors import InputError, ReachgraspError
 from reachgrasp.fileio import jsonable
 from reachgrasp.geometry.shapes import Mesh, shape_from_dict
-from reachgrasp.service.files import Forbidden, NeedsBuild
+from reachgrasp.service.files import Forbidden, NeedsBuild, redact
 from reachgrasp.service.limits import ServiceLimits
 from reachgrasp.service.pool import PlanningPool, Saturated
 from reachgrasp.service.schema import parse_plan, parse_pose, parse_rank, parse_scene
@@ -169,12 +169,18 @@ def create_app(state: ServiceState, pool: PlanningPool,
     def _shape(body):
         if not isinstance(body, dict):
             raise InputError("the request body must be a JSON object")
-        if body.get("path") is not None:  # a mesh obstacle: its file must be allowed
+        if body.get("path") is None:
+            shape = shape_from_dict(body)
+        else:  # a mesh obstacle: its file must be allowed, its errors are not echoed
             state.access.check("path", str(body["path"]))
-        shape = shape_from_dict(body)
+            shape = shape_from_dict(body)
+            if isinstance(shape, Mesh):
+                shape.path = str(state.access.check("path", shape.path))
+                try:
+                    shape.mesh  # noqa: B018 (read it here, inside the allow-list check)
+                except ReachgraspError as exc:
+                    raise type(exc)(f"'path': {redact(str(exc))}") from None
         check_rigid("obstacle pose", shape.pose)
-        if isinstance(shape, Mesh):
-            shape.path = str(state.access.check("path", shape.path))
         return shape
 
     async def plan_route(request: Request) -> Response:

@@ -27,7 +27,7 @@ import numpy as np
 
 from reachgrasp.errors import InputError, ReachgraspError
 from reachgrasp.reachability.embedding import EmbeddingUpdate
-from reachgrasp.service.files import FileAccess, NeedsBuild, check_scene, redact
+from reachgrasp.service.files import FileAccess, NeedsBuild, check_scene, redact, scene_paths
 from reachgrasp.service.limits import ServiceLimits
 from reachgrasp.workspace.prepare import PreparedScene, prepare
 from reachgrasp.workspace.scene import Scene, bundled_scenes, scene_from_dict
@@ -137,10 +137,13 @@ class ServiceState:
             raise InputError(f"this server plans for robot '{self.robot}', {what} is for "
                              f"{shown}")
         check_scene(self.access, d, base)
+        from_file = from_file or bool(scene_paths(d))  # errors may quote a file's content
         try:
             scene = scene_from_dict(d, base, name=str(d.get("name", "inline"))[:200])
             self._check_map(scene)
-            return prepare(scene)
+            ps = prepare(scene)
+            ps.loaded_hand()  # every file the scene names is read here
+            return ps
         except (NeedsBuild, UnknownScene):
             raise
         except ReachgraspError as exc:
