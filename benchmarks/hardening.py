@@ -1,4 +1,5 @@
-"""Hardening targets of issue 15, measured through the real command line (new processes).
+"""Hardening targets of issues 15 and 30, measured through the real command line (new
+processes) and against real servers on 127.0.0.1 (issue 30: :mod:`hardening_service`).
 
 1. ``reach build -o`` into an unwritable place (missing folder, a folder, under a file,
    /proc): wall time until the one-line error, Python start-up included.
@@ -9,7 +10,8 @@ Peer: the same commands run by another copy of the source (``--peer-src``, e.g. 
 ``git worktree`` of main before the hardening), which builds before it fails and lets every
 process build the map.
 
-    python benchmarks/hardening.py [--grid test-coarse] [--runs 8] [--peer-src ../base/src]
+    python benchmarks/hardening.py [--part cli|service|all] [--quick] [--grid test-coarse]
+        [--runs 8] [--peer-src ../base/src]
 """
 
 from __future__ import annotations
@@ -94,7 +96,17 @@ def main() -> None:
     ap.add_argument("--grid", default="test-coarse", help="grid preset (default test-coarse)")
     ap.add_argument("--runs", type=int, default=8)
     ap.add_argument("--peer-src", default=None, help="another copy's src/ folder (peer)")
+    ap.add_argument("--part", choices=["cli", "service", "all"], default="all")
+    ap.add_argument("--quick", action="store_true",
+                    help="service part: 2,000 idle connections, 40 spellings, fewer samples")
     a = ap.parse_args()
+    if a.part in ("service", "all"):
+        sys.path.insert(0, str(Path(__file__).parent))
+        import hardening_service
+
+        hardening_service.run(a.quick, a.peer_src)
+    if a.part == "service":
+        return
     copies = [("ours", None)] + ([("peer", a.peer_src)] if a.peer_src else [])
     print("reach build -o into an unwritable place")
     print("| copy | output | exit | seconds | stderr lines | last line |\n"

@@ -14,6 +14,7 @@ waits forever for a new connection's first request, or for a request sent a byte
 from __future__ import annotations
 
 import asyncio
+from collections import OrderedDict
 
 from uvicorn.protocols.http.h11_impl import H11Protocol
 
@@ -69,5 +70,7 @@ def guarded_protocol(request_timeout: float, max_connections: int) -> type[H11Pr
             self._disarm()
             super().connection_lost(exc)
 
-    order: dict[Guarded, None] = {}  # open connections, oldest first
+    # open connections, oldest first (a linked list: removing the oldest is O(1), where a
+    # plain dict's iteration would skip every slot removed before it)
+    order: OrderedDict[Guarded, None] = OrderedDict()
     return Guarded
