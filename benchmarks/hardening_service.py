@@ -5,7 +5,7 @@ this process and, for the idle sockets, child processes of it. Everything is loo
 every loop is bounded and every child stops by itself.
 
 1. Auth's cost: p50 latency of ``GET /health`` on keep-alive connections, servers with and
-   without a token running side by side, requests interleaved in rounds; and the front
+   without a token running side by side, requests alternating one by one; and the front
    door's own time per request, called in-process without the network.
 2. N idle connections (default 20,000, from two client processes so that each stays under
    its open-files limit), then ``GET /health`` from a fresh connection: latency p50 / max.
@@ -127,16 +127,16 @@ def auth_cost(n: int, rounds: int) -> dict:
         lat: dict[str, list[float]] = {m: [] for m in servers}
         conns = {m: http.client.HTTPConnection("127.0.0.1", s.port, timeout=30)
                  for m, s in servers.items()}
-        for _ in range(rounds):
-            for m, s in servers.items():
-                c = conns[m]
-                for _ in range(n):
-                    t = time.perf_counter()
-                    c.request("GET", "/health", headers=s.headers)
-                    r = c.getresponse()
-                    r.read()
-                    lat[m].append(time.perf_counter() - t)
-                    assert r.status == 200, r.status
+        order = list(servers)
+        for i in range(n * rounds):  # alternate request by request, each first in turn
+            for m in (order if i % 2 else order[::-1]):
+                s, c = servers[m], conns[m]
+                t = time.perf_counter()
+                c.request("GET", "/health", headers=s.headers)
+                r = c.getresponse()
+                r.read()
+                lat[m].append(time.perf_counter() - t)
+                assert r.status == 200, r.status
     finally:
         for s in servers.values():
             s.stop()

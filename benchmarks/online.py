@@ -192,7 +192,7 @@ def service_section(clients: int, requests: int, steps: int) -> None:
             s = i % seeds
             t = time.perf_counter()
             try:
-                d = request(bg.url, "/plan", body(s))
+                d = request(bg.url, "/plan", body(s), token=bg.token)
             except ServiceError as exc:
                 with lock:
                     (refused if exc.status == 503 else lost)[0] += 1
