@@ -99,12 +99,16 @@ def main() -> None:
     ap.add_argument("--part", choices=["cli", "service", "all"], default="all")
     ap.add_argument("--quick", action="store_true",
                     help="service part: 2,000 idle connections, 40 spellings, fewer samples")
+    ap.add_argument("--service-tables", default="auth,idle,spell,files,cancel",
+                    help="service part: which tables (comma-separated)")
+    ap.add_argument("--peer-spellings", type=int, default=20,
+                    help="service part: spellings sent to the peer (it prepares each anew)")
     a = ap.parse_args()
     if a.part in ("service", "all"):
         sys.path.insert(0, str(Path(__file__).parent))
         import hardening_service
 
-        hardening_service.run(a.quick, a.peer_src)
+        hardening_service.run(a.quick, a.peer_src, a.service_tables, a.peer_spellings)
     if a.part == "service":
         return
     copies = [("ours", None)] + ([("peer", a.peer_src)] if a.peer_src else [])

@@ -269,7 +269,7 @@ def spellings(server: Server, n: int) -> dict:
     folder, name = os.path.split(real)
     forms = [folder + "/." * i + "/" + name for i in range(1, n // 2 + 1)] + \
         [folder + "/" * (i + 1) + name for i in range(1, n - n // 2 + 1)]
-    st, _ = server.call("POST", "/rank", {"scene": real, "grasps": []})
+    st, _ = server.call("POST", "/rank", {"scene": real, "grasps": []}, timeout=1800)
     rss0 = server.rss_mb()
     codes: dict[int, int] = {}
     t = time.perf_counter()
@@ -291,7 +291,7 @@ def outside(server: Server, tmp: Path) -> list[tuple]:
                         ("/proc/self/environ", "/proc/self/environ"),
                         ("private YAML", str(secret)), ("symlink to it", str(link)),
                         ("missing file", "/nonexistent/x.yaml")]:
-        st, body = server.call("POST", "/plan", {"scene": path, "steps": 100})
+        st, body = server.call("POST", "/plan", {"scene": path, "steps": 100}, timeout=1800)
         text = body.decode(errors="replace")
         lines = []
         try:
@@ -309,7 +309,7 @@ def disconnect(server: Server, steps: int = 2_000_000, wait: float = 15.0) -> di
     def in_flight() -> int:
         return json.loads(server.call("GET", "/health")[1])["in_flight"]
     server.call("POST", "/plan", {"scene": SCENE, "steps": 200, "restarts": 0,
-                                  "select": "energy"}, timeout=600)  # scene prepared, warm
+                                  "select": "energy"}, timeout=1800)  # scene prepared, warm
     body = json.dumps({"scene": SCENE, "steps": steps, "restarts": 0,
                        "select": "energy"}).encode()
     head = "".join(f"{k}: {v}\r\n" for k, v in server.headers.items())
@@ -329,9 +329,13 @@ def disconnect(server: Server, steps: int = 2_000_000, wait: float = 15.0) -> di
 
 
 # ---------------------------------------------------------------------------- report
-def run(quick: bool, peer_src: str | None) -> None:
+def run(quick: bool, peer_src: str | None, parts: str = "auth,idle,spell,files,cancel",
+        peer_spellings: int = 20) -> None:
+    """Print the tables of ``parts`` (comma-separated)."""
     n_idle = 2000 if quick else 20000
     n_spell = 40 if quick else 200
+    if "auth" not in parts:
+        return _rest(quick, peer_src, parts, n_idle, n_spell, peer_spellings)
     r = auth_cost(n=100 if quick else 500, rounds=4 if quick else 10)
     print("\nAuth cost (GET /health, keep-alive, interleaved; same run)")
     print("| server | p50 ms |\n|---|---|")
@@ -340,7 +344,22 @@ def run(quick: bool, peer_src: str | None) -> None:
     g = r["guard_us"]
     print(f"auth adds {r['cost_ms']:+.3f} ms to the p50 ({r['n']} requests each); the front "
           f"door alone: {g['auth']:.2f} us with a token, {g['noauth']:.2f} us without")
+    _rest(quick, peer_src, parts, n_idle, n_spell, peer_spellings)
+
+
+def _rest(quick, peer_src, parts, n_idle, n_spell, peer_spellings) -> None:
     copies = [("ours", None)] + ([("peer", peer_src)] if peer_src else [])
+    if "idle" in parts:
+        _idle_table(copies, n_idle)
+    if "spell" in parts:
+        _spell_table(copies, n_spell, peer_spellings)
+    if "files" in parts:
+        _files_table(copies)
+    if "cancel" in parts:
+        _cancel_table(copies)
+
+
+def _idle_table(copies, n_idle) -> None:
     print(f"\n{n_idle:,} idle connections, then GET /health from a fresh connection (20x); "
           "and every 0.5 s while they were being opened")
     print("| copy | opened | seconds to open | health p50 s | health max s | health errors | "
@@ -357,15 +376,22 @@ def run(quick: bool, peer_src: str | None) -> None:
               f"{x['during_max_s']:.3f} |")
     print(f"(two client processes of {x['clients']} sockets: the open-files hard limit is "
           f"{x['fd_hard']:,} per process)")
+
+
+def _spell_table(copies, n_spell, peer_spellings) -> None:
     print(f"\n{n_spell} spellings of one scene path (POST /rank, no grasps): server RSS")
     print("| copy | growth MB | statuses | seconds |\n|---|---|---|---|")
     for name, src in copies:
         s = Server("auth" if src is None else "peer", src)
         try:
-            x = spellings(s, n_spell)
+            x = spellings(s, n_spell if src is None else min(n_spell, peer_spellings))
         finally:
             s.stop()
-        print(f"| {name} | {x['rss_growth_mb']:.1f} | {x['codes']} | {x['seconds']:.1f} |")
+        print(f"| {name} ({x['n']}) | {x['rss_growth_mb']:.1f} | {x['codes']} | "
+              f"{x['seconds']:.1f} |", flush=True)
+
+
+def _files_table(copies) -> None:
     print("\nFiles outside the allow-list (POST /plan)")
     print("| copy | file | status | content in the answer | error |\n|---|---|---|---|---|")
     for name, src in copies:
@@ -376,6 +402,9 @@ def run(quick: bool, peer_src: str | None) -> None:
                     print(f"| {name} | {label} | {st} | {leaked} | {err} |")
         finally:
             s.stop()
+
+
+def _cancel_table(copies) -> None:
     print("\nA client disconnects 1 s into a 2,000,000-step plan")
     print("| copy | busy before | worker freed | seconds to free |\n|---|---|---|---|")
     for name, src in copies:
@@ -394,4 +423,4 @@ if __name__ == "__main__":
     elif sys.argv[1:2] == ["--hold"]:
         hold_idle(int(sys.argv[2]), int(sys.argv[3]), float(sys.argv[4]), sys.argv[5])
     else:
-        run("--quick" in sys.argv, None)
+        run("--quick" in sys.argv, None)  # the ours-only tables; see hardening.py
