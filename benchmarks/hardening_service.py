@@ -12,7 +12,7 @@ every loop is bounded and every child stops by itself.
 3. 200 spellings of one scene path (``/./`` repeated, ``//``): the server's RSS growth.
 4. Files outside the allow-list (/etc/shadow, /proc/self/environ, a symlink): status, and
    whether any line of the file comes back.
-5. A client that disconnects during a 2,000,000-step plan: seconds until ``in_flight`` is 0.
+5. A client that disconnects during a 1,000,000-step plan: seconds until ``in_flight`` is 0.
 
 Peer: the same requests against another copy's server (``--peer-src``, e.g. a copy of main
 before the hardening; it takes no token and reads any file).
@@ -305,7 +305,7 @@ def outside(server: Server, tmp: Path) -> list[tuple]:
 
 
 # ---------------------------------------------------------------------------- 5. disconnect
-def disconnect(server: Server, steps: int = 2_000_000, wait: float = 15.0) -> dict:
+def disconnect(server: Server, steps: int = 1_000_000, wait: float = 30.0) -> dict:
     def in_flight() -> int:
         return json.loads(server.call("GET", "/health")[1])["in_flight"]
     server.call("POST", "/plan", {"scene": SCENE, "steps": 200, "restarts": 0,
@@ -405,7 +405,7 @@ def _files_table(copies) -> None:
 
 
 def _cancel_table(copies) -> None:
-    print("\nA client disconnects 1 s into a 2,000,000-step plan")
+    print("\nA client disconnects 1 s into a 1,000,000-step plan (the peer's largest)")
     print("| copy | busy before | worker freed | seconds to free |\n|---|---|---|---|")
     for name, src in copies:
         s = Server("auth" if src is None else "peer", src)
