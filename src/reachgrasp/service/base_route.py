@@ -16,8 +16,6 @@ grasps it reaches), plus ``"service": {"queue_seconds", "seconds"}``. Bad input:
 from __future__ import annotations
 
 from collections.abc import Awaitable, Callable
-from pathlib import Path
-
 from starlette.requests import Request
 from starlette.responses import Response
 
@@ -40,25 +38,14 @@ def _number(body: dict, key: str, default: float, lo: float, hi: float) -> float
 def base_work(state: ServiceState, body) -> dict:
     """Answer one ``POST /base`` body (see the module docstring)."""
     from reachgrasp.workspace.base_placement import PlacementConfig, place_base
-    from reachgrasp.workspace.scene import load_scene, scene_from_dict
 
     if not isinstance(body, dict):
         raise InputError("the request body must be a JSON object")
-    req = parse_plan({k: v for k, v in body.items() if k not in _OWN})
+    req = parse_plan({k: v for k, v in body.items() if k not in _OWN}, state.limits)
     if req.select != "useful" or not req.embed or req.energy != "reachability":
         raise InputError("POST /base plans with the useful selection, the reachability "
                          "energy and the embedded map ('select', 'energy', 'embed' left out)")
-    spec = req.scene
-    if isinstance(spec, dict):
-        scene = scene_from_dict(spec, None, name=str(spec.get("name", "inline")))
-    elif Path(spec).is_file() or "/" in spec:
-        scene = load_scene(spec)
-    else:
-        raise InputError(f"POST /base needs a scene file, bundled name or mapping, not "
-                         f"'{spec}'")
-    if scene.robot != state.robot:
-        raise InputError(f"this server plans for robot '{state.robot}', the scene is for "
-                         f"'{scene.robot}'")
+    scene = state.load(req.scene)  # the allow-list, the robot and the map checked there
     if scene.base is None:
         raise InputError(f"scene '{scene.name}' has a fixed base: POST /base needs "
                          "'frame: world' and 'base: {region, yaw}' (use POST /plan)")

@@ -129,6 +129,29 @@ class ServiceState:
 
     def _build(self, d: dict, base: Path | None, from_file: bool) -> PreparedScene:
         """Check a scene mapping (robot, files, map) and prepare it."""
+        from_file = from_file or bool(scene_paths(d))  # errors may quote a file's content
+        scene = self._scene(d, base, from_file)
+        try:
+            ps = prepare(scene)
+            ps.loaded_hand()  # every file the scene names is read here
+            return ps
+        except ReachgraspError as exc:
+            if not from_file:
+                raise
+            raise type(exc)(f"'scene' file: {redact(str(exc))}") from None
+
+    def load(self, spec: str | dict) -> Scene:
+        """A scene by bundled name, allowed path or mapping, checked (robot, files, map) but
+        not prepared: for requests that prepare it their own way (``POST /base``)."""
+        if isinstance(spec, dict):
+            return self._scene(spec, None, bool(scene_paths(spec)))
+        if "/" not in spec and spec not in bundled_scenes():
+            raise UnknownScene(f"no scene file or bundled scene '{spec[:80]}'")
+        _, data, base, _ = self._read(spec)
+        return self._scene(data, base, spec not in bundled_scenes())
+
+    def _scene(self, d: dict, base: Path | None, from_file: bool) -> Scene:
+        """Check a scene mapping: its robot, the files it names, its map."""
         robot = d.get("robot")
         if robot != self.robot:
             what = "the scene file" if from_file else "the scene"
@@ -137,13 +160,10 @@ class ServiceState:
             raise InputError(f"this server plans for robot '{self.robot}', {what} is for "
                              f"{shown}")
         check_scene(self.access, d, base)
-        from_file = from_file or bool(scene_paths(d))  # errors may quote a file's content
         try:
             scene = scene_from_dict(d, base, name=str(d.get("name", "inline"))[:200])
             self._check_map(scene)
-            ps = prepare(scene)
-            ps.loaded_hand()  # every file the scene names is read here
-            return ps
+            return scene
         except (NeedsBuild, UnknownScene):
             raise
         except ReachgraspError as exc:
