@@ -68,20 +68,32 @@ def test_the_service_answers_post_base(room, coarse_reach):
     from reachgrasp.service.client import ServiceError, request
     from reachgrasp.service.server import Background, make_service
 
-    app, _ = make_service("fetch", workers=1, queue=2, warm=False)
+    app, _ = make_service("fetch", workers=1, queue=2, warm=False,
+                          data_dirs=[room.parent, coarse_reach.parent])
     bg = Background(app)
+    t = bg.token
     try:
         d = request(bg.url, "/base", {"scene": str(room), "steps": 1500, "best": 4,
-                                      "candidates": 30, "grid_step": 0.1})
+                                      "candidates": 30, "grid_step": 0.1}, token=t)
         assert d["frame"] == "world" and len(d["base_poses"]) >= 1
         assert np.array(d["base_pose_world"])[0, 3] < 2.0 - 0.25
         assert d["service"]["seconds"] > 0
         with pytest.raises(ServiceError, match="has a fixed base"):
-            request(bg.url, "/base", {"scene": "fetch/crowded"})
+            request(bg.url, "/base", {"scene": "fetch/crowded"}, token=t)
         with pytest.raises(ServiceError, match="'grid_step' must be"):
-            request(bg.url, "/base", {"scene": str(room), "grid_step": 0})
+            request(bg.url, "/base", {"scene": str(room), "grid_step": 0}, token=t)
         with pytest.raises(ServiceError, match="has a free base"):
-            request(bg.url, "/plan", {"scene": str(room), "steps": 100})
+            request(bg.url, "/plan", {"scene": str(room), "steps": 100}, token=t)
+        with pytest.raises(ServiceError, match="401"):  # the front door guards /base too
+            request(bg.url, "/base", {"scene": str(room)})
+    finally:
+        bg.stop()
+    # a room outside the allowed folders is refused before it is read
+    app, _ = make_service("fetch", workers=1, queue=2, warm=False)
+    bg = Background(app)
+    try:
+        with pytest.raises(ServiceError, match="403"):
+            request(bg.url, "/base", {"scene": str(room)}, token=bg.token)
     finally:
         bg.stop()
 

@@ -11,7 +11,7 @@ from reachgrasp.service.server import Background, make_service
 
 LIMITS = ServiceLimits(max_body_bytes=200_000, max_json_depth=32, max_rank_grasps=10,
                        max_step_budget=3_000_000, request_timeout_s=1.0, max_connections=40,
-                       deadline_s=60.0)
+                       deadline_s=900.0)  # a cold first request compiles kernels
 
 
 @pytest.fixture(scope="session")
