@@ -16,6 +16,7 @@ grasps it reaches), plus ``"service": {"queue_seconds", "seconds"}``. Bad input:
 from __future__ import annotations
 
 from collections.abc import Awaitable, Callable
+
 from starlette.requests import Request
 from starlette.responses import Response
 
