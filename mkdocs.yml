@@ -31,10 +31,8 @@ nav:
   - Motion and physics:
       - Motion planning, lift tests and picks: motion-physics.md
       - The paper's evaluation: evaluation.md
-  - Service:
-      - The planning service and its API: serve.md
-      - Running the service: service.md
-      - Cold start: cold-start.md
+  - Service: service.md
+  - Cold start: cold-start.md
   - Ray: ray.md
   - Viewer: viewer.md
   - Inputs, outputs and caches: inputs.md
