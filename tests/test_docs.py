@@ -2,7 +2,8 @@
 
 The ```python and ```bash blocks of a page run in order in one temporary folder (the python
 blocks in one namespace, the bash blocks with ``bash -euo pipefail`` and this interpreter's
-``reachgrasp`` and ``python`` first on the PATH), so a page reads as one session. A marker
+``reachgrasp`` and ``python`` first on the PATH), so a page reads as one session; the
+folder's ``docs`` is the repository's, so ``docs/...`` paths read as from a checkout. A marker
 comment on the line before a block changes that:
 
 * ``<!-- docs-test: skip, REASON -->``: not run (the README's set-up commands, servers, the
@@ -26,7 +27,7 @@ PAGES = [REPO / "README.md", *sorted((REPO / "docs").glob("*.md"))]
 MARKER = re.compile(r"^<!--\s*docs-test:\s*(?P<what>.*?)\s*-->$")
 FENCE = re.compile(r"^```(?P<lang>[\w+-]*)\s*$")
 #: blocks that may be left out; a new skip needs a reason and a place in this count
-MAX_SKIPPED = 13
+MAX_SKIPPED = 14
 
 
 @dataclass(frozen=True)
@@ -91,6 +92,8 @@ def run_page(path: Path, workdir: Path) -> int:
     namespace: dict = {"__name__": "__docs__"}
     ran = 0
     old = Path.cwd()
+    if not (workdir / "docs").exists():  # paths like docs/room.yaml read as from a checkout
+        (workdir / "docs").symlink_to(REPO / "docs", target_is_directory=True)
     os.chdir(workdir)
     try:
         for b in blocks(path):
