@@ -19,7 +19,8 @@ if TYPE_CHECKING:  # the planner (and numba) is imported only when a command pla
     from reachgrasp.grasping.planner import PlannerConfig
 
 __all__ = ["positive_int", "non_negative_int", "int_in", "limited", "real", "coordinate",
-           "positive_real", "non_negative_real", "add_planner_arguments", "planner_config"]
+           "positive_real", "non_negative_real", "add_planner_arguments", "planner_config",
+           "add_robust_arguments", "robust_config"]
 
 
 def _int(text: str) -> int:
@@ -133,3 +134,29 @@ def planner_config(args: argparse.Namespace, defaults: dict | None = None) -> Pl
                          candidates=max(args.candidates, args.best), restarts=restarts,
                          approach_retry=retry, clear_fingers=base.clear_fingers,
                          min_epsilon=base.min_epsilon, volume=args.volume)
+
+
+# --- robust grasp quality (reachgrasp.grasping.robust_quality) ---------------------------
+
+def add_robust_arguments(p: argparse.ArgumentParser) -> None:
+    """Options of the robust grasp quality (the useful selection's and ``rank``'s order)."""
+    p.add_argument("--robust-samples", type=int_in(0, 10_000), default=8,
+                   help="perturbed closings per grasp for its robust quality (object pose "
+                        "sigma 3 mm / 3 deg, friction 0.5 +- 0.1; default 8; 0: none, the "
+                        "planner's order)")
+    p.add_argument("--robust-contact", choices=["soft", "point"], default="soft",
+                   help="contact model of the robust quality's wrench space: soft finger "
+                        "(torsional friction, default) or point contact with friction")
+    p.add_argument("--robust-friction", type=positive_real, default=0.5,
+                   help="mean friction of the robust quality's samples (default 0.5)")
+
+
+def robust_config(args: argparse.Namespace, seed: int = 0):
+    """The :class:`~reachgrasp.grasping.robust_quality.RobustConfig` of parsed
+    :func:`add_robust_arguments` options (None with ``--robust-samples 0``)."""
+    from reachgrasp.grasping.robust_quality import RobustConfig
+
+    if args.robust_samples == 0:
+        return None
+    return RobustConfig(samples=args.robust_samples, contact=args.robust_contact,
+                        friction=args.robust_friction, seed=seed)

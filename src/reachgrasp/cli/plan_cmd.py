@@ -18,7 +18,12 @@ import sys
 import time
 from pathlib import Path
 
-from reachgrasp.cli.options import add_planner_arguments, planner_config
+from reachgrasp.cli.options import (
+    add_planner_arguments,
+    add_robust_arguments,
+    planner_config,
+    robust_config,
+)
 from reachgrasp.cli.outputs import check_outputs, check_picture
 from reachgrasp.errors import InputError
 
@@ -49,10 +54,12 @@ def _add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--select", choices=["useful", "verified", "energy"], default="useful",
                    help="with --scene: 'useful' (default) checks each force-closure "
                         "candidate by collision-aware IK while planning and returns the "
-                        "useful ones (reachable and in force closure) first; 'verified' "
+                        "useful ones (reachable and in force closure) first, by robust "
+                        "quality; 'verified' "
                         "checks twice --best grasps by IK after planning and returns the "
                         "reachable ones first; 'energy' returns the planner's order (the "
                         "paper's method)")
+    add_robust_arguments(p)
     p.add_argument("--table", action="store_true",
                    help="add a table top at the object's lowest point")
     p.add_argument("-o", "--output", default="grasps.json",
@@ -153,23 +160,33 @@ def _run_scene(args: argparse.Namespace) -> int:
         picker = Picker(ps, execution_config(args))
         accept = ApproachCheck(picker.motion) if args.select == "useful" else None
     res = plan_scene(ps, energy=energy, embed=not args.no_embed, config=cfg,
-                     select=args.select, accept=accept)
+                     select=args.select, accept=accept, robust=robust_config(args, cfg.seed))
     executed = _execute(args, res, picker)
     _plot(args, f"{scene.name} ({energy})", res.plan)
     if not args.quiet:
+        robust_s = f", robust {res.robust_seconds:.2f} s" if res.robust else ""
         n = len(res.grasps)
         reach = sum(c.ik_reachable for c in res.checks)
         print(f"{scene.name}: {n} grasps ({energy}{', plain field' if args.no_embed else ''}),"
               f" {reach}/{n} reachable by IK, {100 * res.plan.force_closure_fraction:.0f}% "
-              f"force closure, {sum(res.useful)}/{n} useful; planning "
+              f"force closure, {sum(res.useful)}/{n} useful{_robust_summary(res)}; planning "
               f"{res.plan.seconds:.2f} s, verify "
-              f"{res.verify_seconds:.2f} s ({time.perf_counter() - t0:.1f} s total)"
+              f"{res.verify_seconds:.2f} s{robust_s} ({time.perf_counter() - t0:.1f} s total)"
               f" -> {args.output}", file=sys.stdout)
         if executed is not None:
             from reachgrasp.cli.execute_cmd import summary_line
 
             print(summary_line(executed), file=sys.stdout)
     return 0
+
+
+def _robust_summary(res) -> str:
+    """``, robust quality of the first ...`` for the summary line ('' when not computed)."""
+    if not res.robust:
+        return ""
+    r = res.robust[0]
+    return (f", first grasp robust quality {r.score:.4f} (P(force closure) "
+            f"{r.force_closure_probability:.2f})")
 
 
 def _execute(args: argparse.Namespace, res, picker):

@@ -6,7 +6,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from reachgrasp.cli.options import coordinate
+from reachgrasp.cli.options import add_robust_arguments, coordinate, robust_config
 from reachgrasp.cli.outputs import check_outputs
 from reachgrasp.errors import InputError
 
@@ -25,6 +25,10 @@ def register(sub) -> None:
     p.add_argument("--no-embed", action="store_true", help="use the plain field")
     p.add_argument("--no-arm-rule", action="store_true",
                    help="embed obstacles by position only (the paper's rule)")
+    p.add_argument("--order", choices=["score", "robust"], default="score",
+                   help="'score' (default): epsilon plus a reachability bonus; 'robust': by "
+                        "robust quality (the useful selection's order), ties by SDF")
+    add_robust_arguments(p)
     p.add_argument("-o", "--output", default="ranked.json")
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=cmd_rank)
@@ -70,9 +74,13 @@ def cmd_rank(args) -> int:
         raise InputError(f"{p} is not a JSON text file") from None
     grasps = grasps_from_json(data)
     ps = prepare(load_scene(args.scene), arm_rule=not args.no_arm_rule)
+    robust = robust_config(args) if args.order == "robust" else None
+    if args.order == "robust" and robust is None:
+        raise InputError("--order robust needs --robust-samples of at least 1")
     ranking = rank_grasps(ps, grasps, verify=args.verify, embed=not args.no_embed,
-                          threshold=args.threshold)
+                          threshold=args.threshold, robust=robust)
     out = {"scene": ps.scene.name, "mode": "verified" if args.verify else "fast",
+           "order": args.order,
            "threshold": args.threshold, "joint_names": ps.robot.model.joint_names,
            "fast_seconds": ranking.fast_seconds, "verify_seconds": ranking.verify_seconds,
            "n": ranking.n, "kept": ranking.kept, "grasps": []}
@@ -81,6 +89,8 @@ def cmd_rank(args) -> int:
         g.update(rank_input_index=r.index, pose_object=r.pose_object.tolist(),
                  pose_robot=r.pose_robot.tolist(), sdf=r.sdf, epsilon=r.epsilon,
                  score=r.score, kept=r.kept)
+        if args.order == "robust":
+            g["robust_quality"] = r.robust.to_dict() if r.robust is not None else None
         if args.verify:
             g.update(ik_reachable=r.ik_reachable, q=r.q)
         out["grasps"].append(g)

@@ -213,6 +213,10 @@ class GraspPlanner:
             friction={lk.name: friction(lk.material, self.obj.material)
                       for lk in self.hand.links})
 
+    def good(self, g: Grasp) -> bool:
+        """Whether a grasp of the last plan is good (see the module docstring)."""
+        return self._good(g)
+
     def _good(self, g: Grasp) -> bool:
         """In force closure and accepted by the verifier, or without one admissible to the
         energy (e.g. inside the map's reachable region)."""

@@ -28,6 +28,8 @@ __all__ = [
     "contact_wrenches",
     "hull_epsilon_volume",
     "epsilon_6d",
+    "soft_finger_wrenches",
+    "wrench_epsilon",
     "epsilon_3d_forces",
     "NOT_FORCE_CLOSURE",
     "hull_epsilon_3d",
@@ -176,6 +178,38 @@ def epsilon_6d(points: np.ndarray, normals: np.ndarray, mu: np.ndarray | float,
     if p.shape[0] < 2:
         return GraspQuality(NOT_FORCE_CLOSURE, 0.0)
     w = contact_wrenches(p, normals, mu, center_of_mass, max_radius, n_edges, tangents)
+    return wrench_epsilon(w, volume_always, volume)
+
+
+def soft_finger_wrenches(points: np.ndarray, normals: np.ndarray, mu: np.ndarray | float,
+                         center_of_mass: np.ndarray, max_radius: float, patch_radius: float,
+                         n_edges: int = 8) -> np.ndarray:
+    """Wrenches ``(n * (n_edges + 2), 6)`` of soft-finger contacts: the point-contact cone
+    edges of :func:`contact_wrenches`, then per contact two pure-torsion edges, the unit
+    normal force with a moment ``+-gamma n`` about the normal, ``gamma = (3 pi / 16) mu a``
+    (m; the largest friction moment per newton of a circular Hertzian patch of radius
+    ``patch_radius`` = a, m; GraspIt's soft finger linearised), torques over ``max_radius``
+    as for the edges. ``patch_radius`` 0 gives point contacts plus redundant edges."""
+    p = np.asarray(points, dtype=float).reshape(-1, 3)
+    n = np.asarray(normals, dtype=float).reshape(-1, 3)
+    n = n / np.linalg.norm(n, axis=1, keepdims=True)
+    mu_a = np.broadcast_to(np.asarray(mu, dtype=float), (n.shape[0],))
+    edges = contact_wrenches(p, n, mu_a, center_of_mass, max_radius, n_edges)
+    gamma = (3.0 * np.pi / 16.0) * mu_a * float(patch_radius)
+    base = np.cross(p - np.asarray(center_of_mass, dtype=float), n)
+    tors = np.empty((n.shape[0], 2, 6))
+    tors[:, :, :3] = n[:, None, :]
+    tors[:, 0, 3:] = (base + gamma[:, None] * n) / max_radius
+    tors[:, 1, 3:] = (base - gamma[:, None] * n) / max_radius
+    return np.concatenate([edges.reshape(n.shape[0], n_edges, 6), tors],
+                          axis=1).reshape(-1, 6)
+
+
+def wrench_epsilon(w: np.ndarray, volume_always: bool = False,
+                   volume: bool = True) -> GraspQuality:
+    """Epsilon/volume of the grasp wrench hull of the wrenches ``w (m, 6)`` (unitless, as
+    from :func:`contact_wrenches`); ``volume`` and ``volume_always`` as in
+    :func:`epsilon_6d`."""
     # necessary conditions first (cheap): the origin must be inside the force-only and the
     # torque-only projections of the wrench hull
     if (hull_epsilon_3d(np.ascontiguousarray(w[:, :3])) <= 0

@@ -11,9 +11,11 @@ Selections (``select``):
 
 * ``"useful"`` (default): the truth IK runs inside the planner, on each force-closure
   candidate as candidates are closed; the planner stops once it has ``best_size`` useful
-  grasps and returns the useful ones first. Unless ``config`` is given, the planner closes
-  with the retries of :mod:`reachgrasp.grasping.closing` and runs up to three restart rounds
-  (:data:`USEFUL_CONFIG`); the reachability energy has the paper's offset 0
+  grasps and returns the useful ones first, ordered by robust quality
+  (:mod:`reachgrasp.grasping.robust_quality`; ties by reachability depth, the SDF value),
+  or in the planner's own order when ``robust`` is None. Unless ``config`` is given, the
+  planner closes with the retries of :mod:`reachgrasp.grasping.closing` and runs up to
+  three restart rounds (:data:`USEFUL_CONFIG`); the reachability energy has the paper's offset 0
   (:data:`USEFUL_OFFSET`) unless ``energy_options`` say otherwise.
 * ``"energy"``: the planner's own order (the paper's method): inside the map's reachable
   region first, then force closure, then energy; the IK checks the returned grasps after.
@@ -33,6 +35,7 @@ import numpy as np
 from reachgrasp.errors import InputError
 from reachgrasp.grasping.energies import Energy, canonical_name, get_energy
 from reachgrasp.grasping.planner import GraspPlanner, PlannerConfig
+from reachgrasp.grasping.robust_quality import RobustConfig, robust_qualities
 from reachgrasp.robots.ik import IKResult
 from reachgrasp.transforms import invert
 from reachgrasp.workspace.energy import SceneBinding
@@ -41,7 +44,7 @@ from reachgrasp.workspace.results import ScenePlanResult
 from reachgrasp.workspace.verify import check_grasps, verify
 
 __all__ = ["plan_scene", "SELECTIONS", "USEFUL_CONFIG", "USEFUL_OFFSET", "TruthCheck",
-           "Acceptance", "selection_defaults"]
+           "Acceptance", "selection_defaults", "DEFAULT_ROBUST"]
 
 SELECTIONS = ("useful", "energy", "verified")
 #: planner settings of the ``useful`` selection when no ``config`` is given
@@ -53,6 +56,9 @@ def selection_defaults(select: str) -> dict[str, Any]:
     ``"useful"``; PlannerConfig's own defaults otherwise)."""
     return dict(USEFUL_CONFIG) if select == "useful" else {}
 
+
+#: the robust quality that orders the useful selection when none is given
+DEFAULT_ROBUST = RobustConfig()
 
 #: the reachability energy's SDF offset in the ``useful`` selection (the paper's energy)
 USEFUL_OFFSET = 0.0
@@ -109,7 +115,8 @@ class TruthCheck:
 def plan_scene(ps: PreparedScene, energy: str | Energy = "reachability", embed: bool = True,
                config: PlannerConfig | None = None, select: str = "useful",
                energy_options: dict | None = None, steps: int | None = None,
-               seed: int | None = None, accept: Acceptance | None = None) -> ScenePlanResult:
+               seed: int | None = None, accept: Acceptance | None = None,
+               robust: RobustConfig | None = DEFAULT_ROBUST) -> ScenePlanResult:
     """Plan grasps in the scene and attach the truth check to each grasp.
 
     ``config`` gives every planner setting (default: :class:`PlannerConfig`'s, with
@@ -120,6 +127,8 @@ def plan_scene(ps: PreparedScene, energy: str | Energy = "reachability", embed: 
     False). ``select`` is one of :data:`SELECTIONS` (see the module docstring).
     ``accept`` (``useful`` only): a further test of IK-reached candidates (see
     :data:`Acceptance`); the useful grasps it rejects are returned after those it accepts.
+    ``robust``: the robust quality of every returned grasp (reported with each grasp; with
+    ``select="useful"`` it orders the useful grasps, ties by SDF); None skips it.
     """
     if select not in SELECTIONS:
         raise InputError(f"unknown selection '{select}' ({', '.join(SELECTIONS)})")
@@ -166,10 +175,29 @@ def plan_scene(ps: PreparedScene, energy: str | Energy = "reachability", embed: 
                       ik.rotation_error[order], ik.attempts[order])
     checks = check_grasps(link, ik, field)
     verify_s = time.perf_counter() - t
+    rq = None
+    order = list(range(len(res.grasps)))  # each grasp's position in the planner's order
+    t = time.perf_counter()
+    if robust is not None:
+        scored = robust_qualities(planner.hand, ps.obj, [g.pose_object for g in res.grasps],
+                                  [g.pregrasp_dofs for g in res.grasps], robust,
+                                  cfg.contact_points)
+        rq = scored
+        if select == "useful":
+            # useful grasps (good to the planner: reached by the IK, accepted) first, by robust
+            # score, then by reachability depth; the others keep the planner's order
+            good = [planner.good(g) for g in res.grasps]
+            order = sorted(order, key=lambda i: (0, -scored[i].score, -checks[i].sdf, i)
+                           if good[i] else (1, 0.0, 0.0, i))
+            res.grasps = [res.grasps[i] for i in order]
+            checks = [checks[i] for i in order]
+            rq = [scored[i] for i in order]
+    robust_s = time.perf_counter() - t
     model = ps.robot.model
     return ScenePlanResult(
         plan=res, checks=checks, scene=ps.scene.name, robot=ps.robot.name,
         reachability_link=model.tip, joint_names=list(model.joint_names),
         object_pose_robot=ps.scene.object_pose.copy(), selection=select, embedded=bool(embed),
         arm_rule=bool(embed and ps.arm_rule), verify_seconds=verify_s,
-        embed_seconds=ps.embed_seconds)
+        embed_seconds=ps.embed_seconds, robust=rq, robust_seconds=robust_s,
+        robust_config=robust, planner_rank=order)

@@ -7,6 +7,10 @@ is read from the (obstacle-embedded) field in one batched query.
 
 * fast mode: keep grasps with ``R > threshold``; order them by
   ``score = max(epsilon, 0) + reach_weight * min(R, reach_cap)``; the rest follow, by ``R``.
+* robust order (``robust`` given): the kept grasps are ordered by their robust quality
+  (:mod:`reachgrasp.grasping.robust_quality`; the hand closed again from each grasp's
+  ``pregrasp_dofs``, else its ``dofs``, else the hand open, under sampled object-pose and
+  friction noise), ties by ``R``; ``score`` is then the robust score.
 * verified mode: additionally run the collision-aware IK in the full scene for every kept
   grasp; grasps the IK cannot reach move behind the reachable ones.
 """
@@ -19,6 +23,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from reachgrasp.errors import InputError
+from reachgrasp.grasping.closing import open_dofs
+from reachgrasp.grasping.robust_quality import RobustConfig, RobustQuality, robust_qualities
 from reachgrasp.workspace.prepare import PreparedScene
 from reachgrasp.workspace.verify import verify as verify_ik
 
@@ -31,7 +37,8 @@ class RankedGrasp:
     (4x4, object frame), the reachability link's ``pose_robot`` (4x4, robot base frame), its
     SDF value ``sdf`` (grid-cell units), ``epsilon``, ``score``, whether it is ``kept``
     (SDF above the threshold), and in verified mode ``ik_reachable`` and the arm
-    configuration ``q``; ``source`` is the input entry."""
+    configuration ``q``; ``source`` is the input entry; ``robust`` its robust quality (robust
+    order only)."""
 
     index: int
     pose_object: np.ndarray
@@ -43,6 +50,7 @@ class RankedGrasp:
     ik_reachable: bool | None = None
     q: list[float] | None = None
     source: dict | None = None
+    robust: RobustQuality | None = None
 
 
 @dataclass
@@ -97,7 +105,7 @@ def grasps_from_json(data) -> list[dict]:
 
 def rank_grasps(ps: PreparedScene, grasps: list[dict], verify: bool = False, embed: bool = True,
                 threshold: float = 0.0, reach_weight: float = 0.05, reach_cap: float = 3.0,
-                seed: int = 0) -> Ranking:
+                seed: int = 0, robust: RobustConfig | None = None) -> Ranking:
     """Rank ``grasps`` in the prepared scene ``ps`` (see the module docstring)."""
     t0 = time.perf_counter()
     n = len(grasps)
@@ -107,6 +115,15 @@ def rank_grasps(ps: PreparedScene, grasps: list[dict], verify: bool = False, emb
     eps = np.array([float(g.get("epsilon", 0.0) or 0.0) for g in grasps])
     score = np.maximum(eps, 0.0) + reach_weight * np.minimum(R, reach_cap)
     kept = R > threshold
+    rq: list[RobustQuality | None] = [None] * n
+    if robust is not None and kept.any():
+        idx = np.nonzero(kept)[0]
+        hand = ps.loaded_hand()
+        scored = robust_qualities(hand, ps.obj, [P[i] for i in idx],
+                                  [_start_dofs(hand, grasps[i], int(i)) for i in idx], robust)
+        for i, r in zip(idx, scored, strict=True):
+            rq[i] = r
+            score[i] = r.score
     t_fast = time.perf_counter() - t0
     ik_ok = np.zeros(n, dtype=bool)
     qs: list = [None] * n
@@ -125,6 +142,25 @@ def rank_grasps(ps: PreparedScene, grasps: list[dict], verify: bool = False, emb
     else:
         order = np.lexsort((-R, -np.where(kept, score, -np.inf), ~kept))
     ranked = [RankedGrasp(int(i), P[i], link[i], float(R[i]), float(eps[i]), float(score[i]),
-                          bool(kept[i]), bool(ik_ok[i]) if verify else None, qs[i], grasps[i])
+                          bool(kept[i]), bool(ik_ok[i]) if verify else None, qs[i], grasps[i],
+                          rq[i])
               for i in order]
     return Ranking(ranked, bool(verify), float(threshold), t_fast, t_verify)
+
+
+def _start_dofs(hand, grasp: dict, i: int) -> np.ndarray:
+    """The DOFs grasp ``i`` starts closing from: ``pregrasp_dofs``, else ``dofs``, else the
+    hand open."""
+    for key in ("pregrasp_dofs", "dofs"):
+        v = grasp.get(key)
+        if v is None:
+            continue
+        try:
+            d = np.asarray(v, dtype=float).reshape(-1)
+        except (TypeError, ValueError):
+            d = np.zeros(0)
+        if d.shape != (hand.n_dofs,) or not np.all(np.isfinite(d)):
+            raise InputError(f"grasp {i}: '{key}' must be {hand.n_dofs} finite numbers for "
+                             f"hand '{hand.name}'")
+        return d
+    return open_dofs(hand, hand.dof_default)

@@ -6,12 +6,13 @@ Frames: ``pose_robot`` and the object pose in the robot base frame; grasp poses 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from reachgrasp.grasping.results import Grasp, PlanResult, write_json_atomic
+from reachgrasp.grasping.robust_quality import RobustConfig, RobustQuality
 from reachgrasp.workspace.verify import GraspCheck
 
 __all__ = ["ScenePlanResult"]
@@ -27,7 +28,10 @@ class ScenePlanResult:
     ``selection`` is ``"useful"`` (useful grasps first, the IK inside the planner),
     ``"energy"`` (the planner's order, the paper's) or ``"verified"`` (IK-reachable first);
     ``embedded`` whether the field had the scene embedded, ``arm_rule`` whether the embedding
-    used the arm rule.
+    used the arm rule; ``robust[i]`` the robust quality of ``plan.grasps[i]`` (None when not
+    computed), ``robust_seconds`` its time, ``robust_config`` its settings, and
+    ``planner_rank[i]`` the 0-based position of ``plan.grasps[i]`` in the planner's own
+    order (the useful selection reorders its useful grasps by robust quality).
     """
 
     plan: PlanResult
@@ -42,6 +46,10 @@ class ScenePlanResult:
     arm_rule: bool
     verify_seconds: float
     embed_seconds: float
+    robust: list[RobustQuality] | None = None
+    robust_seconds: float = 0.0
+    robust_config: RobustConfig | None = None
+    planner_rank: list[int] = field(default_factory=list)
 
     @property
     def grasps(self) -> list[Grasp]:
@@ -71,11 +79,15 @@ class ScenePlanResult:
 
     def to_dict(self, traces: bool = False) -> dict:
         """grasps.json: the planner's fields plus, per grasp, ``pose_robot``, ``sdf``,
-        ``ik_reachable``, ``q`` and ``joint_names``, and the scene's run fields."""
+        ``ik_reachable``, ``q``, ``joint_names``, ``robust_quality`` (null when not computed)
+        and ``planner_rank``, and the scene's run fields."""
         d = self.plan.to_dict(traces)
-        for g, c in zip(d["grasps"], self.checks, strict=True):
+        for i, (g, c) in enumerate(zip(d["grasps"], self.checks, strict=True)):
             g.update(c.to_dict())
             g["joint_names"] = list(self.joint_names)
+            g["robust_quality"] = self.robust[i].to_dict() if self.robust else None
+            g["planner_rank"] = (int(self.planner_rank[i]) if i < len(self.planner_rank)
+                                 else i)
         d.update(scene=self.scene, robot=self.robot, reachability_link=self.reachability_link,
                  object_pose_robot=np.asarray(self.object_pose_robot).tolist(),
                  selection=self.selection, embedded=self.embedded, arm_rule=self.arm_rule,
@@ -84,7 +96,10 @@ class ScenePlanResult:
                  useful_fraction=self.useful_fraction,
                  first_useful_rank=self.first_useful_rank,
                  verify_seconds=float(self.verify_seconds),
-                 embed_seconds=float(self.embed_seconds))
+                 embed_seconds=float(self.embed_seconds),
+                 robust_seconds=float(self.robust_seconds),
+                 robust_config=(self.robust_config.to_dict() if self.robust_config is not None
+                                else None))
         return d
 
     def write_json(self, path: str | Path, traces: bool = False) -> Path:
