@@ -72,7 +72,7 @@ def run_scene(name: str, args, params, robust_cfg, idx: int) -> dict:
     res = plan_scene(ps, steps=args.steps, seed=args.seed, robust=robust_cfg)
     wall = time.perf_counter() - t
     t = time.perf_counter()
-    paper = plan_scene(ps, steps=args.steps, seed=args.seed, select="energy", robust=None)
+    paper = plan_scene(ps, steps=args.steps, seed=args.seed, select="energy", robust=False)
     paper_wall = time.perf_counter() - t
     before = [res.grasps[i] for i in np.argsort(res.planner_rank)]
     orders = {"after": res.grasps, "before": before, "paper": paper.grasps}

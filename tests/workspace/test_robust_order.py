@@ -18,7 +18,7 @@ FAST = RobustConfig(samples=4, seed=1)
 
 def test_useful_grasps_are_ordered_by_robust_quality_ties_by_depth(prepared):
     res = plan_scene(prepared, steps=1500, seed=3, robust=FAST)
-    plain = plan_scene(prepared, steps=1500, seed=3, robust=None)
+    plain = plan_scene(prepared, steps=1500, seed=3, robust=False)
     n_useful = sum(res.useful)
     assert n_useful >= 2 and res.robust is not None
     # the same grasps as the planner's order, permuted (planner_rank says from where)
@@ -42,7 +42,7 @@ def test_useful_grasps_are_ordered_by_robust_quality_ties_by_depth(prepared):
 
 def test_the_papers_energy_order_is_unchanged(prepared):
     a = plan_scene(prepared, steps=1200, seed=2, select="energy", robust=FAST)
-    b = plan_scene(prepared, steps=1200, seed=2, select="energy", robust=None)
+    b = plan_scene(prepared, steps=1200, seed=2, select="energy")  # default: not computed
     assert a.planner_rank == list(range(len(a.grasps)))
     assert [g.energy for g in a.grasps] == [g.energy for g in b.grasps]
     assert a.robust is not None and b.robust is None
@@ -50,7 +50,7 @@ def test_the_papers_energy_order_is_unchanged(prepared):
 
 
 def test_rank_orders_kept_grasps_by_robust_quality(prepared):
-    res = plan_scene(prepared, steps=1200, seed=5, robust=None)
+    res = plan_scene(prepared, steps=1200, seed=5, robust=False)
     entries = [g.to_dict() for g in res.grasps]
     ranking = rank_grasps(prepared, entries, robust=FAST)
     kept = [r for r in ranking.grasps if r.kept]

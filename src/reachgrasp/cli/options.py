@@ -153,10 +153,10 @@ def add_robust_arguments(p: argparse.ArgumentParser) -> None:
 
 def robust_config(args: argparse.Namespace, seed: int = 0):
     """The :class:`~reachgrasp.grasping.robust_quality.RobustConfig` of parsed
-    :func:`add_robust_arguments` options (None with ``--robust-samples 0``)."""
+    :func:`add_robust_arguments` options (False with ``--robust-samples 0``: none)."""
     from reachgrasp.grasping.robust_quality import RobustConfig
 
     if args.robust_samples == 0:
-        return None
+        return False
     return RobustConfig(samples=args.robust_samples, contact=args.robust_contact,
                         friction=args.robust_friction, seed=seed)

@@ -75,10 +75,10 @@ def cmd_rank(args) -> int:
     grasps = grasps_from_json(data)
     ps = prepare(load_scene(args.scene), arm_rule=not args.no_arm_rule)
     robust = robust_config(args) if args.order == "robust" else None
-    if args.order == "robust" and robust is None:
+    if robust is False:
         raise InputError("--order robust needs --robust-samples of at least 1")
     ranking = rank_grasps(ps, grasps, verify=args.verify, embed=not args.no_embed,
-                          threshold=args.threshold, robust=robust)
+                          threshold=args.threshold, robust=robust or None)
     out = {"scene": ps.scene.name, "mode": "verified" if args.verify else "fast",
            "order": args.order,
            "threshold": args.threshold, "joint_names": ps.robot.model.joint_names,

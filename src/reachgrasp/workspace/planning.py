@@ -116,7 +116,7 @@ def plan_scene(ps: PreparedScene, energy: str | Energy = "reachability", embed: 
                config: PlannerConfig | None = None, select: str = "useful",
                energy_options: dict | None = None, steps: int | None = None,
                seed: int | None = None, accept: Acceptance | None = None,
-               robust: RobustConfig | None = DEFAULT_ROBUST) -> ScenePlanResult:
+               robust: RobustConfig | bool | None = None) -> ScenePlanResult:
     """Plan grasps in the scene and attach the truth check to each grasp.
 
     ``config`` gives every planner setting (default: :class:`PlannerConfig`'s, with
@@ -127,8 +127,10 @@ def plan_scene(ps: PreparedScene, energy: str | Energy = "reachability", embed: 
     False). ``select`` is one of :data:`SELECTIONS` (see the module docstring).
     ``accept`` (``useful`` only): a further test of IK-reached candidates (see
     :data:`Acceptance`); the useful grasps it rejects are returned after those it accepts.
-    ``robust``: the robust quality of every returned grasp (reported with each grasp; with
-    ``select="useful"`` it orders the useful grasps, ties by SDF); None skips it.
+    ``robust``: the settings of the robust quality of every returned grasp (reported with
+    each grasp; with ``select="useful"`` it orders the useful grasps, ties by SDF); None:
+    :data:`DEFAULT_ROBUST` for the useful selection, none for the others (their order does
+    not use it); False: none.
     """
     if select not in SELECTIONS:
         raise InputError(f"unknown selection '{select}' ({', '.join(SELECTIONS)})")
@@ -178,6 +180,12 @@ def plan_scene(ps: PreparedScene, energy: str | Energy = "reachability", embed: 
     rq = None
     order = list(range(len(res.grasps)))  # each grasp's position in the planner's order
     t = time.perf_counter()
+    if robust is None and select == "useful":
+        robust = DEFAULT_ROBUST
+    if robust is True:
+        robust = DEFAULT_ROBUST
+    if not isinstance(robust, RobustConfig):
+        robust = None
     if robust is not None:
         scored = robust_qualities(planner.hand, ps.obj, [g.pose_object for g in res.grasps],
                                   [g.pregrasp_dofs for g in res.grasps], robust,
