@@ -217,7 +217,8 @@ class SweepRunner:
                         useful=float(res.useful_fraction),
                         first_useful_rank=res.first_useful_rank,
                         energies=[float(g.energy) for g in res.grasps], ik_reachable=ik,
-                        digest=_digest(res.grasps), plan_seconds=float(res.plan.seconds),
+                        digest=_digest(res.grasps),
+                        plan_seconds=float(res.plan.seconds + res.robust_seconds),
                         total_seconds=time.perf_counter() - t,
                         cpu_seconds=time.process_time() - c)
 
