@@ -130,8 +130,9 @@ def table(rows) -> str:
         for o in ORDERS:
             key = {"after": "plan_s", "before": "plan_s_without_robust",
                    "paper": "paper_plan_s"}[o]
+            top5 = "-" if o == "paper" else _rate(rr, o + "_top5")  # its first grasp only
             out.append(f"| {robot} | {o} | {_rate(rr, o + '_first')} | "
-                       f"{_rate(rr, o + '_top5')} | {_rate(rr, o + '_perturbed')} | "
+                       f"{top5} | {_rate(rr, o + '_perturbed')} | "
                        f"{_rate(rr, o + '_proof')} | "
                        f"{np.median([r[key] for r in rr]):.2f} |")
     return "\n".join(out)
