@@ -1,23 +1,23 @@
 """Robust grasp quality: does the first grasp of a plain ``plan --scene`` lift (script, not a
 test)?
 
-Per bundled scene (36 per robot), one ``plan_scene`` with the default (useful) selection, 20
-grasps, the robust order (``after``), and the same grasps in the planner's own order
-(``before``: the useful selection as it was, from the same plan, ``planner_rank``); the
-paper's order (``--select energy``, SA-Ours) is planned beside them. The first grasps of
-each order are lifted in the project's hand-level lift test (``physics.lift.HandLiftTest``,
-the scene's table, soft finger at mu 0.5, no proofs): the first grasp and the top 5 (the
-paper's order: its first grasp). Then
+Per bundled scene (36 per robot), one ``plan_scene`` with the default (useful) selection and
+20 grasps gives three orders of the same grasps: the robust order (``after``), the planner's
+own order (``before``: the useful selection as it was, by ``planner_rank``) and the useful
+grasps by plain epsilon (``epsilon``, ties by SDF). The paper's order (``--select energy``,
+SA-Ours) is planned beside them (``paper``). The first grasp and the top 5 of each order
+(the paper's: its first grasp) are lifted in the project's hand-level lift test
+(``physics.lift.HandLiftTest``: the scene's table, soft finger at mu 0.5, no proofs). Then
 the object is moved 5 mm in a random horizontal direction and turned 5 degrees about the
-vertical through its centre (seeded per scene) before the hand, at the planned world pose,
-closes and lifts: the first grasp of each order again. ``proof`` is the first grasp passing
-the pick's proof criterion (the same soft-finger mu 0.5 lift, object moved under
+vertical through its centre (seeded per scene), and the hand, at the planned world pose,
+closes and lifts the first grasp of each order again. ``proof``: the first grasp meets the
+pick's proof criterion (the same soft-finger mu 0.5 lift, the object moved under
 ``proof.max_drop_m``).
 
 Plan time: the default selection's ``plan_scene`` wall time, warm in process (one unscored
 warm-up plan per robot first), with and without its robust-quality part (the same call).
 
-Peer: the same planner's ``before`` order and the paper's order, same run, same lift test.
+Peers: the ``before``, ``epsilon`` and ``paper`` orders, same run, same lift test.
 
     python benchmarks/robust_quality.py                                # all 72 scenes
     python benchmarks/robust_quality.py --robots fetch --scenes 4      # a subset
@@ -36,7 +36,7 @@ from pathlib import Path
 import numpy as np
 
 ROBOTS = ("fetch", "staubli_barrett")
-ORDERS = ("after", "before", "paper")
+ORDERS = ("after", "before", "epsilon", "paper")
 
 
 def _perturbed(T_obj: np.ndarray, rng: np.random.Generator, shift_m: float,
@@ -75,7 +75,12 @@ def run_scene(name: str, args, params, robust_cfg, idx: int) -> dict:
     paper = plan_scene(ps, steps=args.steps, seed=args.seed, select="energy", robust=False)
     paper_wall = time.perf_counter() - t
     before = [res.grasps[i] for i in np.argsort(res.planner_rank)]
-    orders = {"after": res.grasps, "before": before, "paper": paper.grasps}
+    # a simpler peer: the same useful grasps by their plain epsilon, ties by SDF
+    useful = set(id(g) for g, u in zip(res.grasps, res.useful, strict=True) if u)
+    sdf = {id(g): c.sdf for g, c in zip(res.grasps, res.checks, strict=True)}
+    by_eps = sorted(before, key=lambda g: (0, -g.epsilon, -sdf[id(g)]) if id(g) in useful
+                    else (1, 0.0, 0.0))
+    orders = {"after": res.grasps, "before": before, "epsilon": by_eps, "paper": paper.grasps}
     hand = ps.loaded_hand()
     test = HandLiftTest.from_scene(scene, ContactModel("soft", args.friction), params,
                                    ps.robot, hand=hand, obj=ps.obj)
@@ -129,7 +134,7 @@ def table(rows) -> str:
             continue
         for o in ORDERS:
             key = {"after": "plan_s", "before": "plan_s_without_robust",
-                   "paper": "paper_plan_s"}[o]
+                   "epsilon": "plan_s_without_robust", "paper": "paper_plan_s"}[o]
             top5 = "-" if o == "paper" else _rate(rr, o + "_top5")  # its first grasp only
             out.append(f"| {robot} | {o} | {_rate(rr, o + '_first')} | "
                        f"{top5} | {_rate(rr, o + '_perturbed')} | "
