@@ -104,6 +104,10 @@ class ScenePlanResult:
                  robust_seconds=float(self.robust_seconds),
                  robust_config=(self.robust_config.to_dict() if self.robust_config is not None
                                 else None))
+        if self.scene_file is not None:
+            d["scene_file"] = self.scene_file
+        if self.robot_model is not None:
+            d["robot_model"] = self.robot_model
         return d
 
     def write_json(self, path: str | Path, traces: bool = False) -> Path:
