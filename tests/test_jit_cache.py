@@ -124,3 +124,53 @@ def test_a_key_in_use_is_not_pruned(tmp_path):
     again = subprocess.run([sys.executable, "-c", _CONFIGURE, str(pkg.parent), "0"],
                            env=env, capture_output=True, text=True, timeout=120)
     assert again.returncode == 0 and not old_dir.exists()  # unused now: pruned
+
+
+_KERNEL = """
+import numba
+
+@numba.njit(cache=True)
+def twice_plus_one(x):
+    return x * 2 + 1
+"""
+
+_SAVE_ONE = """
+import sys, time
+from numba.core import caching
+loaded = caching.IndexDataCacheFile._load_index
+def slow(self):  # every process reads the index before any writes it back
+    out = loaded(self)
+    time.sleep(0.6)
+    return out
+caching.IndexDataCacheFile._load_index = slow
+import reachgrasp  # noqa: F401 (configures the cache, serialising its saves)
+sys.path.insert(0, sys.argv[1])
+import kern
+kern.twice_plus_one({"i": 3, "f": 3.5, "c": 3j}[sys.argv[2]])
+"""
+
+_LOAD_ALL = """
+import sys
+sys.path.insert(0, sys.argv[1])
+import kern
+out = [kern.twice_plus_one(3), kern.twice_plus_one(3.5), kern.twice_plus_one(3j)]
+assert out == [7, 8.0, 1 + 6j] and [type(v) for v in out] == [int, float, complex], out
+assert not kern.twice_plus_one.stats.cache_misses, kern.twice_plus_one.stats
+print("ok")
+"""
+
+
+def test_processes_saving_one_kernel_at_once_keep_every_specialisation(tmp_path):
+    """Three processes compile three specialisations of one cached kernel into one
+    directory at the same moment: each is saved under its own data file (numba alone would
+    number all three 1 and index them to one another's machine code)."""
+    (tmp_path / "kern.py").write_text(_KERNEL)
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"))
+    procs = [subprocess.Popen([sys.executable, "-c", _SAVE_ONE, str(tmp_path), t], env=env,
+                              stderr=subprocess.PIPE, text=True) for t in "ifc"]
+    errs = [p.communicate(timeout=120)[1] for p in procs]
+    assert all(p.returncode == 0 for p in procs), errs
+    assert len(list((tmp_path / "cache").rglob("*.nbc"))) == 3
+    check = subprocess.run([sys.executable, "-c", _LOAD_ALL, str(tmp_path)], env=env,
+                           capture_output=True, text=True, timeout=120)
+    assert check.stdout.strip() == "ok", check.stderr

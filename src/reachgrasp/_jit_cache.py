@@ -10,6 +10,14 @@ older keys of the same copy are removed, never another copy's kernels, and never
 a running process still uses: each process holds a shared ``flock`` on its directory for
 its lifetime, and a directory is removed only under an exclusive one. A user-set
 ``NUMBA_CACHE_DIR`` is respected.
+
+Processes that compile into one directory at once (``reachgrasp warmup``'s workers, two
+first runs) each save their kernels there. numba's own save reads a kernel's index, picks a
+free data file number and writes both, unlocked: two processes saving two specialisations
+of one kernel could both pick number 1, so that one index entry named the other's machine
+code. :func:`serialise_saves` makes each save hold an exclusive ``flock`` on
+``.save.lock`` in that directory; loads need none (both files are replaced atomically, and
+an entry whose data file is missing is a cache miss).
 """
 
 from __future__ import annotations
@@ -45,6 +53,7 @@ def copy_key(root: Path) -> str:
 
 def configure() -> str | None:
     """Set numba's cache directory for this source tree; returns it (None if left alone)."""
+    serialise_saves()
     if os.environ.get("NUMBA_CACHE_DIR"):
         return None
     root = Path(__file__).resolve().parent
@@ -65,6 +74,41 @@ def configure() -> str | None:
 
     setattr(numba.config, "CACHE_DIR", str(d))  # noqa: B010 (untyped numba config)
     return str(d)
+
+
+def serialise_saves() -> None:
+    """Make numba's cache saves exclusive between processes (see the module docstring);
+    idempotent."""
+    from numba.core import caching
+
+    cls = caching.IndexDataCacheFile
+    if getattr(cls.save, "_serialised", False) or fcntl is None:
+        return
+    unlocked = cls.save
+
+    def save(self, key, data):
+        with _exclusive(Path(self._cache_path) / ".save.lock"):
+            unlocked(self, key, data)
+
+    save._serialised = True  # type: ignore[attr-defined]
+    save.__doc__ = unlocked.__doc__
+    cls.save = save
+
+
+@contextlib.contextmanager
+def _exclusive(lock: Path):
+    """Hold an exclusive ``flock`` on ``lock`` (created if missing) meanwhile; without one
+    (an unwritable directory) the block runs unlocked, as numba's save would."""
+    try:
+        fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o666)
+    except OSError:
+        yield
+        return
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        yield
+    finally:
+        os.close(fd)  # closing releases the lock
 
 
 def _hold(d: Path) -> None:
