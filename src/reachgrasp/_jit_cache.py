@@ -1,15 +1,22 @@
-"""Where numba keeps the compiled kernels: one directory per installed copy and source version.
+"""Where numba keeps the compiled kernels: one directory per source version.
 
 numba invalidates a cached function only when its own file changes, not when a function it
 calls from another file does; a stale kernel could then run old code. Before any kernel is
-compiled, :func:`configure` points numba's cache at
-``$REACHGRASP_CACHE/numba/<copy>-<key>`` (default ``~/.cache/reachgrasp``): ``copy`` hashes
-the package's own path (a second clone, a ``git worktree`` or a release beside a dev checkout
-each get their own), ``key`` the path, size and modification time of every module. Only the
-older keys of the same copy are removed, never another copy's kernels, and never a key that
-a running process still uses: each process holds a shared ``flock`` on its directory for
-its lifetime, and a directory is removed only under an exclusive one. A user-set
-``NUMBA_CACHE_DIR`` is respected.
+compiled, :func:`configure` points numba's cache at ``$REACHGRASP_CACHE/numba/<key>``
+(default ``~/.cache/reachgrasp``), ``key`` hashing the relative path and the content of
+every module of the package. Copies with identical sources (a clone and a fresh clone of the
+same commit, two worktrees, a CI checkout) share one directory: inside it a kernel lives
+under its module's path relative to the package, not under numba's hash of the absolute
+path, and its freshness stamp is its file's content, not the modification time (which
+differs per clone); see :func:`_install_locator`.
+
+Each copy records the key it last used in ``numba/copies/<copy>`` (``copy`` hashes the
+package's resolved path, which the record also holds). A key directory is removed only when
+no copy whose package still exists records it, and never while a running process uses it:
+each process holds a shared ``flock`` on its directory for its lifetime, and a directory is
+removed only under an exclusive one. Directories of the older layout (``<copy>-<key>``) are
+left to the versions that made them. A user-set ``NUMBA_CACHE_DIR`` is respected (numba's
+own layout there).
 
 Processes that compile into one directory at once (``reachgrasp warmup``'s workers, two
 first runs) each save their kernels there. numba's own save reads a kernel's index, picks a
@@ -23,8 +30,10 @@ an entry whose data file is missing is a cache miss).
 from __future__ import annotations
 
 import contextlib
+import functools
 import hashlib
 import os
+import re
 import shutil
 from pathlib import Path
 
@@ -38,17 +47,21 @@ _held: dict[str, int] = {}
 
 
 def source_key(root: Path) -> str:
-    """Hash of the package's module paths, sizes and modification times (16 hex digits)."""
+    """Hash of the package's module paths (relative to ``root``) and contents (16 hex
+    digits): equal for copies of the same sources, wherever and whenever they were made."""
     h = hashlib.sha1()
     for p in sorted(root.rglob("*.py")):
-        st = p.stat()
-        h.update(f"{p.relative_to(root)}:{st.st_size}:{st.st_mtime_ns};".encode())
+        h.update(f"{p.relative_to(root).as_posix()}:".encode())
+        h.update(hashlib.sha1(p.read_bytes()).digest())
     return h.hexdigest()[:16]
 
 
 def copy_key(root: Path) -> str:
     """Hash of the package directory's resolved path (8 hex digits): one per installed copy."""
     return hashlib.sha1(str(root.resolve()).encode()).hexdigest()[:8]
+
+
+_KEY_DIR = re.compile(r"^[0-9a-f]{16}$")
 
 
 def configure() -> str | None:
@@ -60,20 +73,112 @@ def configure() -> str | None:
     # fileio.cache_root's rule, spelled out: this module is imported first and alone
     base = Path(os.environ.get("REACHGRASP_CACHE", Path.home() / ".cache" / "reachgrasp"))
     base = base / "numba"
-    copy = copy_key(root)
-    d = base / f"{copy}-{source_key(root)}"
-    try:
-        d.mkdir(parents=True, exist_ok=True)
-    except OSError:
-        return None  # read-only home: numba's default (__pycache__) stays in use
-    _hold(d)
-    for old in base.glob(f"{copy}-*"):
-        if old.is_dir() and old != d:
-            _remove_unused(old)
+    key = source_key(root)
+    d = base / key
+    for _ in range(3):  # a pruner may remove d between mkdir and the lock: make it again
+        try:
+            d.mkdir(parents=True, exist_ok=True)
+        except OSError:
+            return None  # read-only home: numba's default (__pycache__) stays in use
+        if _hold(d):
+            break
+    _record(base, root, key)
+    _prune(base, d)
     import numba
 
     setattr(numba.config, "CACHE_DIR", str(d))  # noqa: B010 (untyped numba config)
+    _install_locator(root, str(d))
     return str(d)
+
+
+def _record(base: Path, root: Path, key: str) -> None:
+    """Write ``base/copies/<copy>``: this copy's key and package path (atomically)."""
+    copies = base / "copies"
+    mark = copies / copy_key(root)
+    text = f"{key}\n{root}\n"
+    try:
+        if mark.is_file() and mark.read_text() == text:
+            return
+        copies.mkdir(parents=True, exist_ok=True)
+        tmp = copies / f".{mark.name}.{os.getpid()}.tmp"
+        tmp.write_text(text)
+        os.replace(tmp, mark)
+    except OSError:
+        pass  # unrecorded: this key may be pruned by another copy once unused
+
+
+def _recorded_keys(base: Path) -> set[str]:
+    """Keys recorded by copies whose package still exists (records of removed copies are
+    deleted)."""
+    keys = set()
+    for mark in (base / "copies").glob("*"):
+        if mark.name.startswith("."):
+            continue
+        try:
+            key, where = mark.read_text().split("\n")[:2]
+        except (OSError, ValueError):
+            continue
+        if Path(where).is_dir():
+            keys.add(key)
+        else:
+            with contextlib.suppress(OSError):
+                mark.unlink()
+    return keys
+
+
+def _prune(base: Path, keep: Path) -> None:
+    """Remove the key directories no existing copy records and no process uses."""
+    recorded = _recorded_keys(base)
+    for old in base.iterdir():
+        if (_KEY_DIR.match(old.name) and old.name not in recorded and old != keep
+                and old.is_dir()):
+            _remove_unused(old)
+
+
+@functools.cache
+def _content_stamp(path: str, mtime_ns: int, size: int) -> str:
+    with open(path, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()
+
+
+def _install_locator(root: Path, cache_dir: str) -> None:
+    """Put the package's kernels at their module's relative path in ``cache_dir``, stamped
+    by content (numba's locator for a user cache directory hashes the absolute path and,
+    in older numba, stamps by modification time). Other files, and a cache directory
+    changed later, keep numba's locators."""
+    from numba.core import caching, config
+
+    # numba 0.60 spells these with a leading underscore
+    impl = getattr(caching, "CacheImpl", None) or caching._CacheImpl
+    if any(getattr(c, "reachgrasp_root", None) == str(root) for c in impl._locator_classes):
+        return
+    user = (getattr(caching, "UserProvidedCacheLocator", None)
+            or caching._UserProvidedCacheLocator)
+    top = root.parent
+
+    class PackageLocator(user):  # type: ignore[misc, valid-type]
+        reachgrasp_root = str(root)
+
+        def __init__(self, py_func, py_file):
+            super().__init__(py_func, py_file)
+            rel = Path(py_file).resolve().parent.relative_to(top)
+            self._cache_path = os.path.join(config.CACHE_DIR, *rel.parts)
+
+        def get_source_stamp(self):
+            st = os.stat(self._py_file)
+            return _content_stamp(self._py_file, st.st_mtime_ns, st.st_size)
+
+        @classmethod
+        def from_function(cls, py_func, py_file):
+            if config.CACHE_DIR != cache_dir:
+                return None
+            try:
+                Path(py_file).resolve().relative_to(root)
+            except (ValueError, OSError):
+                return None
+            return super().from_function(py_func, py_file)
+
+    impl._locator_classes.insert(0, PackageLocator)
 
 
 def serialise_saves() -> None:
@@ -111,16 +216,25 @@ def _exclusive(lock: Path):
         os.close(fd)  # closing releases the lock
 
 
-def _hold(d: Path) -> None:
-    """Share-lock ``d`` for the rest of this process (a pruner skips it meanwhile)."""
+def _hold(d: Path) -> bool:
+    """Share-lock ``d`` for the rest of this process (a pruner skips it meanwhile); False
+    if ``d`` was removed before the lock was granted."""
     if fcntl is None or str(d) in _held:
-        return
+        return True
     try:
         fd = os.open(d, os.O_RDONLY)
         fcntl.flock(fd, fcntl.LOCK_SH)
     except OSError:
-        return
+        return True  # unlockable: used unlocked, as before
+    try:
+        same = os.fstat(fd).st_ino == os.stat(d).st_ino
+    except OSError:
+        same = False
+    if not same:
+        os.close(fd)
+        return False
     _held[str(d)] = fd
+    return True
 
 
 def _remove_unused(old: Path) -> bool:
