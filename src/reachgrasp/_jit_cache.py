@@ -149,11 +149,11 @@ def _install_locator(root: Path, cache_dir: str) -> None:
     from numba.core import caching, config
 
     # numba 0.60 spells these with a leading underscore
-    impl = getattr(caching, "CacheImpl", None) or caching._CacheImpl
+    impl = getattr(caching, "CacheImpl", None) or getattr(caching, "_CacheImpl")  # noqa: B009
     if any(getattr(c, "reachgrasp_root", None) == str(root) for c in impl._locator_classes):
         return
     user = (getattr(caching, "UserProvidedCacheLocator", None)
-            or caching._UserProvidedCacheLocator)
+            or getattr(caching, "_UserProvidedCacheLocator"))  # noqa: B009
     top = root.parent
 
     class PackageLocator(user):  # type: ignore[misc, valid-type]
@@ -197,7 +197,7 @@ def serialise_saves() -> None:
 
     save._serialised = True  # type: ignore[attr-defined]
     save.__doc__ = unlocked.__doc__
-    cls.save = save
+    cls.save = save  # type: ignore[method-assign]
 
 
 @contextlib.contextmanager

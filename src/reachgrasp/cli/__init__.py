@@ -57,7 +57,8 @@ def main(argv: list[str] | None = None) -> int:
     except SystemExit as exc:  # --help (0) or a bad argument (2, one line already printed)
         return exc.code if isinstance(exc.code, int) else 2
     try:
-        return int(args.func(args) or 0)
+        with _compile_progress(args.command):
+            return int(args.func(args) or 0)
     except ReachgraspError as exc:
         print(f"reachgrasp: error: {_one_line(str(exc))}", file=sys.stderr)
         return 2
@@ -89,6 +90,16 @@ def entry() -> None:
             stream.flush()
     atexit._run_exitfuncs()  # noqa: SLF001 (CPython's own shutdown hook runner)
     os._exit(code)
+
+
+def _compile_progress(command: str):
+    """On a terminal, a progress bar of the kernels compiled (a first run after installing
+    compiles for a while); elsewhere, and for ``warmup`` (its own bar), nothing."""
+    if command == "warmup" or not sys.stderr.isatty():
+        return contextlib.nullcontext()
+    from reachgrasp.jit_events import CompileProgress
+
+    return CompileProgress("compiling numba kernels (once; 'reachgrasp warmup' does all)")
 
 
 def _one_line(text: str) -> str:

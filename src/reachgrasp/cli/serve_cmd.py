@@ -32,6 +32,9 @@ def register(subparsers) -> None:
     p.set_defaults(func=_serve)
     w = subparsers.add_parser("warmup", help="compile (or load) every kernel once, so that "
                                              "the first plan starts at once")
+    w.add_argument("--jobs", type=positive_int, default=None,
+                   help="worker processes that compile at once (default: one per core, at "
+                        "most 2)")
     w.set_defaults(func=_warmup)
 
 
@@ -48,6 +51,6 @@ def _warmup(args: argparse.Namespace) -> int:
     from reachgrasp.workspace.warmup import warm_up
 
     t = time.perf_counter()
-    warm_up()
+    warm_up(jobs=args.jobs)
     print(f"kernels ready ({time.perf_counter() - t:.1f} s)")
     return 0
