@@ -8,8 +8,10 @@ system, less sensitive than wall to other load on the machine):
   serially, in one process) compiles, from numba's ``numba:compile`` events: wall seconds
   with and without the callees first compiled from it, its argument types and callees,
   largest first; then kernels with more than one specialisation;
-* ``warmup``: ``reachgrasp warmup``, then the first ``reachgrasp plan --scene fetch/crowded``
-  after it;
+* ``warmup``: ``reachgrasp warmup`` (its worker processes) and, as the peer,
+  ``reachgrasp warmup --jobs 1`` (every stage in one process, as before issue 32), each on
+  its own empty cache; then the first ``reachgrasp plan --scene fetch/crowded`` after the
+  first (the fetch-paper map copied in prebuilt);
 * ``plan``: the first ``reachgrasp plan --scene fetch/crowded`` without a warmup: kernel,
   object and covering caches empty, only the fetch-paper map copied in prebuilt (built once
   into the user's cache if missing); then the same plan warm;
@@ -138,18 +140,20 @@ def _map_cache(user: Path) -> list[Path]:
 
 
 def warmup_section() -> None:
-    print("\n### reachgrasp warmup, empty cache\n")
+    print("\n### reachgrasp warmup, empty cache (peer: --jobs 1, every stage in one process)\n")
     print("| command | wall s | CPU s |\n|---|---:|---:|")
-    with tempfile.TemporaryDirectory() as d:
-        cache = Path(d)
-        for m in _map_cache(_user_cache()):
-            shutil.copy(m, cache / m.name)
-        env = _env(cache)
-        w, c = timed([_exe(), "warmup"], env)
-        print(f"| `reachgrasp warmup` | {w:.1f} | {c:.1f} |", flush=True)
-        w, c = timed([_exe(), *_SCENE, str(_OUT)], env)
-        print(f"| first `reachgrasp {' '.join(_SCENE[:3])}` after it | {w:.2f} | {c:.2f} |",
-              flush=True)
+    for jobs in ([], ["--jobs", "1"]):
+        with tempfile.TemporaryDirectory() as d:
+            env = _env(Path(d))
+            w, c = timed([_exe(), "warmup", *jobs], env)
+            print(f"| `reachgrasp warmup {' '.join(jobs)}` | {w:.1f} | {c:.1f} |", flush=True)
+            if jobs:
+                continue
+            for m in _map_cache(_user_cache()):
+                shutil.copy(m, Path(d) / m.name)
+            w, c = timed([_exe(), *_SCENE, str(_OUT)], env)
+            print(f"| first `reachgrasp {' '.join(_SCENE[:3])}` after it (map copied in) | "
+                  f"{w:.2f} | {c:.2f} |", flush=True)
 
 
 def plan_section() -> None:

@@ -310,7 +310,9 @@ class ReachabilityField:
         self._strides = np.array(self.sdf.strides, dtype=np.int64) // self.sdf.itemsize
         self._mins = self.spec.mins
         self._steps = self.spec.steps
-        self._periodic = np.array(self.spec.periodic, dtype=np.bool_)
+        # int64 flags, as the reachability energy's kernel packs them: one compiled
+        # query_value serves both
+        self._periodic = np.array(self.spec.periodic, dtype=np.int64)
 
     @property
     def arrays(self) -> FieldArrays:

@@ -1,13 +1,14 @@
 """Compile (or load from numba's cache) every kernel that planning in a scene uses, once.
 
-:func:`warm_up` runs each compiled path on tiny data, in stages: the SDF's two code paths
-and a small Fetch map build (IK with its collision check, alternatives); SA-C&P planning on
-an object with the Barrett hand (annealing, autograsp, contacts, quality); and, once the map
-is saved, scene preparation with the arm rule, an obstacle update, SA-Ours (the verified and
-the useful selection) and SA-C&P planning in that scene, the truth IK and ranking. The first
-two stages share few kernels and run in parallel worker processes (``jobs``); each saves
-what it compiles to numba's cache, from which the last stage and every later process load.
-Run it once after installing (``reachgrasp warmup``).
+:func:`warm_up` runs each compiled path on tiny data, in stages: the SDF's two code paths,
+a small Fetch map build (IK with its collision check, alternatives) and queries of its
+reachability field; SA-C&P planning on an object with the Barrett hand (annealing,
+autograsp, contacts, quality); and, once both are done, scene preparation with the arm
+rule, an obstacle update, SA-Ours (the verified and the useful selection) and SA-C&P
+planning in that scene, the truth IK and ranking. The first two stages share few kernels
+and run in parallel worker processes (``jobs``); each saves what it compiles to numba's
+cache, from which the last stage and every later process load. Run it once after
+installing (``reachgrasp warmup``).
 """
 
 from __future__ import annotations
@@ -43,15 +44,24 @@ def _fetch_spec():
 
 
 def _map(d: Path) -> None:
-    """The SDF's two code paths, then a tiny Fetch map saved to ``d/warmup.reach``."""
+    """The SDF's two code paths, a tiny Fetch map saved to ``d/warmup.reach``, queries of
+    its field."""
     from reachgrasp.reachability import sdf
     from reachgrasp.reachability.build import build_map
     from reachgrasp.reachability.storage import save
+    from reachgrasp.workspace.energy import ReachabilityEnergy
 
     sdf._warm_up(True)
     sdf._warm_up(False)
     robot, spec = _fetch_spec()
-    save(build_map(robot, spec, progress=False), d / "warmup.reach")
+    rmap = build_map(robot, spec, progress=False)
+    save(rmap, d / "warmup.reach")
+    # the field's queries, here rather than in the scene stage that waits for this one
+    field = rmap.field()
+    poses = np.array([[0.7, 0.0, 0.8, 0.0, 0.0, 0.0]])
+    field.value(poses)
+    field.value_and_gradient(poses)
+    ReachabilityEnergy(field=field).reachability(np.eye(4))
 
 
 def _object(d: Path) -> None:
