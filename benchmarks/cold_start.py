@@ -8,17 +8,18 @@ system, less sensitive than wall to other load on the machine):
   serially, in one process) compiles, from numba's ``numba:compile`` events: wall seconds
   with and without the callees first compiled from it, its argument types and callees,
   largest first; then kernels with more than one specialisation;
-* ``warmup``: ``reachgrasp warmup`` (its worker processes) and, as the peer,
-  ``reachgrasp warmup --jobs 1`` (every stage in one process, as before issue 32), each on
-  its own empty cache; then the first ``reachgrasp plan --scene fetch/crowded`` after the
-  first (the fetch-paper map copied in prebuilt);
+* ``warmup``: ``reachgrasp warmup`` (its worker processes), then the first
+  ``reachgrasp plan --scene fetch/crowded`` after it (the fetch-paper map copied in
+  prebuilt);
 * ``plan``: the first ``reachgrasp plan --scene fetch/crowded`` without a warmup: kernel,
   object and covering caches empty, only the fetch-paper map copied in prebuilt (built once
   into the user's cache if missing); then the same plan warm;
+* ``serial``: the peer of ``warmup``: ``reachgrasp warmup --jobs 1``, every stage in one
+  process as before issue 32, on its own empty cache;
 * ``demo`` (not by default): the README's ``reachgrasp warmup && reachgrasp demo`` with
   everything cold (the map is built), install excluded.
 
-    python benchmarks/cold_start.py [--sections table warmup plan] [--demo] [--top 40]
+    python benchmarks/cold_start.py [--sections table warmup plan serial] [--demo] [--top 40]
 """
 
 from __future__ import annotations
@@ -139,21 +140,23 @@ def _map_cache(user: Path) -> list[Path]:
     return maps
 
 
-def warmup_section() -> None:
-    print("\n### reachgrasp warmup, empty cache (peer: --jobs 1, every stage in one process)\n")
+def warmup_section(jobs: list[str]) -> None:
+    peer = bool(jobs)
+    print(f"\n### reachgrasp warmup {' '.join(jobs)}, empty cache"
+          + (" (the peer: every stage in one process, as before issue 32)" if peer else "")
+          + "\n")
     print("| command | wall s | CPU s |\n|---|---:|---:|")
-    for jobs in ([], ["--jobs", "1"]):
-        with tempfile.TemporaryDirectory() as d:
-            env = _env(Path(d))
-            w, c = timed([_exe(), "warmup", *jobs], env)
-            print(f"| `reachgrasp warmup {' '.join(jobs)}` | {w:.1f} | {c:.1f} |", flush=True)
-            if jobs:
-                continue
-            for m in _map_cache(_user_cache()):
-                shutil.copy(m, Path(d) / m.name)
-            w, c = timed([_exe(), *_SCENE, str(_OUT)], env)
-            print(f"| first `reachgrasp {' '.join(_SCENE[:3])}` after it (map copied in) | "
-                  f"{w:.2f} | {c:.2f} |", flush=True)
+    with tempfile.TemporaryDirectory() as d:
+        env = _env(Path(d))
+        w, c = timed([_exe(), "warmup", *jobs], env)
+        print(f"| `reachgrasp warmup {' '.join(jobs)}` | {w:.1f} | {c:.1f} |", flush=True)
+        if peer:
+            return
+        for m in _map_cache(_user_cache()):
+            shutil.copy(m, Path(d) / m.name)
+        w, c = timed([_exe(), *_SCENE, str(_OUT)], env)
+        print(f"| first `reachgrasp {' '.join(_SCENE[:3])}` after it (map copied in) | "
+              f"{w:.2f} | {c:.2f} |", flush=True)
 
 
 def plan_section() -> None:
@@ -194,16 +197,17 @@ def _user_cache() -> Path:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--sections", nargs="+", default=["table", "warmup", "plan"],
-                    choices=["table", "warmup", "plan", "demo"])
+    ap.add_argument("--sections", nargs="+", default=["table", "warmup", "plan", "serial"],
+                    choices=["table", "warmup", "plan", "serial", "demo"])
     ap.add_argument("--demo", action="store_true", help="add the README demo section")
     ap.add_argument("--top", type=int, default=40, help="rows of the kernel table")
     args = ap.parse_args(argv)
     secs = args.sections + (["demo"] if args.demo and "demo" not in args.sections else [])
     print(f"{os.cpu_count()} CPUs, load average {_load_avg()} at the start")
     for s in secs:
-        {"table": lambda: table_section(args.top), "warmup": warmup_section,
-         "plan": plan_section, "demo": demo_section}[s]()
+        {"table": lambda: table_section(args.top), "warmup": lambda: warmup_section([]),
+         "plan": plan_section, "serial": lambda: warmup_section(["--jobs", "1"]),
+         "demo": demo_section}[s]()
     _OUT.unlink(missing_ok=True)
     print(f"\nload average {_load_avg()} at the end")
     return 0
