@@ -51,6 +51,7 @@ def _warmup(args: argparse.Namespace) -> int:
     from reachgrasp.workspace.warmup import warm_up
 
     t = time.perf_counter()
-    warm_up(jobs=args.jobs)
-    print(f"kernels ready ({time.perf_counter() - t:.1f} s)")
+    stages = warm_up(jobs=args.jobs)
+    each = ", ".join(f"{name} {sec:.1f} s" for name, sec in stages.items())
+    print(f"kernels ready ({time.perf_counter() - t:.1f} s; {each})")
     return 0
