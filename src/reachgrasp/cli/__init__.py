@@ -63,7 +63,7 @@ def main(argv: list[str] | None = None) -> int:
     from reachgrasp.fileio import follow_symlinks
 
     try:
-        with follow_symlinks(args.follow_symlinks):
+        with follow_symlinks(args.follow_symlinks), _compile_progress(args.command):
             return int(args.func(args) or 0)
     except ReachgraspError as exc:
         print(f"reachgrasp: error: {_one_line(str(exc))}", file=sys.stderr)
@@ -96,6 +96,16 @@ def entry() -> None:
             stream.flush()
     atexit._run_exitfuncs()  # noqa: SLF001 (CPython's own shutdown hook runner)
     os._exit(code)
+
+
+def _compile_progress(command: str):
+    """On a terminal, a progress bar of the kernels compiled (a first run after installing
+    compiles for a while); elsewhere, and for ``warmup`` (its own bar), nothing."""
+    if command == "warmup" or not sys.stderr.isatty():
+        return contextlib.nullcontext()
+    from reachgrasp.jit_events import CompileProgress
+
+    return CompileProgress("compiling numba kernels (once; 'reachgrasp warmup' does all)")
 
 
 def _one_line(text: str) -> str:

@@ -74,6 +74,9 @@ def register(subparsers) -> None:
     p.set_defaults(func=_serve)
     w = subparsers.add_parser("warmup", help="compile (or load) every kernel once, so that "
                                              "the first plan starts at once")
+    w.add_argument("--jobs", type=positive_int, default=None,
+                   help="worker processes that compile at once (default: one per core, at "
+                        "most 2)")
     w.set_defaults(func=_warmup)
 
 
@@ -115,6 +118,7 @@ def _warmup(args: argparse.Namespace) -> int:
     from reachgrasp.workspace.warmup import warm_up
 
     t = time.perf_counter()
-    warm_up()
-    print(f"kernels ready ({time.perf_counter() - t:.1f} s)")
+    stages = warm_up(jobs=args.jobs)
+    each = ", ".join(f"{name} {sec:.1f} s" for name, sec in stages.items())
+    print(f"kernels ready ({time.perf_counter() - t:.1f} s; {each})")
     return 0
