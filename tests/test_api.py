@@ -5,6 +5,7 @@ from __future__ import annotations
 import ast
 import importlib
 import inspect
+import os
 import subprocess
 import sys
 import textwrap
@@ -34,15 +35,20 @@ def _example(obj) -> str:
 
 
 def test_import_is_cheap_and_lazy():
-    """``import reachgrasp`` loads none of the heavy dependencies (the CLI's fast start and
-    ``plan --server`` rely on it); the first use of a name loads its module."""
+    """``import reachgrasp`` loads none of the heavy dependencies beyond numba, whose kernel
+    cache it configures (the CLI's fast start and ``plan --server`` rely on it); the first
+    use of a name loads its module. Run as a user would, without a NUMBA_CACHE_DIR."""
     code = ("import sys, reachgrasp as rg\n"
-            "heavy = [m for m in ('numba', 'trimesh', 'scipy', 'mujoco') if m in sys.modules]\n"
+            "heavy = [m for m in ('trimesh', 'mujoco', 'ompl', 'viser', 'uvicorn', 'lxml')\n"
+            "         if m in sys.modules]\n"
             "assert not heavy, heavy\n"
             "assert 'reachgrasp.workspace' not in sys.modules\n"
+            "assert not [m for m in sys.modules if m.startswith('reachgrasp.') and\n"
+            "            m.split('.')[1] in ('geometry', 'robots', 'grasping')]\n"
             "rg.load_scene\n"
             "assert 'reachgrasp.workspace.scene' in sys.modules\n")
-    subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=60, env=env)
 
 
 def test_every_name_is_its_home_modules_object():
