@@ -11,7 +11,8 @@ The entry points a user needs, in one namespace::
 
 The names are loaded on first use (module ``__getattr__``), so ``import reachgrasp`` stays
 cheap: it imports no trimesh, MuJoCo or OMPL (numba only, to configure its cache). Each
-name is the object of its home module (``rg.plan_scene is reachgrasp.workspace.planning.plan_scene``).
+name is the object of its home module
+(``rg.plan_scene is reachgrasp.workspace.planning.plan_scene``).
 """
 
 from __future__ import annotations
