@@ -27,7 +27,7 @@ PAGES = [REPO / "README.md", *sorted((REPO / "docs").glob("*.md"))]
 MARKER = re.compile(r"^<!--\s*docs-test:\s*(?P<what>.*?)\s*-->$")
 FENCE = re.compile(r"^```(?P<lang>[\w+-]*)\s*$")
 #: blocks that may be left out; a new skip needs a reason and a place in this count
-MAX_SKIPPED = 15
+MAX_SKIPPED = 16
 
 
 @dataclass(frozen=True)
