@@ -86,16 +86,27 @@ def test_a_reset_during_an_update_is_never_lost(data_dir, coarse_reach):
         st.add(path, "x")
         started = threading.Event()
 
-        def slow(ps, started=started):
+        errors: list[BaseException] = []
+        pose = np.eye(4)
+        pose[:3, 3] = (0.6, -0.6, 1.5)  # in free space, clear of the robot and the scene
+
+        def slow(ps, started=started, pose=pose):
             started.set()
             time.sleep(0.3)
-            return ps.add_obstacle(Box(pose=np.eye(4),
-                                       name="new", size=np.array([0.05, 0.05, 0.05])))
-        up = threading.Thread(target=st.update, args=("x", slow))
+            return ps.add_obstacle(Box(pose=pose, name="new",
+                                       size=np.array([0.05, 0.05, 0.05])))
+
+        def update(errors=errors, slow=slow):
+            try:
+                st.update("x", slow)
+            except BaseException as exc:  # the update itself must succeed
+                errors.append(exc)
+        up = threading.Thread(target=update)
         up.start()
         started.wait()
         st.add(path, "x")  # the reset, during the update
         up.join()
+        assert not errors, errors
         assert [o.name for o in st.get("x")[1].scene.obstacles] == ["b"]
 
 
