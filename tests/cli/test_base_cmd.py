@@ -82,6 +82,8 @@ def test_the_service_answers_post_base(room, coarse_reach):
             request(bg.url, "/base", {"scene": "fetch/crowded"}, token=t)
         with pytest.raises(ServiceError, match="'grid_step' must be"):
             request(bg.url, "/base", {"scene": str(room), "grid_step": 0}, token=t)
+        with pytest.raises(ServiceError, match="'poses' must be an integer"):  # not cut to 2
+            request(bg.url, "/base", {"scene": str(room), "poses": 2.5}, token=t)
         with pytest.raises(ServiceError, match="has a free base"):
             request(bg.url, "/plan", {"scene": str(room), "steps": 100}, token=t)
         with pytest.raises(ServiceError, match="401"):  # the front door guards /base too

@@ -29,10 +29,12 @@ __all__ = ["base_route"]
 _OWN = {"grid_step", "poses"}
 
 
-def _number(body: dict, key: str, default: float, lo: float, hi: float) -> float:
+def _number(body: dict, key: str, default: float, lo: float, hi: float,
+            integer: bool = False) -> float:
     v = body.get(key, default)
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not lo <= v <= hi:
-        raise InputError(f"'{key}' must be a number in [{lo:g}, {hi:g}], got {v!r}")
+    kind, types = ("an integer", int) if integer else ("a number", (int, float))
+    if isinstance(v, bool) or not isinstance(v, types) or not lo <= v <= hi:
+        raise InputError(f"'{key}' must be {kind} in [{lo:g}, {hi:g}], got {repr(v)[:40]}")
     return float(v)
 
 
@@ -51,7 +53,7 @@ def base_work(state: ServiceState, body) -> dict:
         raise InputError(f"scene '{scene.name}' has a fixed base: POST /base needs "
                          "'frame: world' and 'base: {region, yaw}' (use POST /plan)")
     cfg = PlacementConfig(step=_number(body, "grid_step", 0.05, 0.01, 1.0),
-                          poses=int(_number(body, "poses", 5, 1, 50)))
+                          poses=int(_number(body, "poses", 5, 1, 50, integer=True)))
     return place_base(scene, cfg, planner=req.config).to_dict()
 
 
