@@ -157,7 +157,8 @@ def test_two_opposed_points_need_the_soft_patch_for_closure():
 @pytest.mark.parametrize("bad", [{"samples": 0}, {"samples": 1.5}, {"sigma_position_m": -1},
                                  {"friction": 0.0}, {"contact": "sticky"},
                                  {"opening_margin": 0.6}, {"sigma_rotation_rad": float("nan")},
-                                 {"penetration_scale_m": 0.0}])
+                                 {"penetration_scale_m": 0.0}, {"samples": 10_001},
+                                 {"seed": -1}, {"n_edges": 2}])
 def test_bad_settings_are_refused(bad):
     with pytest.raises(InputError):
         RobustConfig(**bad)

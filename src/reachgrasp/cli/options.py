@@ -12,7 +12,7 @@ import math
 from collections.abc import Callable
 from typing import TYPE_CHECKING
 
-from reachgrasp.grasping.limits import LIMITS
+from reachgrasp.grasping.limits import LIMITS, ROBUST_SAMPLES
 from reachgrasp.grasping.schedule import SCHEDULES
 
 if TYPE_CHECKING:  # the planner (and numba) is imported only when a command plans
@@ -144,7 +144,7 @@ def planner_config(args: argparse.Namespace, defaults: dict | None = None) -> Pl
 
 def add_robust_arguments(p: argparse.ArgumentParser) -> None:
     """Options of the robust grasp quality (the useful selection's and ``rank``'s order)."""
-    p.add_argument("--robust-samples", type=int_in(0, 10_000), default=8,
+    p.add_argument("--robust-samples", type=int_in(0, ROBUST_SAMPLES[1]), default=8,
                    help="perturbed closings per grasp for its robust quality (object pose "
                         "sigma 3 mm / 3 deg, friction 0.5 +- 0.1; default 8; 0: none, the "
                         "planner's order)")

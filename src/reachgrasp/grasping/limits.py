@@ -7,7 +7,7 @@ import numpy as np
 
 from reachgrasp.errors import InputError
 
-__all__ = ["LIMITS", "check_int", "check_min_epsilon"]
+__all__ = ["LIMITS", "ROBUST_SAMPLES", "check_int", "check_min_epsilon"]
 
 #: Accepted range of each integer :class:`PlannerConfig` field (inclusive): the one
 #: validator of planner settings; the CLI options and the service's request parser take
@@ -20,6 +20,10 @@ LIMITS: dict[str, tuple[int, int]] = {
     "best_size": (1, 1000), "candidates": (1, 10_000), "restarts": (0, 100),
     "chains": (1, 256), "processes": (1, 1024), "n_edges": (3, 64),
     "contact_points": (1, 64), "finalize_threads": (1, 1024)}
+
+#: Accepted range of the robust quality's sample count (``RobustConfig.samples``); the
+#: CLI's ``--robust-samples`` adds 0 (no robust quality).
+ROBUST_SAMPLES: tuple[int, int] = (1, 10_000)
 
 
 def check_int(name: str, value, what: str | None = None) -> int:

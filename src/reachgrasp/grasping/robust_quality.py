@@ -42,6 +42,7 @@ import numpy as np
 from reachgrasp.errors import InputError
 from reachgrasp.grasping.autograsp import autograsp
 from reachgrasp.grasping.contacts import Contact
+from reachgrasp.grasping.limits import ROBUST_SAMPLES, check_int
 from reachgrasp.grasping.quality import (
     NOT_FORCE_CLOSURE,
     contact_wrenches,
@@ -89,10 +90,13 @@ class RobustConfig:
     threads: int | None = None
 
     def __post_init__(self) -> None:
+        lo, hi = ROBUST_SAMPLES
         if isinstance(self.samples, bool) or not isinstance(self.samples, int) or not (
-                1 <= self.samples <= 10_000):
-            raise InputError(f"robust samples must be an integer in 1 .. 10,000, got "
+                lo <= self.samples <= hi):
+            raise InputError(f"robust samples must be an integer in {lo} .. {hi:,}, got "
                              f"{self.samples!r}")
+        check_int("seed", self.seed, "robust seed")
+        check_int("n_edges", self.n_edges, "robust n_edges")
         for name in ("sigma_position_m", "sigma_rotation_rad", "friction_sigma",
                      "patch_radius_m", "opening_margin"):
             v = getattr(self, name)
